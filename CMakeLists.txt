@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+project(rrr_control VERSION 0.1.0 LANGUAGES C CXX)
+
+# Layers, dependencies pointing one way:
+#   core/        math, models, plant           (Eigen, SUNDIALS)
+#   controller/  control laws, trajectories    (core)
+#   lcm_types/   message definitions           (lcm-gen at build time)
+#   app/         the rrr_control executable    (core, controller, LCM)
+#   tools/       rrr_model CLI, log/plot tools (core; Python reads messages)
+#   tests/       Catch2 suite through CTest
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(RRR_WERROR "Treat compiler warnings as errors (CI)" OFF)
+set(RRR_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(RRR_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(RRR_SANITIZE)
+  add_compile_options(-fsanitize=${RRR_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${RRR_SANITIZE})
+endif()
+
+set(RRR_INSTALL_HINT "run ./tools/install_deps.sh (Debian 12, as root)")
+
+# --- Dependencies ----------------------------------------------------------
+find_package(Eigen3 3.4 CONFIG)
+if(NOT Eigen3_FOUND)
+  message(FATAL_ERROR "Eigen3 >= 3.4 not found (Debian: libeigen3-dev); ${RRR_INSTALL_HINT}")
+endif()
+
+find_package(SUNDIALS CONFIG COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint)
+if(NOT SUNDIALS_FOUND)
+  message(FATAL_ERROR "SUNDIALS (CVODE, serial N_Vector, dense linear solver) not found "
+                      "(Debian: libsundials-dev); ${RRR_INSTALL_HINT}")
+endif()
+
+find_package(nlohmann_json 3.10 CONFIG)
+if(NOT nlohmann_json_FOUND)
+  message(FATAL_ERROR "nlohmann_json not found (Debian: nlohmann-json3-dev); ${RRR_INSTALL_HINT}")
+endif()
+
+# LCM: prefer the pinned PyPI wheel in the project virtualenv (.venv), which
+# ships lcmConfig.cmake; a system-wide LCM (CMAKE_PREFIX_PATH or lcm_DIR) works too.
+file(GLOB RRR_VENV_LCM_DIRS "${CMAKE_SOURCE_DIR}/.venv/lib/python3*/site-packages/lib/lcm/cmake")
+find_package(lcm CONFIG HINTS ${RRR_VENV_LCM_DIRS})
+if(NOT lcm_FOUND)
+  message(FATAL_ERROR "LCM not found: install the pinned lcm wheel into .venv or set lcm_DIR; ${RRR_INSTALL_HINT}")
+endif()
+message(STATUS "LCM ${LCM_VERSION} from ${lcm_DIR}")
+
+find_package(Catch2 2.13)
+if(NOT Catch2_FOUND)
+  message(FATAL_ERROR "Catch2 2.13 not found (Debian: catch2); ${RRR_INSTALL_HINT}")
+endif()
+
+# Python for the tools: the project virtualenv if present.
+if(EXISTS "${CMAKE_SOURCE_DIR}/.venv/bin/python")
+  set(RRR_PYTHON "${CMAKE_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with lcm, numpy, matplotlib")
+else()
+  find_program(RRR_PYTHON NAMES python3 REQUIRED)
+endif()
+
+# --- Layers ----------------------------------------------------------------
+add_subdirectory(core)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,8 @@
+# core: math, models and plant. Knows nothing of controller, LCM or I/O.
+add_library(rrr_core STATIC
+  src/puma560.cpp
+  src/rrr_parameters.cpp
+  src/rrr_dynamics.cpp
+)
+target_include_directories(rrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rrr_core PUBLIC Eigen3::Eigen)

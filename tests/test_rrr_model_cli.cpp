@@ -1,0 +1,123 @@
+// The rrr_model CLI: golden JSON for one pose of each command (compared
+// numerically), and one-line errors with exit code 2 for bad arguments.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Run run_model(const std::string& args) {
+  const std::string out = "rrr_model_cli_test.out", err = "rrr_model_cli_test.err";
+  const int status = std::system((std::string(RRR_MODEL_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+// Numbers within 1e-12 (absolute, or relative for large values); same shape and keys.
+void check_close(const json& actual, const json& expected, const std::string& path) {
+  INFO("at " << path);
+  if (expected.is_number()) {
+    REQUIRE(actual.is_number());
+    CHECK(actual.get<double>() == Approx(expected.get<double>()).epsilon(1e-12).margin(1e-12));
+  } else if (expected.is_array()) {
+    REQUIRE(actual.is_array());
+    REQUIRE(actual.size() == expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) check_close(actual[i], expected[i], path + "[" + std::to_string(i) + "]");
+  } else if (expected.is_object()) {
+    REQUIRE(actual.is_object());
+    REQUIRE(actual.size() == expected.size());
+    for (const auto& [key, value] : expected.items()) {
+      REQUIRE(actual.contains(key));
+      check_close(actual[key], value, path + "." + key);
+    }
+  } else {
+    CHECK(actual == expected);
+  }
+}
+
+void check_golden(const std::string& args, const std::string& golden_file) {
+  const Run r = run_model(args);
+  INFO(args << "\nstderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  const json expected = json::parse(slurp(std::string(RRR_GOLDEN_DIR) + "/" + golden_file));
+  check_close(json::parse(r.out), expected, "");
+}
+
+void check_usage_error(const std::string& args, const std::string& needle) {
+  const Run r = run_model(args);
+  INFO(args << "\nstderr: " << r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err.find(needle) != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+}
+
+}  // namespace
+
+TEST_CASE("rrr_model fk matches its golden output", "[cli]") {
+  check_golden("fk --robot puma560 --q 0.1,-0.5,0.3,0.7,-0.2,1.1", "fk_puma560.json");
+}
+
+TEST_CASE("rrr_model jacobian matches its golden output", "[cli]") {
+  check_golden("jacobian --robot puma560 --q 0.1,-0.5,0.3,0.7,-0.2,1.1", "jacobian_puma560.json");
+}
+
+TEST_CASE("rrr_model dynamics matches its golden output", "[cli]") {
+  check_golden("dynamics --q 0.1,0.2,0.3 --qd 1,2,3 --tau 0.5,-0.2,0.1", "dynamics_default.json");
+}
+
+TEST_CASE("rrr_model dynamics reads parameters from a file", "[cli]") {
+  {
+    std::ofstream f("rrr_model_cli_params.json");
+    f << R"({ "m3": 2.0, "b1": 0.5 })";
+  }
+  const Run r = run_model("dynamics --q 0,0,0 --qd 1,0,0 --tau 0,0,0 --params rrr_model_cli_params.json");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  // F1 = b1 qd1 = 0.5; K2 = 0.5 L3 g m3 cos 0 = 0.5 * 0.35 * 9.81 * 2.0
+  CHECK(j["F"][0].get<double>() == Approx(0.5));
+  CHECK(j["K"][1].get<double>() == Approx(0.5 * 0.35 * 9.81 * 2.0));
+}
+
+TEST_CASE("rrr_model rejects bad arguments with one line and exit code 2", "[cli]") {
+  check_usage_error("", "missing command");
+  check_usage_error("fly", "unknown command 'fly'");
+  check_usage_error("fk --robot kuka --q 0,0,0,0,0,0", "unknown robot 'kuka'");
+  check_usage_error("fk --robot puma560 --q 0,0,0", "--q expects 6");
+  check_usage_error("fk --robot puma560 --q 0,0,abc,0,0,0", "'abc' is not a number");
+  check_usage_error("fk --robot puma560", "missing required flag --q");
+  check_usage_error("jacobian --robot puma560 --q 0,0,0,0,0,0 --speed 3", "unknown flag '--speed'");
+  check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0", "--tau expects 3");
+  check_usage_error("dynamics --q 0,0,nan --qd 0,0,0 --tau 0,0,0", "not finite");
+  check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --params /nonexistent.json", "cannot be opened");
+  {
+    std::ofstream f("rrr_model_cli_bad_params.json");
+    f << R"({ "m2": -1.0 })";
+  }
+  check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --params rrr_model_cli_bad_params.json", "m2 must be");
+  {
+    std::ofstream f("rrr_model_cli_unknown_params.json");
+    f << R"({ "mass2": 1.0 })";
+  }
+  check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --params rrr_model_cli_unknown_params.json",
+                    "mass2: unknown key");
+}

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs what is missing for building, testing and running the project on
+# Debian 12 (as root, or with sudo). Idempotent and quiet when all is present.
+#
+#   Debian packages: compiler, CMake, Eigen, SUNDIALS, Catch2, nlohmann-json,
+#                    Python venv, iproute2 (network namespaces for LCM tests)
+#   .venv/         : project virtualenv with pinned lcm (C++ library, CMake
+#                    config, lcm-gen, lcm-logger, Python module), numpy,
+#                    matplotlib
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+VENV="${RRR_VENV:-$ROOT/.venv}"
+LCM_VERSION="1.5.3"
+PY_PACKAGES=("lcm==${LCM_VERSION}" "numpy==2.2.6" "matplotlib==3.10.8")
+
+DEB_PACKAGES=(g++ make cmake pkg-config libeigen3-dev libsundials-dev catch2
+              nlohmann-json3-dev python3 python3-venv iproute2)
+
+missing=()
+for p in "${DEB_PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "install_deps: installing Debian packages: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# The virtualenv uses Debian's interpreter so that it matches a fresh machine.
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY="$(command -v python3)"
+if [ ! -x "$VENV/bin/python" ]; then
+  echo "install_deps: creating virtualenv $VENV"
+  "$PY" -m venv "$VENV"
+fi
+want_ok=1
+for spec in "${PY_PACKAGES[@]}"; do
+  name="${spec%%==*}"; ver="${spec##*==}"
+  have="$("$VENV/bin/python" -c "import importlib.metadata as m; print(m.version('$name'))" 2>/dev/null || true)"
+  [ "$have" = "$ver" ] || want_ok=0
+done
+if [ "$want_ok" -eq 0 ]; then
+  echo "install_deps: installing Python packages: ${PY_PACKAGES[*]}"
+  "$VENV/bin/pip" install -q --disable-pip-version-check "${PY_PACKAGES[@]}"
+fi
