@@ -72,7 +72,9 @@ endif()
 
 # --- Layers ----------------------------------------------------------------
 add_subdirectory(core)
+add_subdirectory(controller)
 add_subdirectory(tools)
+add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)

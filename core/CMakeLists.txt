@@ -3,6 +3,10 @@ add_library(rrr_core STATIC
   src/puma560.cpp
   src/rrr_parameters.cpp
   src/rrr_dynamics.cpp
+  src/plant.cpp
+  src/cvode_plant.cpp
 )
 target_include_directories(rrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rrr_core PUBLIC Eigen3::Eigen)
+target_link_libraries(rrr_core PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+          SUNDIALS::sunnonlinsolfixedpoint)

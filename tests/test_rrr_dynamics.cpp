@@ -225,3 +225,22 @@ TEST_CASE("kinetic energy is zero at rest and gravity torque vanishes with the l
   CHECK(kinetic_energy(p, Vector3(0.4, -1.0, 2.0), Vector3::Zero()) == 0.0);
   CHECK(gravity_terms(p, Vector3(M_PI / 2, -M_PI / 2, 0)).norm() < 1e-14);
 }
+
+TEST_CASE("the analytic derivatives of the forward dynamics equal finite differences", "[dynamics]") {
+  const RrrParameters p = with_friction();
+  RandomStates rs;
+  const double h = 1e-6;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vector3 q = rs.q(), qd = rs.qd(), tau = rs.qd();
+    Matrix3 A, B;
+    forward_dynamics_derivatives(p, q, qd, tau, A, B);
+    for (int j = 0; j < 3; ++j) {
+      Vector3 e = Vector3::Zero();
+      e[j] = h;
+      const Vector3 dq = (forward_dynamics(p, q + e, qd, tau) - forward_dynamics(p, q - e, qd, tau)) / (2 * h);
+      const Vector3 dqd = (forward_dynamics(p, q, qd + e, tau) - forward_dynamics(p, q, qd - e, tau)) / (2 * h);
+      CHECK((A.col(j) - dq).cwiseAbs().maxCoeff() < 1e-5 * (1 + dq.norm()));
+      CHECK((B.col(j) - dqd).cwiseAbs().maxCoeff() < 1e-5 * (1 + dqd.norm()));
+    }
+  }
+}

@@ -77,6 +77,12 @@ Vector3 friction_terms(const RrrParameters& p, const Vector3& qd) noexcept;
 Vector3 forward_dynamics(const RrrParameters& p, const Vector3& q, const Vector3& qd,
                          const Vector3& tau) noexcept;
 
+/// Partial derivatives of the forward dynamics, for implicit integrators:
+/// dqdd/dq (rad/s^2 per rad) and dqdd/dqd (1/s), from
+///   d(M^-1 r)/dx = M^-1 (dr/dx - (dM/dx) qdd),  r = tau - V - K - F.
+void forward_dynamics_derivatives(const RrrParameters& p, const Vector3& q, const Vector3& qd, const Vector3& tau,
+                                  Matrix3& dqdd_dq, Matrix3& dqdd_dqd) noexcept;
+
 /// Inverse dynamics tau = M qdd + V + K + F, N m.
 Vector3 inverse_dynamics(const RrrParameters& p, const Vector3& q, const Vector3& qd,
                          const Vector3& qdd) noexcept;

@@ -1,0 +1,14 @@
+# app: the control loop and the rrr_control executable that wires core and
+# controller to the outside (configuration, signals, telemetry).
+add_library(rrr_loop STATIC
+  src/loop_config.cpp
+  src/control_loop.cpp
+  src/summary.cpp
+)
+target_include_directories(rrr_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
+target_link_libraries(rrr_loop PUBLIC rrr_controller rrr_core rrr_cli nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(rrr_control main.cpp)
+target_link_libraries(rrr_control PRIVATE rrr_loop)
+target_compile_definitions(rrr_control PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")

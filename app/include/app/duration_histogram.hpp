@@ -1,0 +1,61 @@
+#pragma once
+/// \file duration_histogram.hpp
+/// Fixed-size log-spaced histogram of durations (ns) for percentiles without
+/// storing every sample: bins grow by 2 % from 10 ns to beyond 10 s, so a
+/// percentile is exact to within 2 %; the maximum and count are exact.
+/// record() is real-time safe.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace rrr {
+
+class DurationHistogram {
+ public:
+  static constexpr int kBins = 1100;
+  static constexpr double kFirstNs = 10.0;
+  static constexpr double kRatio = 1.02;
+
+  void record(double ns) noexcept {
+    if (!(ns >= 0)) ns = 0;  // NaN or negative (clock never goes back, but be safe)
+    int bin = 0;
+    if (ns > kFirstNs) {
+      bin = 1 + static_cast<int>(std::log(ns / kFirstNs) * kInvLogRatio);
+      if (bin >= kBins) bin = kBins - 1;
+    }
+    ++bins_[bin];
+    ++count_;
+    sum_ += ns;
+    if (ns > max_) max_ = ns;
+  }
+
+  std::uint64_t count() const noexcept { return count_; }
+  double max_ns() const noexcept { return max_; }
+  double mean_ns() const noexcept { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
+
+  /// The p-th percentile (0 < p <= 100), ns: the upper edge of the bin that
+  /// holds it, never above the exact maximum.
+  double percentile_ns(double p) const noexcept {
+    if (count_ == 0) return 0.0;
+    const double target = std::ceil(p / 100.0 * static_cast<double>(count_));
+    std::uint64_t seen = 0;
+    for (int b = 0; b < kBins; ++b) {
+      seen += bins_[b];
+      if (static_cast<double>(seen) >= target) {
+        const double upper = kFirstNs * std::pow(kRatio, b);
+        return upper < max_ ? upper : max_;
+      }
+    }
+    return max_;
+  }
+
+ private:
+  static inline const double kInvLogRatio = 1.0 / std::log(kRatio);
+  std::array<std::uint64_t, kBins> bins_{};
+  std::uint64_t count_ = 0;
+  double sum_ = 0.0;
+  double max_ = 0.0;
+};
+
+}  // namespace rrr

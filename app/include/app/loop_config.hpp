@@ -1,0 +1,75 @@
+#pragma once
+/// \file loop_config.hpp
+/// Everything rrr_control needs to run, read from one JSON file (comments
+/// allowed) by load_loop_config(). See app/config/default.json for the
+/// documented default. Units SI; rates Hz; times s unless a name says _us / _ns.
+
+#include <string>
+#include <vector>
+
+#include "controller/controller.hpp"
+#include "controller/limits.hpp"
+#include "controller/task_space_goal.hpp"
+#include "controller/trajectory.hpp"
+#include "core/plant.hpp"
+
+namespace rrr {
+
+struct RealtimeSettings {
+  int fifo_priority = 0;        ///< SCHED_FIFO priority 1..99 for the loop thread; 0 = normal scheduling
+  bool lock_memory = false;     ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  int cpu = -1;                 ///< pin the loop thread to this CPU; -1 = any
+  double spin_margin_us = 0.0;  ///< sleep until this long before each deadline, then spin, us
+  bool low_timer_slack = true;  ///< prctl(PR_SET_TIMERSLACK, 1 ns) on the loop thread
+};
+
+enum class ControllerType { kComputedTorque, kPdGravity };
+
+/// Test-only fault injection ("faults" key); all off by default.
+struct FaultInjection {
+  long delay_tick = -1;        ///< first tick that sleeps extra
+  long delay_count = 0;        ///< how many consecutive ticks from delay_tick
+  double delay_us = 0.0;       ///< extra compute time per delayed tick, us
+  long nan_state_tick = -1;    ///< tick at which q1 becomes NaN
+  long nan_torque_tick = -1;   ///< tick at which the commanded tau1 becomes NaN
+};
+
+struct LoopConfig {
+  double rate_hz = 1000.0;     ///< control rate, Hz
+  double duration_s = 10.0;    ///< simulated (and, in real time, wall-clock) duration, s
+  bool batch = false;          ///< run as fast as possible, no sleeping
+  RealtimeSettings realtime;
+  long stop_after_consecutive_overruns = 0;  ///< 0 = count and continue
+
+  RrrParameters plant;         ///< the simulated arm
+  PlantState initial;          ///< initial q (rad), qd (rad/s)
+  IntegratorSettings integrator;
+
+  ControllerType controller = ControllerType::kComputedTorque;
+  RrrParameters controller_model;  ///< the controller's own estimate of the arm
+  JointGains gains;
+  JointLimits limits;
+  std::vector<Waypoint> trajectory;  ///< joint goals (task-space goals already converted)
+
+  std::string summary_path = "rrr_control_summary.json";  ///< "" = none
+  std::string trace_path;      ///< CSV of every trace_every-th tick; "" = none
+  long trace_every = 1;
+  bool progress = true;        ///< one line per second on stderr on long runs
+  FaultInjection faults;
+
+  long ticks() const noexcept;       ///< round(duration_s * rate_hz)
+  double period_s() const noexcept;  ///< 1 / rate_hz
+};
+
+/// Reads and validates a configuration file. Throws cli::ConfigError whose
+/// message names the key path and the rule ("limits.torque[1]: must be > 0").
+LoopConfig load_loop_config(const std::string& path);
+
+/// Same, from JSON text (for tests); `origin` names the source in errors.
+LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin);
+
+/// Re-checks the cross-field rules after command-line overrides
+/// (rate, duration). Throws cli::ConfigError.
+void validate_loop_config(const LoopConfig& c);
+
+}  // namespace rrr

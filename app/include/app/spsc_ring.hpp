@@ -1,0 +1,70 @@
+#pragma once
+/// \file spsc_ring.hpp
+/// A bounded, lock-free single-producer single-consumer ring of fixed-size
+/// values, preallocated at construction. The real-time thread pushes, one
+/// other thread pops; neither ever blocks or allocates. try_push() on a full
+/// ring returns false (the caller counts the drop).
+
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <new>
+#include <type_traits>
+
+namespace rrr {
+
+template <typename T>
+class SpscRing {
+  static_assert(std::is_trivially_copyable_v<T>, "ring slots are copied, not constructed");
+
+ public:
+  /// Capacity is rounded up to a power of two (>= 2). Allocates here only.
+  explicit SpscRing(std::size_t capacity) {
+    std::size_t c = 2;
+    while (c < capacity) c <<= 1;
+    mask_ = c - 1;
+    slots_.reset(new T[c]);
+  }
+
+  std::size_t capacity() const noexcept { return mask_ + 1; }
+
+  /// Producer only. False when full.
+  bool try_push(const T& value) noexcept {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_cache_ > mask_) {
+      tail_cache_ = tail_.load(std::memory_order_acquire);
+      if (head - tail_cache_ > mask_) return false;
+    }
+    slots_[head & mask_] = value;
+    head_.store(head + 1, std::memory_order_release);
+    return true;
+  }
+
+  /// Consumer only. False when empty.
+  bool try_pop(T& out) noexcept {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_cache_) {
+      head_cache_ = head_.load(std::memory_order_acquire);
+      if (tail == head_cache_) return false;
+    }
+    out = slots_[tail & mask_];
+    tail_.store(tail + 1, std::memory_order_release);
+    return true;
+  }
+
+  /// Approximate fill level (either thread).
+  std::size_t size() const noexcept {
+    return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
+  }
+
+ private:
+  static constexpr std::size_t kLine = 64;
+  std::unique_ptr<T[]> slots_;
+  std::size_t mask_ = 0;
+  alignas(kLine) std::atomic<std::size_t> head_{0};  // written by the producer
+  std::size_t tail_cache_ = 0;                       // producer's view of tail
+  alignas(kLine) std::atomic<std::size_t> tail_{0};  // written by the consumer
+  std::size_t head_cache_ = 0;                       // consumer's view of head
+};
+
+}  // namespace rrr

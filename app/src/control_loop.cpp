@@ -1,0 +1,301 @@
+#include "app/control_loop.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "controller/computed_torque.hpp"
+#include "controller/pd_gravity.hpp"
+
+namespace rrr {
+namespace {
+
+enum FaultKind { kNoFault, kIntegrator, kNanState, kNanTorque, kLimit };
+
+constexpr std::int64_t kNsPerS = 1000000000;
+
+std::int64_t now_ns(clockid_t clock) noexcept {
+  timespec ts;
+  clock_gettime(clock, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t t) noexcept {
+  timespec ts;
+  ts.tv_sec = t / kNsPerS;
+  ts.tv_nsec = t % kNsPerS;
+  // EINTR (a signal) just ends the sleep early; the stop flag is checked next.
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+}
+
+void busy_wait_ns(double ns) noexcept {
+  const std::int64_t end = now_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(ns);
+  while (now_ns(CLOCK_MONOTONIC) < end) {
+  }
+}
+
+void copy3(double* dst, const Vector3& v) noexcept {
+  dst[0] = v[0];
+  dst[1] = v[1];
+  dst[2] = v[2];
+}
+
+}  // namespace
+
+const char* stop_reason_name(StopReason r) noexcept {
+  switch (r) {
+    case StopReason::kCompleted: return "completed";
+    case StopReason::kSignal: return "signal";
+    case StopReason::kFault: return "fault";
+    case StopReason::kOverruns: return "overruns";
+    case StopReason::kEmergencyStop: return "emergency_stop";
+  }
+  return "?";
+}
+
+ControlLoop::ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemetry)
+    : config_(config), telemetry_(telemetry) {
+  validate_loop_config(config_);
+  plant_ = make_plant(config_.plant, config_.integrator, 0.0, config_.initial);
+  if (config_.controller == ControllerType::kComputedTorque) {
+    controller_ = std::make_unique<ComputedTorqueController>(config_.controller_model, config_.gains);
+  } else {
+    controller_ = std::make_unique<PdGravityController>(config_.controller_model, config_.gains);
+  }
+  if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
+    throw std::invalid_argument("trajectory: " + *err);
+  }
+  result_.final_state = config_.initial;
+}
+
+ControlLoop::~ControlLoop() = default;
+
+void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
+  const LoopConfig& c = config_;
+  const std::int64_t n_ticks = c.ticks();
+  const double period = c.period_s();
+  const std::int64_t period_ns = std::llround(period * 1e9);
+  const double spin_ns = c.realtime.spin_margin_us * 1e3;
+  LoopResult& r = result_;
+  std::int64_t consecutive_overruns = 0;
+
+  const std::int64_t wall_start = now_ns(CLOCK_MONOTONIC);
+  // The first deadline is one period after start-up, so tick 0 has its full period too.
+  const std::int64_t start = wall_start + period_ns;
+  const std::int64_t epoch_offset_us = (now_ns(CLOCK_REALTIME) - now_ns(CLOCK_MONOTONIC)) / 1000;
+
+  std::int64_t k = 0;
+  for (; k < n_ticks; ++k) {
+    if (stop.load(std::memory_order_relaxed)) {
+      r.reason = StopReason::kSignal;
+      break;
+    }
+    const std::int64_t deadline = start + k * period_ns;
+    double latency_ns = 0.0;
+    std::int64_t wake = 0;
+    if (!c.batch) {
+      if (spin_ns > 0) {
+        sleep_until_ns(deadline - static_cast<std::int64_t>(spin_ns));
+        while (now_ns(CLOCK_MONOTONIC) < deadline) {
+        }
+      } else {
+        sleep_until_ns(deadline);
+      }
+      wake = now_ns(CLOCK_MONOTONIC);
+      if (stop.load(std::memory_order_relaxed)) {
+        r.reason = StopReason::kSignal;
+        break;
+      }
+      latency_ns = static_cast<double>(wake - deadline);
+    } else {
+      wake = now_ns(CLOCK_MONOTONIC);
+    }
+
+    // --- control ---------------------------------------------------------
+    const double t = static_cast<double>(k) * period;
+    PlantState x = plant_->state();
+    if (k == c.faults.nan_state_tick) {
+      x.q[0] = std::numeric_limits<double>::quiet_NaN();
+      plant_->set_state(x);
+    }
+    const DesiredState d = trajectory_.evaluate(t);
+    Vector3 tau_cmd = controller_->compute(d, x);
+    if (k == c.faults.nan_torque_tick) tau_cmd[0] = std::numeric_limits<double>::quiet_NaN();
+    if (!x.q.allFinite() || !x.qd.allFinite()) {
+      fault_kind_ = kNanState;
+    } else if (!tau_cmd.allFinite()) {
+      fault_kind_ = kNanTorque;
+    }
+    if (fault_kind_ != kNoFault) {
+      fault_tick_ = k;
+      r.reason = StopReason::kFault;
+      break;
+    }
+    const TorqueSaturation sat = saturate(tau_cmd, c.limits);
+    const Vector3 qdd = forward_dynamics(c.plant, x.q, x.qd, sat.applied);
+    const StepResult step = plant_->step_to(sat.applied, static_cast<double>(k + 1) * period);
+    if (k >= c.faults.delay_tick && k < c.faults.delay_tick + c.faults.delay_count && c.faults.delay_tick >= 0) {
+      busy_wait_ns(c.faults.delay_us * 1e3);
+    }
+
+    // --- bookkeeping -----------------------------------------------------
+    const Vector3 e = d.q - x.q;
+    r.err_sq_sum += e.cwiseProduct(e);
+    r.err_max = r.err_max.cwiseMax(e.cwiseAbs());
+    r.final_error = e;
+    r.peak_torque = r.peak_torque.cwiseMax(sat.applied.cwiseAbs());
+    r.saturation_count += sat.saturated_joints;
+    if (sat.saturated_joints) ++r.saturated_ticks;
+    r.steps += step.stats.steps;
+    r.rhs_evals += step.stats.rhs_evals;
+    if (step.stats.steps > r.max_steps_tick) r.max_steps_tick = step.stats.steps;
+    if (step.stats.rhs_evals > r.max_rhs_tick) r.max_rhs_tick = step.stats.rhs_evals;
+    r.final_torque = sat.applied;
+
+    const std::int64_t done = now_ns(CLOCK_MONOTONIC);
+    const double compute_ns = static_cast<double>(done - wake);
+    r.compute.record(compute_ns);
+    if (!c.batch) {
+      r.wake_latency.record(latency_ns);
+      if (done > deadline + period_ns) {
+        ++r.overruns;
+        ++consecutive_overruns;
+        if (consecutive_overruns > r.max_consecutive_overruns) r.max_consecutive_overruns = consecutive_overruns;
+      } else {
+        consecutive_overruns = 0;
+      }
+    }
+
+    if (telemetry_) {
+      TickSample s;
+      s.tick = k;
+      s.t = t;
+      s.utime = (wake / 1000) + epoch_offset_us;
+      copy3(s.q, x.q);
+      copy3(s.qd, x.qd);
+      copy3(s.qdd, qdd);
+      copy3(s.q_d, d.q);
+      copy3(s.qd_d, d.qd);
+      copy3(s.qdd_d, d.qdd);
+      copy3(s.tau_cmd, tau_cmd);
+      copy3(s.tau, sat.applied);
+      const Vector3 tip = tip_position(c.plant, x.q);
+      s.tip[0] = tip[0];
+      s.tip[1] = tip[1];
+      copy3(s.error, e);
+      s.wake_latency_ns = latency_ns;
+      s.compute_ns = compute_ns;
+      s.overruns = r.overruns;
+      s.dropped = r.telemetry_dropped;
+      s.steps = static_cast<std::int32_t>(step.stats.steps);
+      s.rhs_evals = static_cast<std::int32_t>(step.stats.rhs_evals);
+      if (c.batch) {
+        // Batch mode is not real time: wait for the consumer, lose nothing.
+        while (!telemetry_->try_push(s)) std::this_thread::yield();
+      } else if (!telemetry_->try_push(s)) {
+        ++r.telemetry_dropped;
+      }
+    }
+    ticks_done_.store(k + 1, std::memory_order_relaxed);
+
+    if (!step.ok) {
+      fault_kind_ = kIntegrator;
+      fault_flag_ = step.flag;
+      fault_tick_ = k;
+      r.reason = StopReason::kFault;
+      ++k;
+      break;
+    }
+    const LimitCheck lc = check_limits(plant_->state(), c.limits);
+    if (lc.violation != LimitViolation::kNone) {
+      fault_kind_ = kLimit;
+      fault_joint_ = lc.joint * 10 + static_cast<int>(lc.violation);
+      fault_tick_ = k;
+      r.reason = StopReason::kFault;
+      ++k;
+      break;
+    }
+    if (c.stop_after_consecutive_overruns > 0 && consecutive_overruns >= c.stop_after_consecutive_overruns) {
+      r.reason = StopReason::kOverruns;
+      ++k;
+      break;
+    }
+  }
+  // Safe stop: zero torque from here on.
+  r.ticks = k;
+  if (r.reason != StopReason::kCompleted) r.final_torque = Vector3::Zero();
+  r.final_state = plant_->state();
+  r.sim_s = static_cast<double>(k) * period;
+  r.wall_s = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wall_start) * 1e-9;
+  finish_fault_text();
+}
+
+void ControlLoop::finish_fault_text() {
+  // Runs on the loop thread after the loop, where allocation no longer matters;
+  // the strings are short and this happens once.
+  std::ostringstream os;
+  switch (fault_kind_) {
+    case kIntegrator:
+      os << "integrator failure at tick " << fault_tick_ << ": " << plant_flag_name(config_.integrator.method, fault_flag_)
+         << " (flag " << fault_flag_ << ")";
+      break;
+    case kNanState: os << "non-finite plant state at tick " << fault_tick_; break;
+    case kNanTorque: os << "non-finite commanded torque at tick " << fault_tick_; break;
+    case kLimit: {
+      const int joint = fault_joint_ / 10 + 1;
+      const auto v = static_cast<LimitViolation>(fault_joint_ % 10);
+      os << "joint " << joint << " "
+         << (v == LimitViolation::kVelocity ? "velocity above qd_max"
+                                            : v == LimitViolation::kPositionLow ? "position below q_min"
+                                                                                : "position above q_max")
+         << " after tick " << fault_tick_;
+      break;
+    }
+    default:
+      if (result_.reason == StopReason::kOverruns) {
+        os << result_.max_consecutive_overruns << " consecutive overruns (limit "
+           << config_.stop_after_consecutive_overruns << ")";
+      }
+      break;
+  }
+  result_.fault = os.str();
+}
+
+std::string apply_realtime_settings(const RealtimeSettings& s) {
+  std::string warnings;
+  if (s.low_timer_slack && prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0) != 0) {
+    warnings += "warning: could not lower the timer slack (" + std::string(std::strerror(errno)) + ")\n";
+  }
+  if (s.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    warnings += "warning: mlockall failed (" + std::string(std::strerror(errno)) + "); memory may page\n";
+  }
+  if (s.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(s.cpu, &set);
+    const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+    if (rc != 0) warnings += "warning: could not pin to CPU " + std::to_string(s.cpu) + " (" + std::strerror(rc) + ")\n";
+  }
+  if (s.fifo_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = s.fifo_priority;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (rc != 0) {
+      warnings += "warning: SCHED_FIFO priority " + std::to_string(s.fifo_priority) + " not permitted (" +
+                  std::strerror(rc) + "); running with normal scheduling\n";
+    }
+  }
+  return warnings;
+}
+
+}  // namespace rrr

@@ -1,0 +1,26 @@
+#include "controller/limits.hpp"
+
+#include <sstream>
+
+namespace rrr {
+
+std::optional<std::string> validate(const JointLimits& l) {
+  for (int i = 0; i < 3; ++i) {
+    std::ostringstream os;
+    const int j = i + 1;
+    if (!(std::isfinite(l.tau_max[i]) && l.tau_max[i] > 0)) {
+      os << "torque[" << i << "] (joint " << j << ") must be finite and > 0 (got " << l.tau_max[i] << ")";
+    } else if (!std::isfinite(l.q_min[i]) || !std::isfinite(l.q_max[i]) || !(l.q_min[i] < l.q_max[i])) {
+      os << "q_min[" << i << "] < q_max[" << i << "] (joint " << j << ") must hold with finite values (got "
+         << l.q_min[i] << ", " << l.q_max[i] << ")";
+    } else if (!(std::isfinite(l.qd_max[i]) && l.qd_max[i] > 0)) {
+      os << "qd_max[" << i << "] (joint " << j << ") must be finite and > 0 (got " << l.qd_max[i] << ")";
+    } else {
+      continue;
+    }
+    return os.str();
+  }
+  return std::nullopt;
+}
+
+}  // namespace rrr

@@ -1,0 +1,94 @@
+#pragma once
+/// \file plant.hpp
+/// The simulated arm: state y = [q; qd], dynamics y' = [qd; qdd(q, qd, tau)]
+/// from the closed-form RRR model, torque held constant over each control
+/// period (zero-order hold).
+///
+/// Every Plant allocates at construction only. step_to() integrates exactly to
+/// the next sample time and never past it, does not allocate, does not throw and does no
+/// I/O; a failure is reported in the StepResult, never silently.
+///
+/// Units: t, dt s; q rad; qd rad/s; tau N m.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/rrr_dynamics.hpp"
+
+namespace rrr {
+
+/// Joint state of the arm.
+struct PlantState {
+  Vector3 q = Vector3::Zero();   ///< joint angles, rad (q1, q2 absolute; q3 tool roll)
+  Vector3 qd = Vector3::Zero();  ///< joint rates, rad/s
+};
+
+enum class IntegratorMethod {
+  kCvodeAdams,  ///< CVODE, Adams-Moulton with fixed-point iteration (non-stiff)
+  kCvodeBdf,    ///< CVODE, BDF with Newton iteration and a dense linear solver
+  kRk4,         ///< classical fixed-step Runge-Kutta 4 (baseline)
+};
+
+/// Integrator configuration. Defaults chosen by measurement (README, "Choosing
+/// the integrator").
+struct IntegratorSettings {
+  IntegratorMethod method = IntegratorMethod::kCvodeAdams;
+  double rtol = 1e-10;                ///< CVODE relative tolerance
+  double atol = 1e-12;                ///< CVODE absolute tolerance (rad, rad/s)
+  long max_steps_per_tick = 500;      ///< CVODE internal steps allowed per control period
+  bool reinit_each_tick = false;      ///< CVodeReInit at every torque jump (drops the history)
+  double initial_step = 0.0;          ///< first internal step after a (re)start, s; 0 = CVODE's estimate
+  int max_order = 0;                  ///< CVODE maximum order; 0 = method default (Adams 12, BDF 5)
+  bool analytic_jacobian = true;      ///< BDF: analytic Jacobian, else CVODE's difference quotients
+  int rk4_substeps = 1;               ///< RK4 steps per control period
+};
+
+/// Parses "cvode-adams", "cvode-bdf", "rk4".
+std::optional<IntegratorMethod> parse_integrator_method(const std::string& name);
+const char* integrator_method_name(IntegratorMethod m) noexcept;
+
+/// Checks ranges (tolerances finite and > 0, max steps >= 1, substeps >= 1,
+/// order within the method's range, initial step >= 0). Message names the field.
+std::optional<std::string> validate(const IntegratorSettings& s);
+
+/// Cost of one step_to() call.
+struct StepStats {
+  long steps = 0;          ///< internal integrator steps taken this tick
+  long rhs_evals = 0;      ///< right-hand-side (forward dynamics) evaluations this tick
+  double last_step = 0.0;  ///< size of the last internal step, s
+};
+
+struct StepResult {
+  bool ok = true;
+  int flag = 0;  ///< integrator return flag (CVODE's, < 0 on failure; 0 for RK4)
+  StepStats stats;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Restarts the integration at time t0 (s) from x0. Not real-time safe for CVODE
+  /// on first use; allocation-free afterwards.
+  virtual void reset(double t0, const PlantState& x0) noexcept = 0;
+  /// Integrates from time() to t_next (s, > time()) holding tau (N m) constant.
+  /// The caller passes absolute sample times (t0 + k dt), so time does not drift.
+  virtual StepResult step_to(const Vector3& tau, double t_next) noexcept = 0;
+  virtual const PlantState& state() const noexcept = 0;
+  virtual double time() const noexcept = 0;
+  /// Overwrites the state (fault injection in tests; restarts CVODE's history).
+  virtual void set_state(const PlantState& x) noexcept = 0;
+};
+
+/// Creates the plant for `params` with the given integrator. Throws
+/// std::invalid_argument naming the field if either is invalid, or
+/// std::runtime_error if SUNDIALS cannot be set up. Start-up only.
+std::unique_ptr<Plant> make_plant(const RrrParameters& params, const IntegratorSettings& settings,
+                                  double t0 = 0.0, const PlantState& x0 = PlantState{});
+
+/// Text for a plant failure flag ("CV_TOO_MUCH_WORK", ...). Allocates: call it
+/// off the real-time path.
+std::string plant_flag_name(IntegratorMethod method, int flag);
+
+}  // namespace rrr

@@ -1,0 +1,70 @@
+#include "core/plant.hpp"
+
+#include <cvode/cvode.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+#include "cvode_plant.hpp"
+#include "rk4_plant.hpp"
+
+namespace rrr {
+
+std::optional<IntegratorMethod> parse_integrator_method(const std::string& name) {
+  if (name == "cvode-adams") return IntegratorMethod::kCvodeAdams;
+  if (name == "cvode-bdf") return IntegratorMethod::kCvodeBdf;
+  if (name == "rk4") return IntegratorMethod::kRk4;
+  return std::nullopt;
+}
+
+const char* integrator_method_name(IntegratorMethod m) noexcept {
+  switch (m) {
+    case IntegratorMethod::kCvodeAdams: return "cvode-adams";
+    case IntegratorMethod::kCvodeBdf: return "cvode-bdf";
+    case IntegratorMethod::kRk4: return "rk4";
+  }
+  return "?";
+}
+
+std::optional<std::string> validate(const IntegratorSettings& s) {
+  std::ostringstream os;
+  if (!(std::isfinite(s.rtol) && s.rtol > 0 && s.rtol < 1)) {
+    os << "rtol must be finite and in (0, 1) (got " << s.rtol << ")";
+  } else if (!(std::isfinite(s.atol) && s.atol > 0)) {
+    os << "atol must be finite and > 0 (got " << s.atol << ")";
+  } else if (s.max_steps_per_tick < 1) {
+    os << "max_steps_per_tick must be >= 1 (got " << s.max_steps_per_tick << ")";
+  } else if (!(std::isfinite(s.initial_step) && s.initial_step >= 0)) {
+    os << "initial_step must be finite and >= 0 (got " << s.initial_step << ")";
+  } else if (s.max_order < 0 || s.max_order > (s.method == IntegratorMethod::kCvodeBdf ? 5 : 12)) {
+    os << "max_order must be 0 (default) or 1.." << (s.method == IntegratorMethod::kCvodeBdf ? 5 : 12)
+       << " for " << integrator_method_name(s.method) << " (got " << s.max_order << ")";
+  } else if (s.rk4_substeps < 1 || s.rk4_substeps > 10000) {
+    os << "rk4_substeps must be in 1..10000 (got " << s.rk4_substeps << ")";
+  } else {
+    return std::nullopt;
+  }
+  return os.str();
+}
+
+std::unique_ptr<Plant> make_plant(const RrrParameters& params, const IntegratorSettings& settings, double t0,
+                                  const PlantState& x0) {
+  if (auto err = validate(params)) throw std::invalid_argument(*err);
+  if (auto err = validate(settings)) throw std::invalid_argument(*err);
+  if (settings.method == IntegratorMethod::kRk4) {
+    return std::make_unique<Rk4Plant>(params, settings.rk4_substeps, t0, x0);
+  }
+  return std::make_unique<CvodePlant>(params, settings, t0, x0);
+}
+
+std::string plant_flag_name(IntegratorMethod method, int flag) {
+  if (method == IntegratorMethod::kRk4) return flag == 0 ? "OK" : "RK4_FAILURE";
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : "UNKNOWN";
+  std::free(name);
+  return out;
+}
+
+}  // namespace rrr
