@@ -12,3 +12,8 @@ target_link_libraries(rrr_loop PUBLIC rrr_controller rrr_core rrr_cli nlohmann_j
 add_executable(rrr_control main.cpp)
 target_link_libraries(rrr_control PRIVATE rrr_loop)
 target_compile_definitions(rrr_control PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")
+
+# Benchmarks (not part of the test suite): build/bin/bench_plant
+add_executable(bench_plant ${PROJECT_SOURCE_DIR}/tools/bench/bench_plant.cpp)
+target_link_libraries(bench_plant PRIVATE rrr_loop)
+target_compile_definitions(bench_plant PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")

@@ -5,7 +5,7 @@ include(Catch)
 
 function(rrr_add_test name label)
   add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain rrr_core)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain rrr_controller rrr_core)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${label}")
@@ -24,3 +24,28 @@ target_compile_definitions(test_rrr_model_cli PRIVATE
   RRR_MODEL_EXE="$<TARGET_FILE:rrr_model>"
   RRR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 add_dependencies(test_rrr_model_cli rrr_model)
+
+rrr_add_test(test_plant plant)
+rrr_add_test(test_trajectory controller)
+rrr_add_test(test_task_space_goal controller)
+
+# Loop-level tests use the shipped default configuration.
+foreach(t test_control test_control_loop_alloc)
+  rrr_add_test(${t} loop)
+  target_link_libraries(${t} PRIVATE rrr_loop)
+  target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
+endforeach()
+
+rrr_add_test(test_rrr_control_cli cli)
+target_link_libraries(test_rrr_control_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_rrr_control_cli PRIVATE
+  RRR_CONTROL_EXE="$<TARGET_FILE:rrr_control>"
+  RRR_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+  RRR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+add_dependencies(test_rrr_control_cli rrr_control)
+
+# The golden reference is regenerated only by this explicit target.
+add_custom_target(regenerate_golden
+  COMMAND rrr_control --config ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/golden_scenario.json
+          --trace ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_trajectory.csv
+  COMMENT "Regenerating tests/golden/golden_trajectory.csv (review the diff before committing)")

@@ -1,6 +1,7 @@
 // The rrr_model CLI: golden JSON for one pose of each command (compared
 // numerically), and one-line errors with exit code 2 for bad arguments.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdio>
@@ -27,7 +28,10 @@ std::string slurp(const std::string& path) {
 }
 
 Run run_model(const std::string& args) {
-  const std::string out = "rrr_model_cli_test.out", err = "rrr_model_cli_test.err";
+  // Unique names: CTest runs test cases in parallel processes.
+  static int n = 0;
+  const std::string base = "rrr_model_cli_" + std::to_string(getpid()) + "_" + std::to_string(n++);
+  const std::string out = base + ".out", err = base + ".err";
   const int status = std::system((std::string(RRR_MODEL_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }

@@ -55,6 +55,13 @@ CvodePlant::CvodePlant(const RrrParameters& p, const IntegratorSettings& s, doub
       check_flag(CVodeSetNonlinearSolver(cvode_, nls_), "CVodeSetNonlinearSolver");
     }
     restart_pending_ = false;
+    // CVODE sets up the linear solver lazily, allocating inside the first
+    // CVode() call (cvLsInitialize clones the matrix). Take one tiny step
+    // now, at start-up, and restart from x0, so no tick ever allocates.
+    // (If even that fails, e.g. max_steps_per_tick = 1, the first tick will
+    // report the failure through its StepResult.)
+    step_to(Vector3::Zero(), t0 + 1e-9);
+    reset(t0, x0);
   } catch (...) {
     release();
     throw;

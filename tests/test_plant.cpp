@@ -1,0 +1,142 @@
+// The plant integrators against analytic solutions, a tight reference, and
+// energy conservation; failures are reported, never silent.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include <cvode/cvode.h>
+
+#include "core/plant.hpp"
+
+using namespace rrr;
+
+namespace {
+
+IntegratorSettings settings_for(IntegratorMethod m) {
+  IntegratorSettings s;
+  s.method = m;
+  return s;
+}
+
+double energy(const RrrParameters& p, const PlantState& x) {
+  return kinetic_energy(p, x.q, x.qd) + potential_energy(p, x.q);
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("q3 under constant torque follows the exact quadratic", "[plant]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  const RrrParameters p;  // b3 = 0: q3(t) = q3_0 + qd3_0 t + tau3 / (2 I3) t^2
+  PlantState x0;
+  x0.q = Vector3(0.2, -0.1, 0.3);
+  x0.qd = Vector3(0, 0, -0.5);
+  auto plant = make_plant(p, settings_for(method), 0.0, x0);
+  const double dt = 1e-3, tau3 = 0.01;
+  for (int k = 1; k <= 2000; ++k) {
+    plant->step_to(Vector3(0, 0, tau3), k * dt);
+  }
+  const double t = 2.0;
+  const double exact = 0.3 - 0.5 * t + 0.5 * tau3 / p.I3 * t * t;
+  INFO(integrator_method_name(method));
+  CHECK(plant->time() == t);
+  // RK4 is exact for a quadratic; CVODE is held to its tolerances (BDF is
+  // at most order 5 and restarts at order 1 every tick: measured 1.4e-8 rad).
+  const double margin = method == IntegratorMethod::kRk4 ? 1e-11 : method == IntegratorMethod::kCvodeAdams ? 1e-8 : 1e-7;
+  CHECK(plant->state().q[2] == Approx(exact).epsilon(0).margin(margin));
+  CHECK(plant->state().qd[2] == Approx(-0.5 + tau3 / p.I3 * t).epsilon(0).margin(margin));
+}
+
+TEMPLATE_TEST_CASE_SIG("the full arm matches a tight-tolerance reference", "[plant]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  RrrParameters p;
+  p.b1 = 0.05;
+  PlantState x0;
+  x0.q = Vector3(0.5, -0.3, 0.0);
+  x0.qd = Vector3(1.0, -2.0, 0.5);
+  IntegratorSettings tight;
+  tight.method = IntegratorMethod::kRk4;
+  tight.rk4_substeps = 200;
+  auto reference = make_plant(p, tight, 0.0, x0);
+  auto plant = make_plant(p, settings_for(method), 0.0, x0);
+  // 1 s of swinging with a torque that changes every tick (zero-order hold).
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * 1e-3;
+    const Vector3 tau(0.5 * std::sin(3 * t), 0.2 * std::cos(5 * t), 0.01);
+    reference->step_to(tau, (k + 1) * 1e-3);
+    REQUIRE(plant->step_to(tau, (k + 1) * 1e-3).ok);
+  }
+  INFO(integrator_method_name(method));
+  const double err = (plant->state().q - reference->state().q).cwiseAbs().maxCoeff();
+  CHECK(err < 1e-6);
+}
+
+TEMPLATE_TEST_CASE_SIG("energy is conserved with zero torque and no friction over 10 s", "[plant]", ((int M), M), 0,
+                       1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  const RrrParameters p;
+  PlantState x0;
+  x0.q = Vector3(0.3, 1.0, 0.0);
+  x0.qd = Vector3(0.0, 0.0, 2.0);
+  auto plant = make_plant(p, settings_for(method), 0.0, x0);
+  const double e0 = energy(p, x0);
+  double worst = 0;
+  for (int k = 1; k <= 10000; ++k) {
+    REQUIRE(plant->step_to(Vector3::Zero(), k * 1e-3).ok);
+    worst = std::max(worst, std::abs(energy(p, plant->state()) - e0));
+  }
+  // Measured here (E0 = 1.78 J): see the README's integrator table; the
+  // bound is about 10x the measured drift of each method.
+  const double bound = method == IntegratorMethod::kRk4 ? 1e-7 : method == IntegratorMethod::kCvodeAdams ? 1e-5 : 1e-4;
+  INFO(integrator_method_name(method) << ": worst energy drift " << worst << " J of " << e0 << " J");
+  WARN(integrator_method_name(method) << ": worst energy drift over 10 s " << worst << " J of " << e0 << " J");
+  CHECK(worst < bound);
+  CHECK(worst > 0.0);  // a plant that never moved would pass trivially
+}
+
+TEST_CASE("a CVODE failure is reported with its flag and leaves the last good state", "[plant]") {
+  const RrrParameters p;
+  IntegratorSettings s;
+  s.max_steps_per_tick = 1;  // far too few for these tolerances
+  s.rtol = 1e-12;
+  s.atol = 1e-14;
+  PlantState x0;
+  x0.qd = Vector3(3, -3, 1);
+  auto plant = make_plant(p, s, 0.0, x0);
+  StepResult r;
+  int k = 1;
+  for (; k <= 100; ++k) {
+    r = plant->step_to(Vector3::Zero(), k * 1e-3);
+    if (!r.ok) break;
+  }
+  REQUIRE_FALSE(r.ok);
+  CHECK(r.flag == CV_TOO_MUCH_WORK);
+  CHECK(plant_flag_name(IntegratorMethod::kCvodeAdams, r.flag) == "CV_TOO_MUCH_WORK");
+  CHECK(plant->time() == Approx((k - 1) * 1e-3));
+  CHECK(plant->state().q.allFinite());
+}
+
+TEST_CASE("each tick ends exactly at the sample time and reports its cost", "[plant]") {
+  for (auto m : {IntegratorMethod::kCvodeAdams, IntegratorMethod::kCvodeBdf, IntegratorMethod::kRk4}) {
+    auto plant = make_plant(RrrParameters{}, settings_for(m));
+    for (int k = 1; k <= 50; ++k) {
+      const StepResult r = plant->step_to(Vector3(1, 0.5, 0.1), k * 1e-3);
+      REQUIRE(r.ok);
+      CHECK(plant->time() == k * 1e-3);
+      CHECK(r.stats.steps >= 1);
+      CHECK(r.stats.rhs_evals >= r.stats.steps);
+      CHECK(r.stats.last_step > 0);
+      CHECK(r.stats.last_step <= 1e-3 + 1e-15);
+    }
+  }
+}
+
+TEST_CASE("invalid integrator settings and parameters are rejected naming the field", "[plant]") {
+  IntegratorSettings s;
+  s.rtol = -1;
+  CHECK_THROWS_WITH(make_plant(RrrParameters{}, s), Catch::StartsWith("rtol"));
+  s = IntegratorSettings{};
+  s.max_steps_per_tick = 0;
+  CHECK_THROWS_WITH(make_plant(RrrParameters{}, s), Catch::StartsWith("max_steps_per_tick"));
+  RrrParameters p;
+  p.I3 = 0;
+  CHECK_THROWS_WITH(make_plant(p, IntegratorSettings{}), Catch::StartsWith("I3"));
+}

@@ -1,0 +1,176 @@
+// The rrr_control executable: default run, bad configurations (exit 2, key
+// named), SIGTERM mid-run (summary, exit 0), and the golden trajectory.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Run run_control(const std::string& args) {
+  // Unique names: CTest runs test cases in parallel processes.
+  static int n = 0;
+  const std::string base = "rrr_control_" + std::to_string(getpid()) + "_" + std::to_string(n++);
+  const std::string out = base + ".out", err = base + ".err";
+  const int status = std::system((std::string(RRR_CONTROL_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::vector<std::vector<double>> read_csv(const std::string& path) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the default configuration in batch mode exits 0 with a sane summary", "[cli][loop]") {
+  const Run r = run_control("--batch --quiet --summary default_summary.json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.find("rrr_control summary") != std::string::npos);
+  const json s = json::parse(slurp("default_summary.json"));
+  CHECK(s["stop_reason"] == "completed");
+  CHECK(s["ticks"] == 10000);
+  CHECK(s["overruns"] == 0);
+  CHECK(s["real_time_factor"].get<double>() > 1.0);
+  CHECK(s["tracking_error_rad"]["final"][0].get<double>() == Approx(0).margin(1e-6));
+  for (int i = 0; i < 3; ++i) {
+    CHECK(s["peak_torque_nm"][i].get<double>() <= s["torque_limit_nm"][i].get<double>());
+    CHECK(s["tracking_error_rad"]["max"][i].get<double>() < 1e-3);
+  }
+  CHECK(s["compute_us"]["p50"].get<double>() > 0);
+  CHECK(s["integrator_cost"]["rhs_evals_per_tick"].get<double>() >= 1);
+}
+
+TEST_CASE("each class of bad configuration exits 2 naming the key", "[cli][config]") {
+  const struct {
+    const char* json;
+    const char* key;
+  } cases[] = {
+      {R"({"loop": {"rate_hz": 0}})", "loop.rate_hz: must be in"},
+      {R"({"loop": {"rate": 1000}})", "loop.rate: unknown key"},
+      {R"({"loop": {"batch": "yes"}})", "loop.batch: must be true or false"},
+      {R"({"loop": {"duration_s": -1}})", "loop.duration_s"},
+      {R"({"plant": {"parameters": {"m2": -1}}})", "plant.parameters.m2 must be finite and > 0"},
+      {R"({"plant": {"initial_q": [0, 0]}})", "plant.initial_q: must be an array of 3 numbers"},
+      {R"({"integrator": {"method": "euler"}})", "integrator.method"},
+      {R"({"integrator": {"rtol": 0}})", "integrator.rtol"},
+      {R"({"controller": {"type": "lqr"}})", "controller.type"},
+      {R"({"controller": {"natural_frequency": [1, 1]}})", "controller.natural_frequency"},
+      {R"({"controller": {"model": {"I2": 0}}})", "controller.model.I2"},
+      {R"({"limits": {"torque": [1, "a", 1]}})", "limits.torque[1]: must be a number"},
+      {R"({"limits": {"q_min": [0, 0, 0], "q_max": [0, 1, 1]}})", "limits.q_min[0] < q_max[0]"},
+      {R"({"trajectory": [{"q": [0, 0, 0], "duration": 0}]})", "trajectory[0].duration: must be in (0"},
+      {R"({"trajectory": [{"q": [0, 0, 0]}]})", "trajectory[0].duration: required"},
+      {R"({"trajectory": [{"tip": [2, 0], "duration": 1}]})", "trajectory[0].tip: tip goal"},
+      {R"({"trajectory": [{"q": [9, 0, 0], "duration": 1}]})", "trajectory[0]: joint 1 goal"},
+      {R"({"output": {"trace_every": 0}})", "output.trace_every"},
+      {R"({"loop": {)", "not valid JSON"},
+  };
+  for (const auto& c : cases) {
+    write("bad_config.json", c.json);
+    const Run r = run_control("--config bad_config.json --batch --quiet");
+    INFO(c.json << "\nstderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.key) != std::string::npos);
+    CHECK(r.out.empty());
+  }
+}
+
+TEST_CASE("bad flags exit 2 with a usage error", "[cli][config]") {
+  for (const char* args : {"--speed 3", "--rate abc", "--duration", "--rate 0", "--config /nonexistent.json"}) {
+    const Run r = run_control(args);
+    INFO(args << "\nstderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_FALSE(r.err.empty());
+  }
+}
+
+TEST_CASE("SIGTERM mid-run stops within a period, writes the summary and exits 0", "[cli][loop]") {
+  std::remove("sigterm_summary.json");
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::freopen("sigterm.out", "w", stdout);
+    std::freopen("sigterm.err", "w", stderr);
+    execl(RRR_CONTROL_EXE, RRR_CONTROL_EXE, "--duration", "30", "--summary", "sigterm_summary.json", "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  REQUIRE(kill(pid, SIGTERM) == 0);
+  kill(pid, SIGTERM);  // a second signal while stopping must not corrupt the output
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  const json s = json::parse(slurp("sigterm_summary.json"));
+  CHECK(s["stop_reason"] == "signal");
+  CHECK(s["ticks"].get<long>() > 100);
+  CHECK(s["ticks"].get<long>() < 30000);
+  CHECK(s["final_torque_nm"] == json::array({0.0, 0.0, 0.0}));
+}
+
+TEST_CASE("an unwritable summary path is a clear error and the result is still printed", "[cli][loop]") {
+  const Run r = run_control("--batch --quiet --duration 0.5 --summary /nonexistent/dir/summary.json");
+  CHECK(r.exit_code == 1);
+  CHECK(r.out.find("rrr_control summary") != std::string::npos);
+  CHECK(r.err.find("cannot write summary /nonexistent/dir/summary.json") != std::string::npos);
+}
+
+TEST_CASE("the golden scenario reproduces its stored reference trajectory", "[cli][golden]") {
+  // Tolerance: 1e-9 rad, 1e-9 rad/s, 1e-7 N m; the integrator runs at rtol 1e-10,
+  // so this absorbs libm and compiler differences, and nothing else.
+  const Run r = run_control(std::string("--config ") + RRR_SCENARIO_DIR + "/golden_scenario.json --trace golden_run.csv");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto actual = read_csv("golden_run.csv");
+  const auto expected = read_csv(std::string(RRR_GOLDEN_DIR) + "/golden_trajectory.csv");
+  REQUIRE(expected.size() == 300);
+  REQUIRE(actual.size() == expected.size());
+  double worst_q = 0, worst_tau = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    REQUIRE(actual[k].size() == expected[k].size());
+    CHECK(actual[k][1] == expected[k][1]);  // tick
+    for (int c = 2; c < 8; ++c) worst_q = std::max(worst_q, std::abs(actual[k][c] - expected[k][c]));
+    for (int c = 8; c < 11; ++c) worst_tau = std::max(worst_tau, std::abs(actual[k][c] - expected[k][c]));
+  }
+  INFO("worst state difference " << worst_q << ", worst torque difference " << worst_tau);
+  CHECK(worst_q < 1e-9);
+  CHECK(worst_tau < 1e-7);
+}
