@@ -125,3 +125,47 @@ TEST_CASE("rrr_model rejects bad arguments with one line and exit code 2", "[cli
   check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --params rrr_model_cli_unknown_params.json",
                     "mass2: unknown key");
 }
+
+TEST_CASE("rrr_model simulate follows the exact quadratic of the decoupled q3", "[cli][simulate]") {
+  // q3(T) = q3_0 + qd3_0 T + tau3 T^2 / (2 I3) with I3 = 0.005: 0.1 + 0.2*2 + 0.01*4/0.01 = 4.5
+  for (const char* integrator : {"cvode-adams", "cvode-bdf", "rk4"}) {
+    const Run r = run_model(std::string("simulate --q 0.3,0.1,0.1 --qd 0,0,0.2 --tau 0,0,0.01 --duration 2 --integrator ") +
+                            integrator);
+    INFO(integrator << " " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const json j = json::parse(r.out);
+    CHECK(j["t"].get<double>() == 2.0);
+    CHECK(j["q"][2].get<double>() == Approx(4.5).margin(1e-6));
+    CHECK(j["qd"][2].get<double>() == Approx(0.2 + 0.01 * 2 / 0.005).margin(1e-6));
+    CHECK(j["steps"].get<long>() >= 2000);
+    CHECK(j["rhs_evals"].get<long>() >= j["steps"].get<long>());
+  }
+}
+
+TEST_CASE("rrr_model simulate conserves energy and prints every Nth sample", "[cli][simulate]") {
+  const Run r = run_model("simulate --q 0.3,1.0,0 --qd 0,0,2 --tau 0,0,0 --duration 1 --integrator rk4 --every 100");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j.is_array());
+  REQUIRE(j.size() == 11);  // t = 0, 0.1, ..., 1.0
+  CHECK(j[10]["t"].get<double>() == 1.0);
+  for (const auto& s : j) CHECK(s["energy"].get<double>() == Approx(j[0]["energy"].get<double>()).epsilon(1e-7));
+}
+
+TEST_CASE("rrr_model simulate holds torque rows from a file and rejects short files", "[cli][simulate]") {
+  {
+    std::ofstream f("tau_rows.csv");
+    f << "tau1,tau2,tau3\n";
+    for (int k = 0; k < 10; ++k) f << "0,0," << (k < 5 ? 0.01 : -0.01) << "\n";
+  }
+  // q3: +0.01 N m for 5 ms then -0.01 for 5 ms: qd3 returns to 0; q3 = 2 * 0.5 a t^2 + v t with a = 2 rad/s^2.
+  const Run r = run_model("simulate --q 0,0,0 --qd 0,0,0 --tau-file tau_rows.csv --duration 0.01 --integrator rk4");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["qd"][2].get<double>() == Approx(0).margin(1e-12));
+  CHECK(j["q"][2].get<double>() == Approx(2 * 0.005 * 0.005).epsilon(1e-9));
+  check_usage_error("simulate --q 0,0,0 --qd 0,0,0 --tau-file tau_rows.csv --duration 0.02", "has 10 rows, the run needs 20");
+  check_usage_error("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 1 --integrator euler", "unknown 'euler'");
+  check_usage_error("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 0.0015", "whole multiple");
+  check_usage_error("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0", "missing required flag --duration");
+}
