@@ -9,35 +9,22 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 using nlohmann::json;
+using namespace rrr;
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string out, err;
-};
+using test::Run;
+using test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Run run_control(const std::string& args) {
-  // Unique names: CTest runs test cases in parallel processes.
-  static int n = 0;
-  const std::string base = "rrr_control_" + std::to_string(getpid()) + "_" + std::to_string(n++);
-  const std::string out = base + ".out", err = base + ".err";
-  const int status = std::system((std::string(RRR_CONTROL_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+Run run_control(const std::string& args) { return test::run_command(RRR_CONTROL_EXE, args); }
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

@@ -8,33 +8,20 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
 #include <sstream>
 #include <string>
 
 using nlohmann::json;
+using namespace rrr;
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string out, err;
-};
+using test::Run;
+using test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Run run_model(const std::string& args) {
-  // Unique names: CTest runs test cases in parallel processes.
-  static int n = 0;
-  const std::string base = "rrr_model_cli_" + std::to_string(getpid()) + "_" + std::to_string(n++);
-  const std::string out = base + ".out", err = base + ".err";
-  const int status = std::system((std::string(RRR_MODEL_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+Run run_model(const std::string& args) { return test::run_command(RRR_MODEL_EXE, args); }
 
 // Numbers within 1e-12 (absolute, or relative for large values); same shape and keys.
 void check_close(const json& actual, const json& expected, const std::string& path) {
