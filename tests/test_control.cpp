@@ -22,7 +22,9 @@ TEST_CASE("with 20 % mass mismatch the tracking error stays bounded", "[control]
   c.controller_model.m3 *= 1.2;
   const LoopResult r = test::run_batch(c);
   REQUIRE(r.reason == StopReason::kCompleted);
-  // Measured: max about 2e-3 rad on joint 1 (gravity mis-compensated, wn = 20 rad/s).
+  // Measured: max 1.3e-2 rad (joint 2) and a steady 1.2e-2 rad offset on joint 1 from the
+  // over-estimated gravity (computed torque has no integral action), against 4.4e-5 rad
+  // with a perfect model.
   INFO("max error " << r.err_max.transpose());
   CHECK(r.err_max.maxCoeff() < 2e-2);
   CHECK(r.err_max.maxCoeff() > 1e-5);  // the mismatch is visible
