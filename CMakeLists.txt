@@ -73,6 +73,7 @@ endif()
 # --- Layers ----------------------------------------------------------------
 add_subdirectory(core)
 add_subdirectory(controller)
+add_subdirectory(lcm_types)
 add_subdirectory(tools)
 add_subdirectory(app)
 

@@ -9,8 +9,12 @@ target_include_directories(rrr_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
 target_link_libraries(rrr_loop PUBLIC rrr_controller rrr_core rrr_cli nlohmann_json::nlohmann_json Threads::Threads)
 
+# The LCM side: publisher and command server threads (never the RT thread).
+add_library(rrr_lcm_bridge STATIC src/lcm_bridge.cpp)
+target_link_libraries(rrr_lcm_bridge PUBLIC rrr_loop rrr_lcm_types)
+
 add_executable(rrr_control main.cpp)
-target_link_libraries(rrr_control PRIVATE rrr_loop)
+target_link_libraries(rrr_control PRIVATE rrr_lcm_bridge)
 target_compile_definitions(rrr_control PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")
 
 # Benchmarks (not part of the test suite): build/bin/bench_plant

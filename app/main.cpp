@@ -1,20 +1,26 @@
 // rrr_control: the arm in closed loop, in real time or as fast as possible.
 //
 //   rrr_control [--config FILE] [--duration S] [--rate HZ] [--batch]
-//               [--summary FILE] [--trace FILE] [--quiet]
+//               [--summary FILE] [--trace FILE] [--lcm-url URL] [--quiet]
 //
-// With no arguments it runs app/config/default.json. Exit codes: 0 completed
-// or stopped by SIGINT/SIGTERM; 1 fault (the reason is printed) or output
-// failure; 2 bad command line or configuration (nothing was started).
+// With no arguments it runs app/config/default.json. LCM telemetry and
+// commands are on when a URL is given (--lcm-url, the config's lcm.url, or
+// LCM_DEFAULT_URL); never implicitly on the default multicast group.
+// Exit codes: 0 completed, stopped by SIGINT/SIGTERM or a STOP command;
+// 1 fault (reason printed) or an output file that could not be written;
+// 2 bad command line or configuration (nothing started); 3 emergency stop.
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "app/control_loop.hpp"
+#include "app/lcm_bridge.hpp"
 #include "app/summary.hpp"
 #include "cli_args.hpp"
 #include "parameters_json.hpp"
@@ -27,29 +33,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }  // async-signal-safe: lo
 
 constexpr const char* kUsage =
     "usage: rrr_control [--config FILE] [--duration S] [--rate HZ] [--batch]\n"
-    "                   [--summary FILE] [--trace FILE] [--quiet]\n";
-
-// Drains the ring on a normal thread and writes the trace CSV.
-void drain_telemetry(rrr::SpscRing<rrr::TickSample>& ring, const std::atomic<bool>& loop_done, std::FILE* trace,
-                     long every) {
-  rrr::TickSample s;
-  for (;;) {
-    bool any = false;
-    while (ring.try_pop(s)) {
-      any = true;
-      if (trace && s.tick % every == 0) {
-        std::fprintf(trace, "%.9f,%lld", s.t, static_cast<long long>(s.tick));
-        for (const double* a : {s.q, s.qd, s.tau, s.q_d})
-          for (int i = 0; i < 3; ++i) std::fprintf(trace, ",%.17g", a[i]);
-        std::fputc('\n', trace);
-      }
-    }
-    if (!any) {
-      if (loop_done.load(std::memory_order_acquire) && ring.size() == 0) break;
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-  }
-}
+    "                   [--summary FILE] [--trace FILE] [--lcm-url URL] [--quiet]\n";
 
 }  // namespace
 
@@ -60,7 +44,8 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    const rrr::cli::FlagSet flags(argc, argv, 1, {"--config", "--duration", "--rate", "--summary", "--trace"},
+    const rrr::cli::FlagSet flags(argc, argv, 1,
+                                  {"--config", "--duration", "--rate", "--summary", "--trace", "--lcm-url"},
                                   {"--batch", "--quiet"});
     config = rrr::load_loop_config(flags.get("--config", RRR_DEFAULT_CONFIG));
     if (flags.has("--duration")) config.duration_s = rrr::cli::parse_number(flags.required("--duration"), "--duration");
@@ -69,6 +54,11 @@ int main(int argc, char** argv) {
     if (flags.has("--summary")) config.summary_path = flags.required("--summary");
     if (flags.has("--trace")) config.trace_path = flags.required("--trace");
     if (flags.has("--quiet")) config.progress = false;
+    if (flags.has("--lcm-url")) {
+      config.lcm.url = flags.required("--lcm-url");
+    } else if (config.lcm.url.empty() && std::getenv("LCM_DEFAULT_URL")) {
+      config.lcm.url = std::getenv("LCM_DEFAULT_URL");
+    }
     rrr::validate_loop_config(config);
   } catch (const rrr::cli::UsageError& e) {
     std::cerr << "rrr_control: error: " << e.what() << "\n" << kUsage;
@@ -89,23 +79,48 @@ int main(int argc, char** argv) {
     std::fprintf(trace, "t_s,tick,q1_rad,q2_rad,q3_rad,qd1_rad_s,qd2_rad_s,qd3_rad_s,tau1_nm,tau2_nm,tau3_nm,"
                         "q1_des_rad,q2_des_rad,q3_des_rad\n");
   }
+  std::unique_ptr<lcm::LCM> lcm;
+  if (!config.lcm.url.empty()) {
+    lcm = std::make_unique<lcm::LCM>(config.lcm.url);
+    if (!lcm->good()) {
+      std::cerr << "rrr_control: error: cannot open LCM at '" << config.lcm.url
+                << "' (for multicast, a route for 224.0.0.0/4 is needed: see tools/netns_run.sh)\n";
+      return 2;
+    }
+  }
+  const bool telemetry_on = trace || lcm;
+  rrr::SpscRing<rrr::TickSample> samples(1 << 15);
+  rrr::SpscRing<rrr::LoopEvent> events(1 << 12);
+  rrr::SpscRing<rrr::LoopCommand> commands(64);
+  std::atomic<std::int64_t> emergency_stop{-1};
+  rrr::CommandCounters counters;
+  rrr::LoopChannels channels;
+  if (telemetry_on) channels.telemetry = &samples;
+  channels.events = &events;
+  if (lcm) {
+    channels.commands = &commands;
+    channels.emergency_stop = &emergency_stop;
+  }
   std::unique_ptr<rrr::ControlLoop> loop;
-  rrr::SpscRing<rrr::TickSample> ring(1 << 14);
   try {
-    loop = std::make_unique<rrr::ControlLoop>(config, trace ? &ring : nullptr);
+    loop = std::make_unique<rrr::ControlLoop>(config, channels);
   } catch (const std::exception& e) {
     std::cerr << "rrr_control: error: " << e.what() << "\n";
     return 2;
   }
+  rrr::TelemetryPublisher publisher(lcm.get(), config, samples, events, counters, trace);
+  std::unique_ptr<rrr::CommandServer> server;
+  if (lcm) server = std::make_unique<rrr::CommandServer>(*lcm, config, commands, emergency_stop, counters, publisher);
+
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  publisher.start();
+  if (server) server->start();
   std::atomic<bool> loop_done{false};
-  std::thread telemetry;
-  if (trace) telemetry = std::thread(drain_telemetry, std::ref(ring), std::cref(loop_done), trace, config.trace_every);
   std::thread rt([&] {
     if (!config.batch) {
       const std::string warnings = rrr::apply_realtime_settings(config.realtime);
@@ -114,6 +129,10 @@ int main(int argc, char** argv) {
     loop->run(g_stop);
     loop_done.store(true, std::memory_order_release);
   });
+  if (lcm) {
+    std::cerr << "rrr_control: LCM on " << config.lcm.url << " (state " << config.lcm.state_channel << ", commands "
+              << config.lcm.command_channel << ")\n";
+  }
 
   // --- progress, once a second on long runs ----------------------------------
   const auto t0 = std::chrono::steady_clock::now();
@@ -129,7 +148,10 @@ int main(int argc, char** argv) {
     }
   }
   rt.join();
-  if (telemetry.joinable()) telemetry.join();
+  if (server) server->stop();
+  publisher.finish();
+  const rrr::LoopResult& result = loop->result();
+  publisher.publish_final(result.fault);
   bool output_ok = true;
   if (trace && std::fclose(trace) != 0) {
     std::cerr << "rrr_control: error: writing trace " << config.trace_path << " failed\n";
@@ -137,8 +159,12 @@ int main(int argc, char** argv) {
   }
 
   // --- summary: stdout always, JSON file if asked ------------------------------
-  const rrr::LoopResult& result = loop->result();
-  const nlohmann::json summary = rrr::summary_json(config, result);
+  nlohmann::json summary = rrr::summary_json(config, result);
+  summary["telemetry_published"] = publisher.published();
+  summary["commands"] = {{"accepted", counters.accepted.load()},
+                         {"rejected", counters.rejected.load()},
+                         {"malformed", counters.malformed.load()},
+                         {"applied", result.commands_applied}};
   std::cout << rrr::summary_text(summary) << std::flush;
   if (!config.summary_path.empty()) {
     std::ofstream out(config.summary_path);
@@ -156,6 +182,11 @@ int main(int argc, char** argv) {
     std::cerr << "rrr_control: safe stop: " << result.fault << " (torque set to zero)\n";
     return 1;
   }
+  if (result.reason == rrr::StopReason::kEmergencyStop) {
+    std::cerr << "rrr_control: safe stop: " << result.fault << " (torque set to zero)\n";
+    return 3;
+  }
   if (result.reason == rrr::StopReason::kSignal) std::cerr << "rrr_control: stopped by signal\n";
+  if (result.reason == rrr::StopReason::kStopCommand) std::cerr << "rrr_control: stopped by command\n";
   return output_ok ? 0 : 1;
 }

@@ -59,12 +59,16 @@ const char* stop_reason_name(StopReason r) noexcept {
     case StopReason::kFault: return "fault";
     case StopReason::kOverruns: return "overruns";
     case StopReason::kEmergencyStop: return "emergency_stop";
+    case StopReason::kStopCommand: return "stop_command";
   }
   return "?";
 }
 
 ControlLoop::ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemetry)
-    : config_(config), telemetry_(telemetry) {
+    : ControlLoop(config, LoopChannels{telemetry, nullptr, nullptr, nullptr}) {}
+
+ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
+    : config_(config), channels_(channels), telemetry_(channels.telemetry) {
   validate_loop_config(config_);
   plant_ = make_plant(config_.plant, config_.integrator, 0.0, config_.initial);
   if (config_.controller == ControllerType::kComputedTorque) {
@@ -80,6 +84,30 @@ ControlLoop::ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemet
 
 ControlLoop::~ControlLoop() = default;
 
+void ControlLoop::emit(LoopEvent::Kind kind, LoopEvent::Mode mode, std::int64_t tick, std::int64_t seq) noexcept {
+  if (!channels_.events) return;
+  LoopEvent e;
+  e.kind = kind;
+  e.mode = mode;
+  e.tick = tick;
+  e.seq = seq;
+  if (!channels_.events->try_push(e)) ++result_.events_dropped;
+}
+
+bool ControlLoop::apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept {
+  switch (cmd.kind) {
+    case LoopCommand::kTrajectory:
+      // Rest-to-rest segments from where the arm is now.
+      return QuinticTrajectory::build_rt(x.q, t, cmd.waypoints, cmd.num_waypoints, trajectory_) == nullptr;
+    case LoopCommand::kHold:
+      trajectory_ = QuinticTrajectory::hold(x.q);
+      return true;
+    case LoopCommand::kStop:
+      return true;
+  }
+  return false;
+}
+
 void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
   const LoopConfig& c = config_;
   const std::int64_t n_ticks = c.ticks();
@@ -88,6 +116,8 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
   const double spin_ns = c.realtime.spin_margin_us * 1e3;
   LoopResult& r = result_;
   std::int64_t consecutive_overruns = 0;
+  LoopEvent::Mode mode = LoopEvent::kRunning;
+  emit(LoopEvent::kModeChanged, mode, 0, -1);
 
   const std::int64_t wall_start = now_ns(CLOCK_MONOTONIC);
   // The first deadline is one period after start-up, so tick 0 has its full period too.
@@ -124,6 +154,42 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     // --- control ---------------------------------------------------------
     const double t = static_cast<double>(k) * period;
     PlantState x = plant_->state();
+    if (channels_.emergency_stop) {
+      const std::int64_t estop = channels_.emergency_stop->load(std::memory_order_acquire);
+      if (estop >= 0) {
+        r.emergency_stop_seq = estop;
+        r.reason = StopReason::kEmergencyStop;
+        break;
+      }
+    }
+    if (channels_.commands) {
+      // At most 8 commands per tick keep the tick's cost bounded; the rest wait.
+      LoopCommand cmd;
+      bool stop_requested = false;
+      for (int n = 0; n < 8 && channels_.commands->try_pop(cmd); ++n) {
+        if (apply_command(cmd, t, x)) {
+          ++r.commands_applied;
+          emit(LoopEvent::kCommandApplied, mode, k, cmd.seq);
+          if (cmd.kind == LoopCommand::kStop) {
+            stop_requested = true;
+            break;
+          }
+          const LoopEvent::Mode m = cmd.kind == LoopCommand::kHold ? LoopEvent::kHolding : LoopEvent::kRunning;
+          if (m != mode) {
+            mode = m;
+            emit(LoopEvent::kModeChanged, mode, k, -1);
+          }
+        }
+      }
+      if (stop_requested) {
+        r.reason = StopReason::kStopCommand;
+        break;
+      }
+    }
+    if (mode == LoopEvent::kRunning && t >= trajectory_.end_time()) {
+      mode = LoopEvent::kHolding;
+      emit(LoopEvent::kModeChanged, mode, k, -1);
+    }
     if (k == c.faults.nan_state_tick) {
       x.q[0] = std::numeric_limits<double>::quiet_NaN();
       plant_->set_state(x);
@@ -233,6 +299,11 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
   }
   // Safe stop: zero torque from here on.
   r.ticks = k;
+  const LoopEvent::Mode final_mode = r.reason == StopReason::kFault || r.reason == StopReason::kOverruns
+                                         ? LoopEvent::kFaultMode
+                                         : r.reason == StopReason::kEmergencyStop ? LoopEvent::kEmergencyStopped
+                                                                                   : LoopEvent::kStoppedMode;
+  emit(LoopEvent::kStopped, final_mode, k, r.emergency_stop_seq);
   if (r.reason != StopReason::kCompleted) r.final_torque = Vector3::Zero();
   r.final_state = plant_->state();
   r.sim_s = static_cast<double>(k) * period;
@@ -262,7 +333,9 @@ void ControlLoop::finish_fault_text() {
       break;
     }
     default:
-      if (result_.reason == StopReason::kOverruns) {
+      if (result_.reason == StopReason::kEmergencyStop) {
+        os << "emergency stop (command seq " << result_.emergency_stop_seq << ")";
+      } else if (result_.reason == StopReason::kOverruns) {
         os << result_.max_consecutive_overruns << " consecutive overruns (limit "
            << config_.stop_after_consecutive_overruns << ")";
       }

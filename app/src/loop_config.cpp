@@ -280,6 +280,20 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       s.integer("trace_every", c.trace_every, 1, 1000000000);
       s.boolean("progress", c.progress);
     }
+    if (const json* j = top.take("lcm")) {
+      Section s(*j, "lcm");
+      s.string("url", c.lcm.url);
+      for (auto [key, field] : {std::pair<const char*, std::string*>{"state_channel", &c.lcm.state_channel},
+                                {"batch_channel", &c.lcm.batch_channel},
+                                {"timing_channel", &c.lcm.timing_channel},
+                                {"command_channel", &c.lcm.command_channel},
+                                {"status_channel", &c.lcm.status_channel}}) {
+        s.string(key, *field);
+        if (field->empty() || field->size() > 200) throw ConfigError(s.child(key) + ": must be 1..200 characters");
+      }
+      s.integer("publish_every", c.lcm.publish_every, 1, 1000000);
+      s.integer("batch_size", c.lcm.batch_size, 1, 1000);
+    }
     if (const json* j = top.take("faults")) {
       Section s(*j, "faults");
       s.integer("delay_tick", c.faults.delay_tick, -1, 1L << 40);

@@ -1,5 +1,7 @@
 #include "app/summary.hpp"
 
+#include "parameters_json.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -44,6 +46,7 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
                              {"final", vec(r.final_error)}};
   j["peak_torque_nm"] = vec(r.peak_torque);
   j["torque_limit_nm"] = vec(c.limits.tau_max);
+  j["plant_parameters"] = cli::parameters_to_json(c.plant);
   j["saturation"] = {{"joint_ticks", r.saturation_count}, {"ticks", r.saturated_ticks}};
   j["integrator_cost"] = {{"steps_per_tick", static_cast<double>(r.steps) / n},
                           {"rhs_evals_per_tick", static_cast<double>(r.rhs_evals) / n},

@@ -39,7 +39,36 @@ struct TickSample {
   std::int32_t steps = 0, rhs_evals = 0;  ///< integrator cost of this tick
 };
 
-enum class StopReason { kCompleted, kSignal, kFault, kOverruns, kEmergencyStop };
+enum class StopReason { kCompleted, kSignal, kFault, kOverruns, kEmergencyStop, kStopCommand };
+
+/// A validated command, handed to the loop through a lock-free ring.
+struct LoopCommand {
+  enum Kind : std::int8_t { kTrajectory = 1, kHold = 2, kStop = 3 };
+  Kind kind = kHold;
+  std::int64_t seq = -1;
+  std::int32_t num_waypoints = 0;
+  Waypoint waypoints[QuinticTrajectory::kMaxWaypoints];
+};
+
+/// What the loop tells the non-real-time side (mode changes, applied commands).
+struct LoopEvent {
+  enum Kind : std::int8_t { kModeChanged = 1, kCommandApplied = 2, kStopped = 3 };
+  enum Mode : std::int8_t { kRunning = 1, kHolding = 2, kStoppedMode = 3, kFaultMode = 4, kEmergencyStopped = 5 };
+  Kind kind = kModeChanged;
+  Mode mode = kRunning;
+  std::int64_t tick = 0;
+  std::int64_t seq = -1;  ///< the command applied (kCommandApplied)
+};
+
+/// Optional links between the loop and the outside, all preallocated.
+struct LoopChannels {
+  SpscRing<TickSample>* telemetry = nullptr;  ///< loop -> publisher
+  SpscRing<LoopCommand>* commands = nullptr;  ///< command thread -> loop
+  SpscRing<LoopEvent>* events = nullptr;      ///< loop -> publisher
+  /// Set (to the command's seq, >= 0) by the command thread for an emergency
+  /// stop; checked by the loop every tick, so it bypasses any full queue.
+  std::atomic<std::int64_t>* emergency_stop = nullptr;
+};
 const char* stop_reason_name(StopReason r) noexcept;
 
 /// What run() reports.
@@ -52,6 +81,9 @@ struct LoopResult {
   std::int64_t saturated_ticks = 0;   ///< ticks in which at least one joint saturated
   std::int64_t saturation_count = 0;  ///< joint-ticks saturated
   std::int64_t telemetry_dropped = 0;
+  std::int64_t commands_applied = 0;
+  std::int64_t events_dropped = 0;
+  std::int64_t emergency_stop_seq = -1;
   DurationHistogram wake_latency, compute;
   double wall_s = 0.0;
   double sim_s = 0.0;
@@ -67,6 +99,7 @@ class ControlLoop {
   /// Builds plant and controller; throws std::invalid_argument on bad input.
   /// `telemetry` may be null (no samples handed off).
   ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemetry);
+  ControlLoop(const LoopConfig& config, const LoopChannels& channels);
   ~ControlLoop();
 
   /// Runs until the duration is over, `stop` becomes true, or a fault.
@@ -81,7 +114,11 @@ class ControlLoop {
  private:
   void finish_fault_text() ;
 
+  void emit(LoopEvent::Kind kind, LoopEvent::Mode mode, std::int64_t tick, std::int64_t seq) noexcept;
+  bool apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
+
   LoopConfig config_;
+  LoopChannels channels_;
   SpscRing<TickSample>* telemetry_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<Controller> controller_;

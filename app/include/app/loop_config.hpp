@@ -34,6 +34,20 @@ struct FaultInjection {
   long nan_torque_tick = -1;   ///< tick at which the commanded tau1 becomes NaN
 };
 
+/// LCM telemetry and commands ("lcm" key). The URL comes from --lcm-url, then
+/// this key, then the LCM_DEFAULT_URL environment variable; with none of them
+/// LCM stays off (the default multicast URL is never used implicitly).
+struct LcmSettings {
+  std::string url;                                  ///< e.g. "udpm://239.255.76.67:7667?ttl=0", "memq://"
+  std::string state_channel = "RRR_STATE";          ///< arm_state_t, one per published tick
+  std::string batch_channel = "RRR_STATE_BATCH";    ///< arm_state_batch_t when batch_size > 1
+  std::string timing_channel = "RRR_TIMING";        ///< loop_timing_t, one per state message
+  std::string command_channel = "RRR_COMMAND";      ///< command_t, received
+  std::string status_channel = "RRR_STATUS";        ///< status_t
+  long publish_every = 1;                           ///< publish every Nth tick
+  long batch_size = 1;                              ///< ticks per message (1: arm_state_t per tick)
+};
+
 struct LoopConfig {
   double rate_hz = 1000.0;     ///< control rate, Hz
   double duration_s = 10.0;    ///< simulated (and, in real time, wall-clock) duration, s
@@ -55,6 +69,7 @@ struct LoopConfig {
   std::string trace_path;      ///< CSV of every trace_every-th tick; "" = none
   long trace_every = 1;
   bool progress = true;        ///< one line per second on stderr on long runs
+  LcmSettings lcm;
   FaultInjection faults;
 
   long ticks() const noexcept;       ///< round(duration_s * rate_hz)

@@ -15,7 +15,10 @@ namespace rrr {
 
 template <typename T>
 class SpscRing {
-  static_assert(std::is_trivially_copyable_v<T>, "ring slots are copied, not constructed");
+  // Slots are default-constructed once and then copy-assigned: T must be a
+  // fixed-size value (no heap) whose assignment cannot throw.
+  static_assert(std::is_copy_assignable_v<T> && std::is_default_constructible_v<T>,
+                "ring slots are fixed-size values");
 
  public:
   /// Capacity is rounded up to a power of two (>= 2). Allocates here only.

@@ -1,0 +1,37 @@
+# lcm_types: message definitions; lcm-gen runs at build time (C++, Python and,
+# where a JDK is present, Java for lcm-spy). Generated code lives in the build
+# tree only.
+include(${LCM_USE_FILE})
+set(RRR_LCM_TYPES
+  ${CMAKE_CURRENT_SOURCE_DIR}/arm_state_t.lcm
+  ${CMAKE_CURRENT_SOURCE_DIR}/arm_state_batch_t.lcm
+  ${CMAKE_CURRENT_SOURCE_DIR}/loop_timing_t.lcm
+  ${CMAKE_CURRENT_SOURCE_DIR}/command_t.lcm
+  ${CMAKE_CURRENT_SOURCE_DIR}/status_t.lcm)
+
+lcm_wrap_types(
+  CPP_HEADERS RRR_LCM_CPP_HEADERS
+  PYTHON_SOURCES RRR_LCM_PY_SOURCES
+  DESTINATION ${CMAKE_BINARY_DIR}/lcm_gen
+  ${RRR_LCM_TYPES})
+
+add_library(rrr_lcm_types INTERFACE)
+add_custom_target(rrr_lcm_gen ALL DEPENDS ${RRR_LCM_CPP_HEADERS} ${RRR_LCM_PY_SOURCES})
+add_dependencies(rrr_lcm_types rrr_lcm_gen)
+target_include_directories(rrr_lcm_types INTERFACE ${CMAKE_BINARY_DIR}/lcm_gen)
+target_link_libraries(rrr_lcm_types INTERFACE lcm)
+set(RRR_LCM_PYTHONPATH ${CMAKE_BINARY_DIR}/lcm_gen CACHE INTERNAL "")
+
+# Java classes and a jar for lcm-spy, where a JDK is present.
+find_package(Java COMPONENTS Development QUIET)
+if(Java_FOUND AND TARGET lcm-java)
+  include(UseJava)
+  lcm_wrap_types(JAVA_SOURCES RRR_LCM_JAVA_SOURCES DESTINATION ${CMAKE_BINARY_DIR}/lcm_java ${RRR_LCM_TYPES})
+  get_target_property(RRR_LCM_JAR lcm-java JAR_FILE)
+  add_jar(rrr_lcm_jar SOURCES ${RRR_LCM_JAVA_SOURCES} INCLUDE_JARS ${RRR_LCM_JAR}
+          OUTPUT_NAME rrr_msgs OUTPUT_DIR ${CMAKE_BINARY_DIR}/lcm_java)
+  set(RRR_LCM_JAVA_JAR ${RRR_LCM_JAR} CACHE INTERNAL "")
+  message(STATUS "lcm-spy support: build/lcm_java/rrr_msgs.jar")
+else()
+  message(STATUS "No JDK (or no lcm-java): lcm-spy jar not built")
+endif()

@@ -1,0 +1,295 @@
+#!/usr/bin/env python3
+"""Plots an rrr_control run from its LCM log, or live from the bus.
+
+From a log (PNG, or SVG with --format svg), into --out DIR:
+  joints.png          q_i against q_des_i
+  tracking_error.png  q_des - q per joint
+  torques.png         commanded and applied torque against the limits
+  tip_path.png        the arm tip's path in its vertical plane, with the arm drawn
+  timing.png          histograms of wake latency and compute time, deadline marked
+  arm.gif             (with --gif) an animation of the arm
+
+  plot_run.py LOG [--out DIR] [--summary rrr_control_summary.json] [--format png|svg] [--gif]
+  plot_run.py --live [--window 5] [--duration S] [--out DIR]   (LCM_DEFAULT_URL or --lcm-url)
+
+Link lengths and torque limits come from the run's summary JSON when given
+(defaults: L2 0.4 m, L3 0.35 m, limits 20, 10, 2 N m). In live mode without a
+display, the rolling window is written to DIR/live.png every redraw.
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rrr_tools_common as common  # noqa: E402
+
+import matplotlib  # noqa: E402
+
+if not os.environ.get("DISPLAY"):
+    matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+STATE_FIELDS = ["q", "qd", "tau_cmd", "tau", "q_des", "error"]
+
+
+def read_log(path, rrr_msgs):
+    import lcm
+    dec = common.decoders(rrr_msgs)
+    rows = {k: [] for k in STATE_FIELDS + ["t", "tick", "tip"]}
+    lat, comp, period = [], [], None
+
+    def add(m):
+        rows["t"].append(m.t)
+        rows["tick"].append(m.tick)
+        rows["tip"].append(list(m.tip))
+        for k in STATE_FIELDS:
+            rows[k].append(list(getattr(m, k)))
+
+    for event in lcm.EventLog(path, "r"):
+        kind = dec.get(event.data[:8])
+        if not kind:
+            continue
+        msg = kind[1](event.data)
+        if kind[0] == "state":
+            add(msg)
+        elif kind[0] == "state_batch":
+            for s in msg.samples:
+                add(s)
+        elif kind[0] == "timing":
+            lat.append(msg.wake_latency_us)
+            comp.append(msg.compute_us)
+            period = msg.period_us
+    if not rows["t"]:
+        sys.exit(f"error: no arm_state_t messages in {path}")
+    data = {k: np.asarray(v) for k, v in rows.items()}
+    data["latency_us"], data["compute_us"], data["period_us"] = np.asarray(lat), np.asarray(comp), period
+    return data
+
+
+def settings(summary_path):
+    s = {"L2": 0.4, "L3": 0.35, "limits": [20.0, 10.0, 2.0]}
+    if summary_path:
+        with open(summary_path) as f:
+            j = json.load(f)
+        s["limits"] = j.get("torque_limit_nm", s["limits"])
+        p = j.get("plant_parameters", {})
+        s["L2"], s["L3"] = p.get("L2", s["L2"]), p.get("L3", s["L3"])
+    return s
+
+
+def plot_joints(d, out, fmt):
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    for i, ax in enumerate(axes):
+        ax.plot(d["t"], d["q_des"][:, i], "--", color="0.4", label="desired")
+        ax.plot(d["t"], d["q"][:, i], color=f"C{i}", label="measured")
+        ax.set_ylabel(f"q{i + 1} (rad)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right")
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle("Joint angles against their desired values")
+    return save(fig, out, "joints", fmt)
+
+
+def plot_error(d, out, fmt):
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i in range(3):
+        ax.plot(d["t"], d["error"][:, i], color=f"C{i}", label=f"joint {i + 1}")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("q_des - q (rad)")
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("Tracking error")
+    return save(fig, out, "tracking_error", fmt)
+
+
+def plot_torques(d, out, fmt, limits):
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    for i, ax in enumerate(axes):
+        ax.plot(d["t"], d["tau_cmd"][:, i], ":", color="0.3", label="commanded")
+        ax.plot(d["t"], d["tau"][:, i], color=f"C{i}", label="applied")
+        for sign in (1, -1):
+            ax.axhline(sign * limits[i], color="r", lw=0.8, ls="--")
+        span = max(np.abs(d["tau_cmd"][:, i]).max(), 1e-3)
+        if limits[i] <= 3 * span:  # limits within reach: show them to scale
+            ax.set_ylim(-1.1 * max(limits[i], span), 1.1 * max(limits[i], span))
+        else:  # far off: keep the torque readable and say where the limit is
+            ax.set_ylim(-1.3 * span, 1.3 * span)
+            ax.text(0.01, 0.92, f"limit +-{limits[i]:g} N m ({limits[i] / span:.0f}x the peak) is off scale",
+                    transform=ax.transAxes, fontsize=8, color="r", va="top")
+        ax.set_ylabel(f"tau{i + 1} (N m)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right")
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle("Joint torques (red: limits +-%s N m)" % ", ".join(f"{x:g}" for x in limits))
+    return save(fig, out, "torques", fmt)
+
+
+def arm_points(q, L2, L3):
+    elbow = np.array([L2 * np.cos(q[0]), L2 * np.sin(q[0])])
+    tip = elbow + np.array([L3 * np.cos(q[1]), L3 * np.sin(q[1])])
+    return np.array([[0.0, 0.0], elbow, tip])
+
+
+def plot_tip(d, out, fmt, s):
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    des = np.array([arm_points(q, s["L2"], s["L3"])[2] for q in d["q_des"]])
+    ax.plot(des[:, 0], des[:, 1], "--", color="0.5", label="desired tip")
+    ax.plot(d["tip"][:, 0], d["tip"][:, 1], color="C0", label="tip")
+    for k in np.linspace(0, len(d["t"]) - 1, 6).astype(int):
+        p = arm_points(d["q"][k], s["L2"], s["L3"])
+        ax.plot(p[:, 0], p[:, 1], "-o", color="C1", alpha=0.35 + 0.65 * k / max(1, len(d["t"]) - 1), ms=3)
+        ax.annotate(f"{d['t'][k]:.1f} s", p[2], fontsize=7)
+    r = s["L2"] + s["L3"]
+    ax.add_patch(plt.Circle((0, 0), r, fill=False, ls=":", color="0.7"))
+    ax.set_xlim(-1.1 * r, 1.1 * r)
+    ax.set_ylim(-1.1 * r, 1.1 * r)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m, up)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower left")
+    ax.set_title("Arm tip path in the vertical plane (arm shown at 6 instants)")
+    return save(fig, out, "tip_path", fmt)
+
+
+def plot_timing(d, out, fmt):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    period = d["period_us"] or 1000.0
+    for ax, key, title in [(axes[0], "latency_us", "Wake latency"), (axes[1], "compute_us", "Compute time")]:
+        v = d[key]
+        if len(v):
+            hi = max(v.max(), period) * 1.05
+            ax.hist(v, bins=np.linspace(0, hi, 120), color="C0")
+            ax.set_yscale("log")
+            p99 = np.percentile(v, 99)
+            ax.axvline(p99, color="C1", ls="--", label=f"p99 {p99:.1f} us")
+        ax.axvline(period, color="r", label=f"deadline (period {period:.0f} us)")
+        ax.set_xlabel(f"{title.lower()} (us)")
+        ax.set_ylabel("ticks")
+        ax.set_title(title)
+        ax.legend()
+    return save(fig, out, "timing", fmt)
+
+
+def animate(d, out, s, fps=25):
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    fig, ax = plt.subplots(figsize=(5, 5))
+    r = s["L2"] + s["L3"]
+    ax.set_xlim(-1.1 * r, 1.1 * r)
+    ax.set_ylim(-1.1 * r, 1.1 * r)
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    line, = ax.plot([], [], "-o", lw=3, color="C1")
+    trail, = ax.plot([], [], color="C0", lw=1)
+    label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
+    step = max(1, int(round(1.0 / fps / max(1e-9, d["t"][1] - d["t"][0])))) if len(d["t"]) > 1 else 1
+    frames = range(0, len(d["t"]), step)
+
+    def draw(k):
+        p = arm_points(d["q"][k], s["L2"], s["L3"])
+        line.set_data(p[:, 0], p[:, 1])
+        trail.set_data(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1])
+        label.set_text(f"t = {d['t'][k]:.2f} s")
+        return line, trail, label
+
+    path = os.path.join(out, "arm.gif")
+    FuncAnimation(fig, draw, frames=frames, blit=True).save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path
+
+
+def save(fig, out, name, fmt):
+    fig.tight_layout()
+    path = os.path.join(out, f"{name}.{fmt}")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def live(a, rrr_msgs):
+    import lcm
+    url = a.lcm_url or os.environ.get("LCM_DEFAULT_URL")
+    if not url:
+        sys.exit("error: no LCM URL: pass --lcm-url or set LCM_DEFAULT_URL (use tools/netns_run.sh on a shared host)")
+    lc = lcm.LCM(url)
+    buf = {"t": [], "q": [], "q_des": []}
+
+    def on_state(_channel, data):
+        m = rrr_msgs.arm_state_t.decode(data)
+        buf["t"].append(m.t)
+        buf["q"].append(list(m.q))
+        buf["q_des"].append(list(m.q_des))
+
+    def on_batch(_channel, data):
+        for m in rrr_msgs.arm_state_batch_t.decode(data).samples:
+            buf["t"].append(m.t)
+            buf["q"].append(list(m.q))
+            buf["q_des"].append(list(m.q_des))
+
+    lc.subscribe(a.state_channel, on_state)
+    lc.subscribe(a.state_channel + "_BATCH", on_batch)
+    os.makedirs(a.out, exist_ok=True)
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    start, last_draw, received = time.time(), 0.0, 0
+    while a.duration is None or time.time() - start < a.duration:
+        lc.handle_timeout(50)
+        if time.time() - last_draw < 0.2 or not buf["t"]:
+            continue
+        last_draw = time.time()
+        t = np.asarray(buf["t"])
+        keep = t >= t[-1] - a.window
+        for k in buf:
+            buf[k] = list(np.asarray(buf[k])[keep])
+        received = len(buf["t"])
+        q, qd = np.asarray(buf["q"]), np.asarray(buf["q_des"])
+        for i, ax in enumerate(axes):
+            ax.cla()
+            ax.plot(buf["t"], qd[:, i], "--", color="0.4")
+            ax.plot(buf["t"], q[:, i], color=f"C{i}")
+            ax.set_ylabel(f"q{i + 1} (rad)")
+        axes[-1].set_xlabel("t (s)")
+        fig.suptitle(f"live: last {a.window:g} s")
+        if matplotlib.get_backend().lower() == "agg":
+            fig.savefig(os.path.join(a.out, "live.png"), dpi=80)
+        else:
+            plt.pause(0.001)
+    print(f"live: {received} samples in the last window; {os.path.join(a.out, 'live.png')}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("log", nargs="?")
+    ap.add_argument("--out", default="plots")
+    ap.add_argument("--summary", default=None)
+    ap.add_argument("--format", choices=["png", "svg"], default="png")
+    ap.add_argument("--gif", action="store_true")
+    ap.add_argument("--live", action="store_true")
+    ap.add_argument("--window", type=float, default=5.0)
+    ap.add_argument("--duration", type=float, default=None)
+    ap.add_argument("--lcm-url", default=None)
+    ap.add_argument("--state-channel", default="RRR_STATE")
+    ap.add_argument("--types-path", default=None)
+    a = ap.parse_args()
+    rrr_msgs = common.import_types(a.types_path)
+    if a.live:
+        return live(a, rrr_msgs)
+    if not a.log:
+        ap.error("a LOG file is required (or --live)")
+    os.makedirs(a.out, exist_ok=True)
+    d = read_log(a.log, rrr_msgs)
+    s = settings(a.summary)
+    paths = [plot_joints(d, a.out, a.format), plot_error(d, a.out, a.format),
+             plot_torques(d, a.out, a.format, s["limits"]), plot_tip(d, a.out, a.format, s),
+             plot_timing(d, a.out, a.format)]
+    if a.gif:
+        paths.append(animate(d, a.out, s))
+    for p in paths:
+        print(p)
+
+
+if __name__ == "__main__":
+    main()
