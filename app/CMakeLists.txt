@@ -10,7 +10,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(rrr_loop PUBLIC rrr_controller rrr_core rrr_cli nlohmann_json::nlohmann_json Threads::Threads)
 
 # The LCM side: publisher and command server threads (never the RT thread).
-add_library(rrr_lcm_bridge STATIC src/lcm_bridge.cpp)
+add_library(rrr_lcm_bridge STATIC src/lcm_bridge.cpp src/control_app.cpp)
 target_link_libraries(rrr_lcm_bridge PUBLIC rrr_loop rrr_lcm_types)
 
 add_executable(rrr_control main.cpp)

@@ -19,8 +19,7 @@
 #include <memory>
 #include <thread>
 
-#include "app/control_loop.hpp"
-#include "app/lcm_bridge.hpp"
+#include "app/control_app.hpp"
 #include "app/summary.hpp"
 #include "cli_args.hpp"
 #include "parameters_json.hpp"
@@ -88,29 +87,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const bool telemetry_on = trace || lcm;
-  rrr::SpscRing<rrr::TickSample> samples(1 << 15);
-  rrr::SpscRing<rrr::LoopEvent> events(1 << 12);
-  rrr::SpscRing<rrr::LoopCommand> commands(64);
-  std::atomic<std::int64_t> emergency_stop{-1};
-  rrr::CommandCounters counters;
-  rrr::LoopChannels channels;
-  if (telemetry_on) channels.telemetry = &samples;
-  channels.events = &events;
-  if (lcm) {
-    channels.commands = &commands;
-    channels.emergency_stop = &emergency_stop;
-  }
-  std::unique_ptr<rrr::ControlLoop> loop;
+  std::unique_ptr<rrr::ControlApp> app;
   try {
-    loop = std::make_unique<rrr::ControlLoop>(config, channels);
+    app = std::make_unique<rrr::ControlApp>(config, lcm.get(), trace);
   } catch (const std::exception& e) {
     std::cerr << "rrr_control: error: " << e.what() << "\n";
     return 2;
   }
-  rrr::TelemetryPublisher publisher(lcm.get(), config, samples, events, counters, trace);
-  std::unique_ptr<rrr::CommandServer> server;
-  if (lcm) server = std::make_unique<rrr::CommandServer>(*lcm, config, commands, emergency_stop, counters, publisher);
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -118,17 +101,7 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  publisher.start();
-  if (server) server->start();
-  std::atomic<bool> loop_done{false};
-  std::thread rt([&] {
-    if (!config.batch) {
-      const std::string warnings = rrr::apply_realtime_settings(config.realtime);
-      if (!warnings.empty()) std::cerr << warnings;
-    }
-    loop->run(g_stop);
-    loop_done.store(true, std::memory_order_release);
-  });
+  app->start(g_stop);
   if (lcm) {
     std::cerr << "rrr_control: LCM on " << config.lcm.url << " (state " << config.lcm.state_channel << ", commands "
               << config.lcm.command_channel << ")\n";
@@ -138,20 +111,17 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   auto next = t0 + std::chrono::seconds(1);
   const long planned = config.ticks();
-  while (!loop_done.load(std::memory_order_acquire)) {
+  while (!app->done()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (config.progress && std::chrono::steady_clock::now() >= next) {
       next += std::chrono::seconds(1);
-      const long done = static_cast<long>(loop->ticks_done());
+      const long done = static_cast<long>(app->ticks_done());
       std::fprintf(stderr, "rrr_control: t = %.1f s of %.1f s (%.0f %%), tick %ld\n", done * config.period_s(),
                    config.duration_s, 100.0 * done / planned, done);
     }
   }
-  rt.join();
-  if (server) server->stop();
-  publisher.finish();
-  const rrr::LoopResult& result = loop->result();
-  publisher.publish_final(result.fault);
+  const rrr::LoopResult& result = app->wait();
+  if (!app->warnings().empty()) std::cerr << app->warnings();  // real-time settings that fell back
   bool output_ok = true;
   if (trace && std::fclose(trace) != 0) {
     std::cerr << "rrr_control: error: writing trace " << config.trace_path << " failed\n";
@@ -160,10 +130,10 @@ int main(int argc, char** argv) {
 
   // --- summary: stdout always, JSON file if asked ------------------------------
   nlohmann::json summary = rrr::summary_json(config, result);
-  summary["telemetry_published"] = publisher.published();
-  summary["commands"] = {{"accepted", counters.accepted.load()},
-                         {"rejected", counters.rejected.load()},
-                         {"malformed", counters.malformed.load()},
+  summary["telemetry_published"] = app->published();
+  summary["commands"] = {{"accepted", app->counters().accepted.load()},
+                         {"rejected", app->counters().rejected.load()},
+                         {"malformed", app->counters().malformed.load()},
                          {"applied", result.commands_applied}};
   std::cout << rrr::summary_text(summary) << std::flush;
   if (!config.summary_path.empty()) {

@@ -18,8 +18,14 @@ lcm_wrap_types(
 add_library(rrr_lcm_types INTERFACE)
 add_custom_target(rrr_lcm_gen ALL DEPENDS ${RRR_LCM_CPP_HEADERS} ${RRR_LCM_PY_SOURCES})
 add_dependencies(rrr_lcm_types rrr_lcm_gen)
-target_include_directories(rrr_lcm_types INTERFACE ${CMAKE_BINARY_DIR}/lcm_gen)
+# SYSTEM: lcm-gen output is not ours to warn about.
+target_include_directories(rrr_lcm_types SYSTEM INTERFACE ${CMAKE_BINARY_DIR}/lcm_gen)
 target_link_libraries(rrr_lcm_types INTERFACE lcm)
+# g++ 12 reports -Wmaybe-uninitialized inside lcm-gen's decode() once it is
+# inlined, even from a system include (a false positive: the value is written
+# by __int64_t_decode_array before use). Silence that one warning for code
+# that uses the generated types.
+target_compile_options(rrr_lcm_types INTERFACE -Wno-maybe-uninitialized)
 set(RRR_LCM_PYTHONPATH ${CMAKE_BINARY_DIR}/lcm_gen CACHE INTERNAL "")
 
 # Java classes and a jar for lcm-spy, where a JDK is present.

@@ -49,3 +49,17 @@ add_custom_target(regenerate_golden
   COMMAND rrr_control --config ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/golden_scenario.json
           --trace ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_trajectory.csv
   COMMENT "Regenerating tests/golden/golden_trajectory.csv (review the diff before committing)")
+
+# LCM: messages, in-process telemetry and commands (memq://).
+foreach(t test_lcm_messages test_lcm_telemetry)
+  rrr_add_test(${t} lcm)
+  target_link_libraries(${t} PRIVATE rrr_lcm_bridge)
+  target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
+endforeach()
+
+# Cross-process LCM inside a private network namespace (skipped, exit 77,
+# where namespaces cannot be created).
+add_test(NAME lcm_netns
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh ${CMAKE_CURRENT_SOURCE_DIR}/lcm_netns_run.sh
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(lcm_netns PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)

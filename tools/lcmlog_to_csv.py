@@ -45,7 +45,7 @@ def convert(log_path, out_dir, rrr_msgs):
             kind, decode = kind_fn
             try:
                 msg = decode(event.data)
-            except ValueError:
+            except Exception:  # truncated or corrupt (e.g. a malformed command someone sent)
                 unknown[event.channel] = unknown.get(event.channel, 0) + 1
                 continue
             if kind == "state":

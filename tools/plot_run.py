@@ -52,7 +52,10 @@ def read_log(path, rrr_msgs):
         kind = dec.get(event.data[:8])
         if not kind:
             continue
-        msg = kind[1](event.data)
+        try:
+            msg = kind[1](event.data)
+        except Exception:  # truncated or corrupt message: skip it, keep the rest
+            continue
         if kind[0] == "state":
             add(msg)
         elif kind[0] == "state_batch":

@@ -1,0 +1,159 @@
+#!/usr/bin/env python3
+"""Checks for the cross-process LCM test (tests/lcm_netns_run.sh).
+
+  check_lcm_run.py telemetry LOG CSV_DIR PLOT_DIR SUMMARY
+  check_lcm_run.py send
+  check_lcm_run.py commands LOG SUMMARY
+Exits non-zero with a message on the first failed check."""
+import csv
+import json
+import math
+import os
+import struct
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import rrr_tools_common as common  # noqa: E402
+
+rrr_msgs = common.import_types()
+import lcm  # noqa: E402
+
+
+def fail(msg):
+    sys.exit(f"check failed: {msg}")
+
+
+def read(log):
+    dec = common.decoders(rrr_msgs)
+    out = {}
+    for e in lcm.EventLog(log, "r"):
+        kind = dec.get(e.data[:8])
+        if kind:
+            try:
+                out.setdefault(e.channel, []).append(kind[1](e.data))
+            except Exception:  # the malformed commands this test sends on purpose
+                out.setdefault(e.channel + ":undecodable", []).append(e.data)
+    return out
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n":
+        fail(f"{path} is not a PNG")
+    return struct.unpack(">II", head[16:24])
+
+
+def telemetry(log, csv_dir, plot_dir, summary_path):
+    summary = json.load(open(summary_path))
+    ticks = summary["ticks"]
+    msgs = read(log)
+    states = msgs.get("RRR_STATE", [])
+    print(f"log: {len(states)} state messages for {ticks} ticks")
+    if ticks != 5000:
+        fail(f"run had {ticks} ticks, expected 5000")
+    got = [m.tick for m in states]
+    if got != list(range(ticks)):
+        missing = sorted(set(range(ticks)) - set(got))
+        fail(f"log does not hold every tick in order: {len(missing)} missing (first {missing[:5]})")
+    utimes = [m.utime for m in states]
+    if any(b <= a for a, b in zip(utimes, utimes[1:])):
+        fail("utime not strictly increasing")
+    mean_dt = (utimes[-1] - utimes[0]) / (len(utimes) - 1)
+    if abs(mean_dt - 1000.0) > 20.0:
+        fail(f"mean tick spacing {mean_dt:.1f} us, expected 1000 us at 1 kHz")
+    for k, m in enumerate(states):
+        if abs(m.t - k * 1e-3) > 1e-12:
+            fail(f"tick {k}: t = {m.t}")
+    timing = msgs.get("RRR_TIMING", [])
+    if len(timing) != ticks:
+        fail(f"{len(timing)} timing messages for {ticks} ticks")
+    print(f"ticks 0..{ticks - 1} all present; mean spacing {mean_dt:.2f} us")
+    # CSV reproduces the values
+    with open(os.path.join(csv_dir, "RRR_STATE.csv")) as f:
+        rows = list(csv.DictReader(f))
+    if len(rows) != ticks:
+        fail(f"CSV has {len(rows)} rows")
+    for k in (0, 1234, ticks - 1):
+        r, m = rows[k], states[k]
+        for i in range(3):
+            if float(r[f"q{i + 1}_rad"]) != m.q[i] or float(r[f"tau{i + 1}_nm"]) != m.tau[i]:
+                fail(f"CSV row {k} differs from the log")
+        if float(r["tip_x_m"]) != m.tip[0] or int(r["tick"]) != m.tick:
+            fail(f"CSV row {k} differs from the log")
+    print("CSV reproduces the log's values")
+    expected = {"joints.png": (900, 700), "tracking_error.png": (900, 400), "torques.png": (900, 700),
+                "tip_path.png": (650, 650), "timing.png": (1100, 400)}
+    for name, size in expected.items():
+        path = os.path.join(plot_dir, name)
+        if not os.path.exists(path) or os.path.getsize(path) < 5000:
+            fail(f"{path} missing or nearly empty")
+        if png_size(path) != size:
+            fail(f"{path} is {png_size(path)}, expected {size}")
+    print("plots written with the expected sizes")
+
+
+def command(seq, kind, q=(), d=()):
+    c = rrr_msgs.command_t()
+    c.utime = int(time.time() * 1e6)
+    c.seq = seq
+    c.kind = kind
+    c.num_waypoints = len(q)
+    c.q = [list(x) for x in q]
+    c.duration = list(d)
+    return c
+
+
+def send():
+    lc = lcm.LCM()  # LCM_DEFAULT_URL, inside the namespace
+    C = rrr_msgs.command_t
+    time.sleep(1.0)
+    lc.publish("RRR_COMMAND", command(1, C.TRAJECTORY, [(-0.4, 0.6, -1.0)], [0.8]).encode())
+    lc.publish("RRR_COMMAND", command(2, C.TRAJECTORY, [(math.nan, 0, 0)], [1.0]).encode())
+    lc.publish("RRR_COMMAND", command(3, C.TRAJECTORY, [(0, 9.0, 0)], [1.0]).encode())
+    lc.publish("RRR_COMMAND", command(4, C.TRAJECTORY, [(0, 0, 0)], [0.0]).encode())
+    lc.publish("RRR_COMMAND", command(5, 17).encode())
+    lc.publish("RRR_COMMAND", b"\x00\x01\x02 not a command")
+    lc.publish("RRR_COMMAND", command(7, C.HOLD).encode()[:-3])  # truncated
+    time.sleep(2.0)
+    lc.publish("RRR_COMMAND", command(6, C.EMERGENCY_STOP).encode())
+
+
+def commands(log, summary_path):
+    summary = json.load(open(summary_path))
+    msgs = read(log)
+    statuses = msgs.get("RRR_STATUS", [])
+    answers = {}
+    for s in statuses:
+        if s.command_seq >= 0:
+            answers.setdefault(s.command_seq, s)
+    want = {2: "is not finite", 3: "outside the joint limits", 4: "duration must be finite", 5: "unknown command kind"}
+    for seq, why in want.items():
+        s = answers.get(seq)
+        if s is None or s.command_accepted or why not in s.reason:
+            fail(f"command {seq}: expected rejection '{why}', got {s and (s.command_accepted, s.reason)}")
+    for seq in (1, 6):
+        if seq not in answers or not answers[seq].command_accepted:
+            fail(f"command {seq} not accepted")
+    if summary["stop_reason"] != "emergency_stop":
+        fail(f"stop reason {summary['stop_reason']}")
+    if summary["commands"]["malformed"] != 2:
+        fail(f"malformed count {summary['commands']['malformed']}, expected 2")
+    last = statuses[-1]
+    if last.mode != rrr_msgs.status_t.EMERGENCY_STOPPED:
+        fail(f"last status mode {last.mode}")
+    states = msgs["RRR_STATE"]
+    if abs(states[-1].q_des[0] + 0.4) > 1e-9 or abs(states[-1].q[1] - 0.6) > 1e-2:
+        fail("the trajectory command did not move the arm to its goal")
+    if summary["final_torque_nm"] != [0.0, 0.0, 0.0]:
+        fail("torque not zero after the emergency stop")
+    if summary["ticks"] >= 8000:
+        fail("the emergency stop did not stop the run")
+    print(f"commands: accepted {summary['commands']['accepted']}, rejected {summary['commands']['rejected']}, "
+          f"malformed {summary['commands']['malformed']}; emergency stop at tick {summary['ticks']}")
+
+
+if __name__ == "__main__":
+    what = sys.argv[1]
+    {"telemetry": lambda: telemetry(*sys.argv[2:6]), "send": send, "commands": lambda: commands(*sys.argv[2:4])}[what]()

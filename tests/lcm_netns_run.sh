@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Cross-process LCM test, run inside a private network namespace by
+# tools/netns_run.sh (CTest: lcm_netns). Bounded: about 15 s.
+#   1. rrr_control at 1 kHz for 5 s with lcm-logger recording: the log must hold
+#      every tick; the CSV converter and the plotting tool are checked on it.
+#   2. rrr_control with commands from another process: a trajectory, invalid
+#      commands, a malformed message, then an emergency stop.
+set -euo pipefail
+ROOT="$1"
+BUILD="$2"
+OUT="$BUILD/tests/netns_out"
+PY="$ROOT/.venv/bin/python"
+LCM_BIN="$("$PY" -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "bin"))')"
+rm -rf "$OUT" && mkdir -p "$OUT"
+export RRR_LCM_TYPES="$BUILD/lcm_gen"
+
+echo "== run 1: 5 s at 1 kHz with lcm-logger"
+"$LCM_BIN/lcm-logger" --quiet "$OUT/run1.lcmlog" & L=$!
+sleep 0.5
+"$BUILD/bin/rrr_control" --duration 5 --quiet --summary "$OUT/run1_summary.json" > "$OUT/run1.out"
+sleep 0.5
+kill -TERM $L; wait $L || true
+"$PY" "$ROOT/tools/lcmlog_to_csv.py" "$OUT/run1.lcmlog" --out "$OUT/run1_csv"
+"$PY" "$ROOT/tools/plot_run.py" "$OUT/run1.lcmlog" --summary "$OUT/run1_summary.json" --out "$OUT/run1_plots"
+"$PY" "$ROOT/tests/check_lcm_run.py" telemetry "$OUT/run1.lcmlog" "$OUT/run1_csv" "$OUT/run1_plots" "$OUT/run1_summary.json"
+
+echo "== run 2: commands from another process"
+"$LCM_BIN/lcm-logger" --quiet "$OUT/run2.lcmlog" & L=$!
+sleep 0.5
+set +e
+"$BUILD/bin/rrr_control" --duration 8 --quiet --summary "$OUT/run2_summary.json" > "$OUT/run2.out" & C=$!
+"$PY" "$ROOT/tests/check_lcm_run.py" send
+wait $C; rc=$?
+set -e
+sleep 0.5
+kill -TERM $L; wait $L || true
+echo "rrr_control exit code: $rc (3 = emergency stop)"
+[ "$rc" -eq 3 ]
+"$PY" "$ROOT/tests/check_lcm_run.py" commands "$OUT/run2.lcmlog" "$OUT/run2_summary.json"
+echo "lcm_netns: all checks passed"

@@ -1,0 +1,162 @@
+// In-process LCM (memq://): every published sample arrives in order; a full
+// ring drops and counts without blocking the loop; commands change the
+// motion, bad ones are answered with a reason, an emergency stop stops.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "app/control_app.hpp"
+#include "loop_fixtures.hpp"
+
+using namespace rrr;
+
+namespace {
+
+// Collects what the app publishes; handled on the command server's thread,
+// which is the only one that calls handle() on the memq instance.
+struct Collector {
+  std::mutex m;
+  std::vector<rrr_msgs::arm_state_t> states;
+  std::vector<rrr_msgs::status_t> statuses;
+  void on_state(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::arm_state_t* s) {
+    std::lock_guard<std::mutex> g(m);
+    states.push_back(*s);
+  }
+  void on_status(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::status_t* s) {
+    std::lock_guard<std::mutex> g(m);
+    statuses.push_back(*s);
+  }
+};
+
+LoopConfig realtime_config(double duration) {
+  LoopConfig c = test::default_config();
+  c.batch = false;
+  c.duration_s = duration;
+  return c;
+}
+
+rrr_msgs::command_t command(std::int64_t seq, std::int8_t kind, std::vector<std::vector<double>> q = {},
+                            std::vector<double> d = {}) {
+  rrr_msgs::command_t c;
+  c.utime = 0;
+  c.seq = seq;
+  c.kind = kind;
+  c.num_waypoints = static_cast<std::int32_t>(q.size());
+  c.q = std::move(q);
+  c.duration = std::move(d);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("every published sample arrives, in order, over memq", "[lcm][telemetry]") {
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  Collector col;
+  lcm.subscribe("RRR_STATE", &Collector::on_state, &col);
+  const LoopConfig c = realtime_config(1.0);
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  const LoopResult& r = app.wait();
+  // Let the last messages be dispatched: the server thread has stopped, so handle here.
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.telemetry_dropped == 0);
+  REQUIRE(static_cast<std::int64_t>(col.states.size()) == r.ticks);
+  for (std::size_t k = 0; k < col.states.size(); ++k) {
+    CHECK(col.states[k].tick == static_cast<std::int64_t>(k));
+    if (k) CHECK(col.states[k].utime > col.states[k - 1].utime);
+  }
+}
+
+TEST_CASE("a full ring drops and counts samples without blocking the loop", "[lcm][telemetry]") {
+  // A stalled consumer: a ring of 4 samples that nobody drains.
+  LoopConfig c = realtime_config(0.5);
+  SpscRing<TickSample> ring(4);
+  ControlLoop loop(c, &ring);
+  std::atomic<bool> stop{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  loop.run(stop);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const LoopResult& r = loop.result();
+  CHECK(r.reason == StopReason::kCompleted);
+  CHECK(r.ticks == 500);
+  CHECK(r.telemetry_dropped == 500 - 4);
+  CHECK(wall < 0.5 + 0.25);  // the loop kept its own pace
+}
+
+TEST_CASE("commands over LCM: applied, rejected with reasons, emergency stop", "[lcm][command]") {
+  lcm::LCM lcm("memq://");
+  Collector col;
+  lcm.subscribe("RRR_STATE", &Collector::on_state, &col);
+  lcm.subscribe("RRR_STATUS", &Collector::on_status, &col);
+  const LoopConfig c = realtime_config(5.0);
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  auto wait_ticks = [&](std::int64_t n) {
+    while (app.ticks_done() < n && !app.done()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  wait_ticks(300);
+  // 1. a valid trajectory: q goes to (-0.4, 0.6, -1) within 0.5 s
+  auto traj = command(1, rrr_msgs::command_t::TRAJECTORY, {{-0.4, 0.6, -1.0}}, {0.5});
+  lcm.publish("RRR_COMMAND", &traj);
+  // 2. invalid ones
+  auto nan_goal = command(2, rrr_msgs::command_t::TRAJECTORY, {{std::nan(""), 0, 0}}, {1.0});
+  auto out_of_limits = command(3, rrr_msgs::command_t::TRAJECTORY, {{0, 9.0, 0}}, {1.0});
+  auto zero_duration = command(4, rrr_msgs::command_t::TRAJECTORY, {{0, 0, 0}}, {0.0});
+  auto unknown = command(5, 17);
+  lcm.publish("RRR_COMMAND", &nan_goal);
+  lcm.publish("RRR_COMMAND", &out_of_limits);
+  lcm.publish("RRR_COMMAND", &zero_duration);
+  lcm.publish("RRR_COMMAND", &unknown);
+  const std::uint8_t garbage[7] = {1, 2, 3, 4, 5, 6, 7};
+  lcm.publish("RRR_COMMAND", garbage, sizeof garbage);
+  wait_ticks(1200);
+  // 3. emergency stop
+  auto estop = command(6, rrr_msgs::command_t::EMERGENCY_STOP);
+  lcm.publish("RRR_COMMAND", &estop);
+  const LoopResult& r = app.wait();
+  while (lcm.handleTimeout(50) > 0) {
+  }
+
+  CHECK(r.reason == StopReason::kEmergencyStop);
+  CHECK(r.ticks < 2000);  // stopped long before the 5 s
+  CHECK(r.final_torque.isZero());
+  CHECK(r.fault == "emergency stop (command seq 6)");
+  CHECK(app.counters().accepted == 2);
+  CHECK(app.counters().rejected == 4);
+  CHECK(app.counters().malformed == 1);
+  CHECK(r.commands_applied == 1);
+
+  std::lock_guard<std::mutex> g(col.m);
+  // The trajectory took effect: by the end the arm is near the commanded goal.
+  REQUIRE_FALSE(col.states.empty());
+  const auto& last = col.states.back();
+  CHECK(std::abs(last.q_des[0] - (-0.4)) < 1e-9);
+  CHECK(std::abs(last.q[1] - 0.6) < 1e-3);
+  auto answer = [&](std::int64_t seq) -> const rrr_msgs::status_t* {
+    for (const auto& s : col.statuses)
+      if (s.command_seq == seq) return &s;
+    return nullptr;
+  };
+  for (const auto& [seq, why] : std::vector<std::pair<int, std::string>>{
+           {2, "is not finite"}, {3, "outside the joint limits"}, {4, "duration must be finite"}, {5, "unknown command kind 17"}}) {
+    const auto* s = answer(seq);
+    REQUIRE(s != nullptr);
+    CHECK_FALSE(s->command_accepted);
+    CHECK(s->reason.find(why) != std::string::npos);
+  }
+  REQUIRE(answer(1) != nullptr);
+  CHECK(answer(1)->command_accepted);
+  REQUIRE(answer(6) != nullptr);
+  CHECK(answer(6)->command_accepted);
+  CHECK(static_cast<int>(col.statuses.back().mode) == int{rrr_msgs::status_t::EMERGENCY_STOPPED});
+  CHECK(col.statuses.back().fault == "emergency stop (command seq 6)");
+  // The loop kept its timing while commands arrived.
+  CHECK(r.overruns < 20);
+}
