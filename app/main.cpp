@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
   // --- summary: stdout always, JSON file if asked ------------------------------
   nlohmann::json summary = rrr::summary_json(config, result);
   summary["telemetry_published"] = app->published();
+  summary["telemetry_publish_failures"] = app->publish_failures();
   summary["commands"] = {{"accepted", app->counters().accepted.load()},
                          {"rejected", app->counters().rejected.load()},
                          {"malformed", app->counters().malformed.load()},

@@ -6,7 +6,8 @@
 #
 #   tools/netns_run.sh COMMAND [ARGS...]
 #
-# Inside, LCM_DEFAULT_URL is udpm://239.255.76.67:7667?ttl=0 unless already set.
+# Inside, LCM_DEFAULT_URL is udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304
+# unless already set.
 # Exit code: the command's; 77 when namespaces cannot be made here (not root,
 # no `ip`), with a message saying why (CTest reads 77 as "skipped").
 set -u
@@ -35,7 +36,9 @@ cleanup() { ip netns del "$NS" 2>/dev/null || true; }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-export LCM_DEFAULT_URL="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}"
+# A 4 MiB receive buffer (capped by net.core.rmem_max): several seconds of
+# telemetry at 1 kHz, so a receiver starved of CPU for a moment loses nothing.
+export LCM_DEFAULT_URL="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304}"
 ip netns exec "$NS" sh -c 'ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo' || {
   echo "netns_run: cannot set up loopback multicast in the namespace" >&2
   exit 77

@@ -209,7 +209,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     }
     const TorqueSaturation sat = saturate(tau_cmd, c.limits);
     const Vector3 qdd = forward_dynamics(c.plant, x.q, x.qd, sat.applied);
+    const std::int64_t plant_start = now_ns(CLOCK_MONOTONIC);
     const StepResult step = plant_->step_to(sat.applied, static_cast<double>(k + 1) * period);
+    r.plant.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start));
     if (k >= c.faults.delay_tick && k < c.faults.delay_tick + c.faults.delay_count && c.faults.delay_tick >= 0) {
       busy_wait_ns(c.faults.delay_us * 1e3);
     }

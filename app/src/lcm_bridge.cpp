@@ -188,7 +188,7 @@ void TelemetryPublisher::flush_batch() {
   if (batch_.samples.empty()) return;
   batch_.utime = wall_us();
   batch_.count = static_cast<std::int32_t>(batch_.samples.size());
-  lcm_->publish(config_.lcm.batch_channel, &batch_);
+  if (lcm_->publish(config_.lcm.batch_channel, &batch_) != 0) failures_.fetch_add(1);
   batch_.samples.clear();
 }
 
@@ -206,13 +206,13 @@ void TelemetryPublisher::publish_sample(const TickSample& s) {
     if (static_cast<long>(batch_.samples.size()) >= config_.lcm.batch_size) {
       flush_batch();
       const rrr_msgs::loop_timing_t timing = to_timing_message(s, config_.period_s());
-      lcm_->publish(config_.lcm.timing_channel, &timing);
+      if (lcm_->publish(config_.lcm.timing_channel, &timing) != 0) failures_.fetch_add(1);
     }
   } else {
     const rrr_msgs::arm_state_t state = to_state_message(s);
-    lcm_->publish(config_.lcm.state_channel, &state);
+    if (lcm_->publish(config_.lcm.state_channel, &state) != 0) failures_.fetch_add(1);
     const rrr_msgs::loop_timing_t timing = to_timing_message(s, config_.period_s());
-    lcm_->publish(config_.lcm.timing_channel, &timing);
+    if (lcm_->publish(config_.lcm.timing_channel, &timing) != 0) failures_.fetch_add(1);
   }
   published_.fetch_add(1);
 }

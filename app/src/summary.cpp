@@ -2,6 +2,8 @@
 
 #include "parameters_json.hpp"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -41,6 +43,7 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["max_consecutive_overruns"] = r.max_consecutive_overruns;
   j["wake_latency_us"] = percentiles_us(r.wake_latency);
   j["compute_us"] = percentiles_us(r.compute);
+  j["plant_us"] = percentiles_us(r.plant);
   j["tracking_error_rad"] = {{"rms", vec((r.err_sq_sum / n).cwiseSqrt())},
                              {"max", vec(r.err_max)},
                              {"final", vec(r.final_error)}};
@@ -53,6 +56,9 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
                           {"max_steps_tick", r.max_steps_tick},
                           {"max_rhs_evals_tick", r.max_rhs_tick}};
   j["telemetry_dropped"] = r.telemetry_dropped;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  j["peak_rss_mib"] = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
   j["final_state"] = {{"q", vec(r.final_state.q)}, {"qd", vec(r.final_state.qd)}};
   j["final_torque_nm"] = vec(r.final_torque);
   return j;
@@ -93,11 +99,13 @@ std::string summary_text(const nlohmann::json& j) {
   std::snprintf(buf, sizeof buf,
                 "  saturation         %lld joint-ticks\n"
                 "  integrator         %.2f steps, %.2f RHS evaluations per tick (max %lld, %lld)\n"
-                "  telemetry dropped  %lld\n",
+                "  telemetry dropped  %lld\n"
+                "  peak memory        %.1f MiB resident\n",
                 j["saturation"]["joint_ticks"].get<long long>(), j["integrator_cost"]["steps_per_tick"].get<double>(),
                 j["integrator_cost"]["rhs_evals_per_tick"].get<double>(),
                 j["integrator_cost"]["max_steps_tick"].get<long long>(),
-                j["integrator_cost"]["max_rhs_evals_tick"].get<long long>(), j["telemetry_dropped"].get<long long>());
+                j["integrator_cost"]["max_rhs_evals_tick"].get<long long>(), j["telemetry_dropped"].get<long long>(),
+                j["peak_rss_mib"].get<double>());
   os << buf;
   return os.str();
 }

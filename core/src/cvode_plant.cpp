@@ -35,6 +35,12 @@ CvodePlant::CvodePlant(const RrrParameters& p, const IntegratorSettings& s, doub
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     load_state_into_y();
     y_ = check_ptr(N_VMake_Serial(6, y_storage_.data(), ctx_), "N_VMake_Serial");
+    // Fused vector operations (linear combinations in one pass): fewer calls
+    // through the N_Vector table per internal step; CVODE clones y for its
+    // own vectors, so they inherit the setting.
+    if (s.fused_vector_ops && N_VEnableFusedOps_Serial(y_, SUNTRUE) != 0) {
+      throw std::runtime_error("N_VEnableFusedOps_Serial failed");
+    }
     const bool bdf = s.method == IntegratorMethod::kCvodeBdf;
     cvode_ = check_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx_), "CVodeCreate");
     check_flag(CVodeSetErrHandlerFn(cvode_, &CvodePlant::silent_error_handler, nullptr), "CVodeSetErrHandlerFn");

@@ -44,6 +44,37 @@ Run run_closed_loop(rrr::LoopConfig c, const rrr::IntegratorSettings& s) {
   return r;
 }
 
+// Open loop, not chaotic: the arm hanging near q = (-pi/2, -pi/2) swings under
+// smooth torques for the whole run (zero-order hold at the loop rate).
+rrr::Vector3 open_loop_torque(double t) {
+  return rrr::Vector3(0.3 * std::sin(2 * M_PI * 0.5 * t), 0.1 * std::cos(3.0 * t), 0.01 * std::sin(5.0 * t));
+}
+
+struct OpenLoop {
+  rrr::Vector3 q_end = rrr::Vector3::Zero();
+  double us_per_tick = 0;
+  bool ok = true;
+};
+
+OpenLoop run_open_loop(const rrr::LoopConfig& c, const rrr::IntegratorSettings& s) {
+  rrr::PlantState x0;
+  x0.q = rrr::Vector3(-1.2, -2.0, 0.0);
+  auto plant = rrr::make_plant(c.plant, s, 0.0, x0);
+  OpenLoop out;
+  const long n = c.ticks();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < n; ++k) {
+    if (!plant->step_to(open_loop_torque(static_cast<double>(k) * c.period_s()), static_cast<double>(k + 1) * c.period_s()).ok) {
+      out.ok = false;
+      break;
+    }
+  }
+  out.us_per_tick = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+                    static_cast<double>(n);
+  out.q_end = plant->state().q;
+  return out;
+}
+
 double max_deviation(const Run& a, const Run& b) {
   double m = 0;
   const std::size_t n = std::min(a.samples.size(), b.samples.size());
@@ -56,7 +87,7 @@ double max_deviation(const Run& a, const Run& b) {
 
 int main(int argc, char** argv) {
   try {
-    const rrr::cli::FlagSet flags(argc, argv, 1, {"--config", "--repeats", "--json"});
+    const rrr::cli::FlagSet flags(argc, argv, 1, {"--config", "--repeats", "--json"}, {"--sweep"});
     const rrr::LoopConfig base = rrr::load_loop_config(flags.get("--config", RRR_DEFAULT_CONFIG));
     const int repeats = static_cast<int>(rrr::cli::parse_count(flags.get("--repeats", "5"), "--repeats"));
 
@@ -74,50 +105,88 @@ int main(int argc, char** argv) {
     };
     rrr::IntegratorSettings ref = mk(M::kRk4, 1e-3, 1e-3, false, 0, 100);
     rrr::IntegratorSettings ref2 = mk(M::kCvodeAdams, 1e-13, 1e-15, true);
-    const std::vector<Candidate> candidates = {
+    std::vector<Candidate> candidates = {
+        {"adams rtol1e-7 reinit", mk(M::kCvodeAdams, 1e-7, 1e-9, true)},
+        {"adams rtol1e-7 keep", mk(M::kCvodeAdams, 1e-7, 1e-9, false)},
+        {"adams rtol1e-6 keep", mk(M::kCvodeAdams, 1e-6, 1e-8, false)},
         {"adams rtol1e-8 keep", mk(M::kCvodeAdams, 1e-8, 1e-10, false)},
         {"adams rtol1e-8 reinit", mk(M::kCvodeAdams, 1e-8, 1e-10, true)},
         {"adams rtol1e-10 keep", mk(M::kCvodeAdams, 1e-10, 1e-12, false)},
         {"adams rtol1e-10 reinit", mk(M::kCvodeAdams, 1e-10, 1e-12, true)},
-        {"adams rtol1e-10 reinit h0=1e-4", mk(M::kCvodeAdams, 1e-10, 1e-12, true, 1e-4)},
-        {"adams rtol1e-9 reinit h0=2.5e-4", mk(M::kCvodeAdams, 1e-9, 1e-11, true, 2.5e-4)},
+        {"adams rtol1e-11 reinit (default)", mk(M::kCvodeAdams, 1e-11, 1e-13, true)},
+        {"adams rtol1e-12 reinit", mk(M::kCvodeAdams, 1e-12, 1e-14, true)},
+        {"adams rtol1e-9 reinit", mk(M::kCvodeAdams, 1e-9, 1e-11, true)},
+        {"adams rtol1e-9 keep", mk(M::kCvodeAdams, 1e-9, 1e-11, false)},
         {"adams rtol1e-8 reinit h0=2.5e-4", mk(M::kCvodeAdams, 1e-8, 1e-10, true, 2.5e-4)},
         {"bdf rtol1e-8 keep", mk(M::kCvodeBdf, 1e-8, 1e-10, false)},
+        {"bdf rtol1e-8 keep, DQ Jacobian", [&] { auto x = mk(M::kCvodeBdf, 1e-8, 1e-10, false); x.analytic_jacobian = false; return x; }()},
         {"bdf rtol1e-10 keep", mk(M::kCvodeBdf, 1e-10, 1e-12, false)},
         {"bdf rtol1e-10 reinit", mk(M::kCvodeBdf, 1e-10, 1e-12, true)},
         {"rk4 1 step/tick", mk(M::kRk4, 1e-3, 1e-3, false, 0, 1)},
         {"rk4 2 steps/tick", mk(M::kRk4, 1e-3, 1e-3, false, 0, 2)},
     };
+    if (flags.has("--sweep")) {
+      // A grid over the CVODE knobs, to find the Pareto front (README).
+      candidates.clear();
+      for (double rtol : {1e-6, 5e-7, 3e-7, 2e-7, 1e-7, 5e-8, 3e-8, 1e-8, 1e-9})
+        for (double h0 : {0.0, 2.5e-4})
+          for (int order : {0, 2, 3, 4, 5})
+            for (bool reinit : {true, false}) {
+              auto st = mk(M::kCvodeAdams, rtol, rtol * 1e-2, reinit, h0);
+              st.max_order = order;
+              char name[96];
+              std::snprintf(name, sizeof name, "adams %.0e %s h0=%.1e ord=%d", rtol, reinit ? "reinit" : "keep", h0,
+                            order);
+              candidates.push_back({name, st});
+            }
+    }
     const Run r_ref = run_closed_loop(base, ref);
     const Run r_ref2 = run_closed_loop(base, ref2);
+    const OpenLoop ol_ref = run_open_loop(base, ref), ol_ref2 = run_open_loop(base, ref2);
     std::printf("scenario: %s, %.0f Hz, %.1f s (%ld ticks)\n", RRR_DEFAULT_CONFIG, base.rate_hz, base.duration_s,
                 base.ticks());
-    std::printf("closed loop: computed torque on the demo trajectory, batch mode, full tick cost\n");
-    std::printf("error: max |q - q_ref| over every tick of the run; q_ref from rk4 at 100 steps/tick, which\n"
-                "differs from cvode-adams rtol 1e-13 (re-initialised each tick) by %.1e rad\n\n",
-                max_deviation(r_ref, r_ref2));
-    std::printf("%-32s %11s %8s %8s %11s %9s %10s\n", "configuration", "us/tick med", "min", "max", "max err rad",
-                "rhs/tick", "steps/tick");
+    std::printf("closed loop (CL): computed torque on the demo trajectory, batch mode; cost of the whole tick and of\n"
+                "  the plant alone; error: max |q - q_ref| over every tick\n");
+    std::printf("open loop (OL): the arm hanging near (-pi/2, -pi/2), swinging under smooth zero-order-hold torques;\n"
+                "  plant cost; error: |q(10 s) - q_ref(10 s)|\n");
+    std::printf("q_ref: rk4 at 100 steps/tick; it differs from cvode-adams rtol 1e-13 (re-initialised each tick) by\n"
+                "  %.1e rad (CL) and %.1e rad (OL)\n\n",
+                max_deviation(r_ref, r_ref2), (ol_ref.q_end - ol_ref2.q_end).cwiseAbs().maxCoeff());
+    std::printf("%-32s %10s %7s %7s %9s %11s %9s | %9s %11s\n", "configuration", "CL us/tick", "min", "max",
+                "plant us", "CL max err", "rhs/tick", "OL us/tick", "OL end err");
     nlohmann::json out = nlohmann::json::array();
     for (const Candidate& cand : candidates) {
-      std::vector<double> us;
+      std::vector<double> us, plant_us, ol_us;
+      OpenLoop ol;
       Run last;
       for (int i = 0; i < repeats; ++i) {
         last = run_closed_loop(base, cand.s);
         us.push_back(last.result.wall_s * 1e6 / static_cast<double>(last.result.ticks));
+        plant_us.push_back(last.result.plant.mean_ns() * 1e-3);
+        ol = run_open_loop(base, cand.s);
+        ol_us.push_back(ol.us_per_tick);
       }
       std::sort(us.begin(), us.end());
+      std::sort(plant_us.begin(), plant_us.end());
+      std::sort(ol_us.begin(), ol_us.end());
+      const double ol_err = ol.ok ? (ol.q_end - ol_ref.q_end).cwiseAbs().maxCoeff() : INFINITY;
       const double err = max_deviation(last, r_ref);
+
       const double n = static_cast<double>(last.result.ticks);
       const double rhs = static_cast<double>(last.result.rhs_evals) / n;
       std::string note;
       if (last.result.reason != rrr::StopReason::kCompleted) note += "  closed loop: " + last.result.fault;
       const double steps = static_cast<double>(last.result.steps) / n;
-      std::printf("%-32s %11.2f %8.2f %8.2f %11.2e %9.2f %10.2f%s\n", cand.name.c_str(), us[us.size() / 2],
-                  us.front(), us.back(), err, rhs, steps, note.c_str());
+      std::printf("%-32s %10.2f %7.2f %7.2f %9.2f %11.2e %9.2f | %9.2f %11.2e%s\n", cand.name.c_str(),
+                  us[us.size() / 2], us.front(), us.back(), plant_us[plant_us.size() / 2], err, rhs,
+                  ol_us[ol_us.size() / 2], ol_err, note.c_str());
+      (void)steps;
       out.push_back({{"name", cand.name},
                      {"closed_loop_us_per_tick", {{"median", us[us.size() / 2]}, {"min", us.front()}, {"max", us.back()}}},
                      {"closed_loop_max_error_rad", err},
+                     {"open_loop_end_error_rad", ol_err},
+                     {"open_loop_us_per_tick", ol_us[ol_us.size() / 2]},
+                     {"plant_us_per_tick", plant_us[plant_us.size() / 2]},
                      {"rhs_evals_per_tick", rhs},
                      {"steps_per_tick", steps},
                      {"note", note}});

@@ -38,6 +38,7 @@ class ControlApp {
   bool done() const noexcept { return loop_done_.load(std::memory_order_acquire); }
   std::int64_t ticks_done() const noexcept { return loop_->ticks_done(); }
   std::int64_t published() const noexcept { return publisher_.published(); }
+  std::int64_t publish_failures() const noexcept { return publisher_.publish_failures(); }
   const CommandCounters& counters() const noexcept { return counters_; }
   /// Set by the real-time settings of the loop thread (empty if all applied).
   const std::string& warnings() const noexcept { return warnings_; }

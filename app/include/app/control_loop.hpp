@@ -85,6 +85,7 @@ struct LoopResult {
   std::int64_t events_dropped = 0;
   std::int64_t emergency_stop_seq = -1;
   DurationHistogram wake_latency, compute;
+  DurationHistogram plant;  ///< time in the plant's step_to() alone
   double wall_s = 0.0;
   double sim_s = 0.0;
   Vector3 err_sq_sum = Vector3::Zero(), err_max = Vector3::Zero(), final_error = Vector3::Zero();

@@ -56,6 +56,8 @@ class TelemetryPublisher {
   /// Drains what is left after `loop_done` and stops the thread.
   void finish();
   std::int64_t published() const noexcept { return published_.load(); }
+  /// publish() calls that LCM reported as failed (e.g. a full send buffer).
+  std::int64_t publish_failures() const noexcept { return failures_.load(); }
   /// After finish(): the final status, with the fault text if any.
   void publish_final(const std::string& fault) {
     fault_ = fault;
@@ -78,6 +80,7 @@ class TelemetryPublisher {
   std::thread thread_;
   std::atomic<bool> done_{false};
   std::atomic<std::int64_t> published_{0};
+  std::atomic<std::int64_t> failures_{0};
   std::atomic<std::int64_t> last_tick_{0};
   std::atomic<int> mode_{LoopEvent::kRunning};
   std::string fault_;

@@ -35,14 +35,15 @@ enum class IntegratorMethod {
 /// the integrator").
 struct IntegratorSettings {
   IntegratorMethod method = IntegratorMethod::kCvodeAdams;
-  double rtol = 1e-10;                ///< CVODE relative tolerance
-  double atol = 1e-12;                ///< CVODE absolute tolerance (rad, rad/s)
+  double rtol = 1e-11;                ///< CVODE relative tolerance
+  double atol = 1e-13;                ///< CVODE absolute tolerance (rad, rad/s)
   long max_steps_per_tick = 500;      ///< CVODE internal steps allowed per control period
   bool reinit_each_tick = true;       ///< CVodeReInit at every torque jump (drops the history)
   double initial_step = 0.0;          ///< first internal step after a (re)start, s; 0 = CVODE's estimate
   int max_order = 0;                  ///< CVODE maximum order; 0 = method default (Adams 12, BDF 5)
   bool analytic_jacobian = true;      ///< BDF: analytic Jacobian, else CVODE's difference quotients
   int rk4_substeps = 1;               ///< RK4 steps per control period
+  bool fused_vector_ops = true;       ///< CVODE: fused N_Vector operations (same results, fewer calls)
 };
 
 /// Parses "cvode-adams", "cvode-bdf", "rk4".
