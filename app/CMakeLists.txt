@@ -17,7 +17,11 @@ add_executable(rrr_control main.cpp)
 target_link_libraries(rrr_control PRIVATE rrr_lcm_bridge)
 target_compile_definitions(rrr_control PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")
 
-# Benchmarks (not part of the test suite): build/bin/bench_plant
-add_executable(bench_plant ${PROJECT_SOURCE_DIR}/tools/bench/bench_plant.cpp)
-target_link_libraries(bench_plant PRIVATE rrr_loop)
-target_compile_definitions(bench_plant PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")
+# Benchmarks (not part of the test suite; tools/bench/run_benchmarks.sh runs them all).
+foreach(b bench_plant bench_dynamics bench_loop bench_rt)
+  add_executable(${b} ${PROJECT_SOURCE_DIR}/tools/bench/${b}.cpp)
+  target_link_libraries(${b} PRIVATE rrr_loop)
+  target_compile_definitions(${b} PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")
+endforeach()
+add_executable(bench_subscriber ${PROJECT_SOURCE_DIR}/tools/bench/bench_subscriber.cpp)
+target_link_libraries(bench_subscriber PRIVATE rrr_lcm_types)

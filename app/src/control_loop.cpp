@@ -208,10 +208,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       break;
     }
     const TorqueSaturation sat = saturate(tau_cmd, c.limits);
-    const Vector3 qdd = forward_dynamics(c.plant, x.q, x.qd, sat.applied);
-    const std::int64_t plant_start = now_ns(CLOCK_MONOTONIC);
+    const std::int64_t plant_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
     const StepResult step = plant_->step_to(sat.applied, static_cast<double>(k + 1) * period);
-    r.plant.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start));
+    if (c.profile_plant) r.plant.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start));
     if (k >= c.faults.delay_tick && k < c.faults.delay_tick + c.faults.delay_count && c.faults.delay_tick >= 0) {
       busy_wait_ns(c.faults.delay_us * 1e3);
     }
@@ -245,32 +244,38 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     }
 
     if (telemetry_) {
-      TickSample s;
-      s.tick = k;
-      s.t = t;
-      s.utime = (wake / 1000) + epoch_offset_us;
-      copy3(s.q, x.q);
-      copy3(s.qd, x.qd);
-      copy3(s.qdd, qdd);
-      copy3(s.q_d, d.q);
-      copy3(s.qd_d, d.qd);
-      copy3(s.qdd_d, d.qdd);
-      copy3(s.tau_cmd, tau_cmd);
-      copy3(s.tau, sat.applied);
-      const Vector3 tip = tip_position(c.plant, x.q);
-      s.tip[0] = tip[0];
-      s.tip[1] = tip[1];
-      copy3(s.error, e);
-      s.wake_latency_ns = latency_ns;
-      s.compute_ns = compute_ns;
-      s.overruns = r.overruns;
-      s.dropped = r.telemetry_dropped;
-      s.steps = static_cast<std::int32_t>(step.stats.steps);
-      s.rhs_evals = static_cast<std::int32_t>(step.stats.rhs_evals);
-      if (c.batch) {
-        // Batch mode is not real time: wait for the consumer, lose nothing.
-        while (!telemetry_->try_push(s)) std::this_thread::yield();
-      } else if (!telemetry_->try_push(s)) {
+      // Filled in place in the ring's slot. Batch mode is not real time: it
+      // waits for the consumer and loses nothing; real time drops and counts.
+      TickSample* slot = telemetry_->try_claim();
+      while (!slot && c.batch) {
+        std::this_thread::yield();
+        slot = telemetry_->try_claim();
+      }
+      if (slot) {
+        TickSample& s = *slot;
+        s.tick = k;
+        s.t = t;
+        s.utime = (wake / 1000) + epoch_offset_us;
+        copy3(s.q, x.q);
+        copy3(s.qd, x.qd);
+        copy3(s.qdd, forward_dynamics(c.plant, x.q, x.qd, sat.applied));  // qdd under the applied torque
+        copy3(s.q_d, d.q);
+        copy3(s.qd_d, d.qd);
+        copy3(s.qdd_d, d.qdd);
+        copy3(s.tau_cmd, tau_cmd);
+        copy3(s.tau, sat.applied);
+        const Vector3 tip = tip_position(c.plant, x.q);
+        s.tip[0] = tip[0];
+        s.tip[1] = tip[1];
+        copy3(s.error, e);
+        s.wake_latency_ns = latency_ns;
+        s.compute_ns = compute_ns;
+        s.overruns = r.overruns;
+        s.dropped = r.telemetry_dropped;
+        s.steps = static_cast<std::int32_t>(step.stats.steps);
+        s.rhs_evals = static_cast<std::int32_t>(step.stats.rhs_evals);
+        telemetry_->commit();
+      } else {
         ++r.telemetry_dropped;
       }
     }

@@ -203,6 +203,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       s.number("duration_s", c.duration_s, 0.0, 1e6, true);
       s.boolean("batch", c.batch);
       s.integer("stop_after_consecutive_overruns", c.stop_after_consecutive_overruns, 0, 1000000000);
+      s.boolean("profile_plant", c.profile_plant);
       if (const json* r = s.take("realtime")) {
         Section rt(*r, "loop.realtime");
         rt.integer("fifo_priority", c.realtime.fifo_priority, 0, 99);

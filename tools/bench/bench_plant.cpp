@@ -34,6 +34,7 @@ Run run_closed_loop(rrr::LoopConfig c, const rrr::IntegratorSettings& s) {
   c.integrator = s;
   c.batch = true;
   c.progress = false;
+  c.profile_plant = true;
   rrr::SpscRing<rrr::TickSample> ring(static_cast<std::size_t>(c.ticks()) + 2);
   rrr::ControlLoop loop(c, &ring);
   std::atomic<bool> stop{false};

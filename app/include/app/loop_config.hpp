@@ -54,6 +54,7 @@ struct LoopConfig {
   bool batch = false;          ///< run as fast as possible, no sleeping
   RealtimeSettings realtime;
   long stop_after_consecutive_overruns = 0;  ///< 0 = count and continue
+  bool profile_plant = false;  ///< time the plant alone each tick (two more clock reads; summary "plant_us")
 
   RrrParameters plant;         ///< the simulated arm
   PlantState initial;          ///< initial q (rad), qd (rad/s)

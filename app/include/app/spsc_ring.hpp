@@ -43,6 +43,18 @@ class SpscRing {
     return true;
   }
 
+  /// Producer only: the next free slot to fill in place (no copy), or null
+  /// when full. commit() makes it visible to the consumer.
+  T* try_claim() noexcept {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_cache_ > mask_) {
+      tail_cache_ = tail_.load(std::memory_order_acquire);
+      if (head - tail_cache_ > mask_) return nullptr;
+    }
+    return &slots_[head & mask_];
+  }
+  void commit() noexcept { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
   /// Consumer only. False when empty.
   bool try_pop(T& out) noexcept {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);

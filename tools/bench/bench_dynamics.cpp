@@ -1,0 +1,84 @@
+// bench_dynamics: ns per evaluation of the closed-form forward dynamics for
+// each solve variant, and of the control laws. Prints a table, writes JSON.
+//
+//   bench_dynamics [--repeats N] [--json FILE]
+#include <Eigen/Dense>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "bench_common.hpp"
+#include "cli_args.hpp"
+#include "controller/computed_torque.hpp"
+#include "controller/pd_gravity.hpp"
+
+using namespace rrr;
+
+int main(int argc, char** argv) {
+  const cli::FlagSet flags(argc, argv, 1, {"--repeats", "--json"});
+  const int repeats = static_cast<int>(cli::parse_count(flags.get("--repeats", "7"), "--repeats"));
+  const RrrParameters p;
+  // Precomputed random states, so nothing is constant-folded.
+  constexpr int kStates = 1024;
+  std::vector<Vector3> q(kStates), qd(kStates), tau(kStates);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int i = 0; i < kStates; ++i) {
+    q[i] = Vector3(u(rng), u(rng), u(rng));
+    qd[i] = Vector3(u(rng), u(rng), u(rng));
+    tau[i] = Vector3(u(rng), u(rng), u(rng));
+  }
+  const long n = 2000000;
+  auto rhs = [&](int i) { return Vector3(tau[i] - velocity_terms(p, q[i], qd[i]) - gravity_terms(p, q[i])); };
+  struct Row {
+    const char* name;
+    bench::Stats s;
+  };
+  std::vector<Row> rows;
+  rows.push_back({"forward_dynamics (block solve)", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    bench::do_not_optimize(forward_dynamics(p, q[i & 1023], qd[i & 1023], tau[i & 1023]));
+                  })});
+  rows.push_back({"M, V, K + Matrix3d::inverse()", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    bench::do_not_optimize(Vector3(mass_matrix(p, q[k]).inverse() * rhs(k)));
+                  })});
+  rows.push_back({"M, V, K + ldlt()", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    bench::do_not_optimize(Vector3(mass_matrix(p, q[k]).ldlt().solve(rhs(k))));
+                  })});
+  rows.push_back({"M, V, K + partialPivLu()", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    bench::do_not_optimize(Vector3(mass_matrix(p, q[k]).partialPivLu().solve(rhs(k))));
+                  })});
+  rows.push_back({"inverse_dynamics", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    bench::do_not_optimize(inverse_dynamics(p, q[k], qd[k], tau[k]));
+                  })});
+  const ComputedTorqueController ct(p, JointGains{});
+  const PdGravityController pd(p, JointGains{});
+  DesiredState d;
+  rows.push_back({"computed-torque law", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    d.q = q[(k + 1) & 1023];
+                    bench::do_not_optimize(ct.compute(d, PlantState{q[k], qd[k]}));
+                  })});
+  rows.push_back({"PD + gravity law", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    d.q = q[(k + 1) & 1023];
+                    bench::do_not_optimize(pd.compute(d, PlantState{q[k], qd[k]}));
+                  })});
+  rows.push_back({"trig only (4 x sin/cos)", bench::time_ns_per_call(repeats, n, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    bench::do_not_optimize(std::cos(q[k][0]) + std::cos(q[k][1]) + std::cos(q[k][0] - q[k][1]) +
+                                           std::sin(q[k][0] - q[k][1]));
+                  })});
+  const double base = rows[0].s.median;
+  std::printf("%-34s %10s %8s %8s %14s\n", "dynamics evaluation", "ns median", "min", "max", "x block solve");
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : rows) {
+    std::printf("%-34s %10.1f %8.1f %8.1f %14.2f\n", r.name, r.s.median, r.s.min, r.s.max, r.s.median / base);
+    out.push_back({{"name", r.name}, {"ns", r.s.json()}, {"ratio_to_block_solve", r.s.median / base}});
+  }
+  if (flags.has("--json")) std::ofstream(flags.required("--json")) << out.dump(2) << "\n";
+  return 0;
+}

@@ -1,0 +1,126 @@
+// bench_loop: the whole tick in batch mode (controller + plant + checks +
+// telemetry hand-off to a ring drained by another thread), per integrator;
+// the batch real-time factor; the plant's share; heap allocations per tick
+// (malloc and operator new are counted in this binary); peak resident memory.
+//
+//   bench_loop [--repeats N] [--json FILE]
+#include <sys/resource.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <thread>
+
+#include "app/control_loop.hpp"
+#include "bench_common.hpp"
+#include "cli_args.hpp"
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void __libc_free(void*);
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_allocs{0};
+inline void count() {
+  if (g_armed.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+extern "C" void* malloc(size_t n) {
+  count();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t a, size_t b) {
+  count();
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) { __libc_free(p); }
+void* operator new(std::size_t n) {
+  count();
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+
+using namespace rrr;
+
+int main(int argc, char** argv) {
+  const cli::FlagSet flags(argc, argv, 1, {"--repeats", "--json", "--config"});
+  const int repeats = static_cast<int>(cli::parse_count(flags.get("--repeats", "5"), "--repeats"));
+  LoopConfig base = load_loop_config(flags.get("--config", RRR_DEFAULT_CONFIG));
+  base.batch = true;
+  base.progress = false;
+  base.profile_plant = false;  // the whole tick as in production; the plant is timed in a second run
+  nlohmann::json out = nlohmann::json::array();
+  std::printf("%-26s %-9s %11s %8s %8s %10s %11s %10s %12s\n", "integrator", "telemetry", "us/tick med", "min", "max",
+              "plant us", "tick/plant", "RT factor", "allocs/tick");
+  for (IntegratorMethod m : {IntegratorMethod::kRk4, IntegratorMethod::kCvodeAdams}) {
+    for (bool telemetry : {false, true}) {
+      std::vector<double> us, plant_us, rtf;
+      long allocs = 0, ticks = 0;
+      for (int r = 0; r < repeats; ++r) {
+        LoopConfig c = base;
+        c.integrator.method = m;
+        SpscRing<TickSample> ring(1 << 15);
+        ControlLoop loop(c, telemetry ? &ring : nullptr);
+        std::atomic<bool> stop{false}, done{false};
+        std::thread consumer;
+        if (telemetry) {
+          consumer = std::thread([&] {
+            TickSample s;
+            long n = 0;
+            while (!done.load() || ring.size()) {
+              while (ring.try_pop(s)) ++n;
+              std::this_thread::yield();
+            }
+            bench::do_not_optimize(n);
+          });
+        }
+        g_allocs = 0;
+        g_armed = true;
+        loop.run(stop);
+        g_armed = false;
+        done = true;
+        if (consumer.joinable()) consumer.join();
+        const LoopResult& res = loop.result();
+        ticks = res.ticks;
+        allocs = g_allocs.load();
+        us.push_back(res.wall_s * 1e6 / static_cast<double>(res.ticks));
+        rtf.push_back(res.sim_s / res.wall_s);
+        // The plant alone, from a profiled run of the same configuration.
+        LoopConfig cp = c;
+        cp.profile_plant = true;
+        ControlLoop profiled(cp, nullptr);
+        profiled.run(stop);
+        plant_us.push_back(profiled.result().plant.mean_ns() * 1e-3);
+      }
+      const auto s = bench::stats_of(us), sp = bench::stats_of(plant_us), sr = bench::stats_of(rtf);
+      const char* name = m == IntegratorMethod::kRk4 ? "rk4 (1 step/tick)" : "cvode-adams (default)";
+      std::printf("%-26s %-9s %11.3f %8.3f %8.3f %10.3f %11.2f %10.0f %12.4f\n", name, telemetry ? "ring" : "off",
+                  s.median, s.min, s.max, sp.median, s.median / sp.median, sr.median,
+                  static_cast<double>(allocs) / static_cast<double>(ticks));
+      out.push_back({{"integrator", name},
+                     {"telemetry", telemetry},
+                     {"us_per_tick", s.json()},
+                     {"plant_us_per_tick", sp.json()},
+                     {"tick_over_plant", s.median / sp.median},
+                     {"real_time_factor", sr.json()},
+                     {"allocations_per_tick", static_cast<double>(allocs) / static_cast<double>(ticks)}});
+    }
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("peak resident memory of this process: %.1f MiB\n", ru.ru_maxrss / 1024.0);
+  if (flags.has("--json")) {
+    std::ofstream(flags.required("--json")) << nlohmann::json{{"rows", out}, {"peak_rss_mib", ru.ru_maxrss / 1024.0}}.dump(2)
+                                            << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,131 @@
+// bench_rt: real-time timing at 1 kHz and 10 kHz. For each rate and
+// scheduling setting, in the same run: a bare clock_nanosleep loop (the
+// platform's limit) and the control loop; wake latency p50/p99/p99.9/max,
+// overruns, compute time; with and without a spin margin (and its CPU cost).
+//
+//   bench_rt [--seconds S] [--fifo PRIORITY] [--json FILE]
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <time.h>
+
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "app/control_loop.hpp"
+#include "bench_common.hpp"
+#include "cli_args.hpp"
+
+using namespace rrr;
+
+namespace {
+
+std::int64_t now_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+struct Timing {
+  DurationHistogram latency, compute;
+  long overruns = 0;
+  double spin_fraction = 0;  // share of wall time spent spinning
+};
+
+// The platform's own limit: sleep to absolute deadlines, nothing else.
+Timing bare_loop(double rate, double seconds, double spin_us) {
+  Timing t;
+  const std::int64_t period = static_cast<std::int64_t>(1e9 / rate);
+  const long n = static_cast<long>(rate * seconds);
+  const std::int64_t start = now_ns() + period;
+  std::int64_t spun = 0;
+  for (long k = 0; k < n; ++k) {
+    const std::int64_t deadline = start + k * period;
+    const std::int64_t wake_at = deadline - static_cast<std::int64_t>(spin_us * 1e3);
+    timespec ts{static_cast<time_t>(wake_at / 1000000000), static_cast<long>(wake_at % 1000000000)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    std::int64_t now = now_ns();
+    const std::int64_t spin_start = now;
+    while (now < deadline) now = now_ns();
+    spun += now - spin_start;
+    t.latency.record(static_cast<double>(now - deadline));
+    if (now_ns() > deadline + period) ++t.overruns;
+  }
+  t.spin_fraction = static_cast<double>(spun) / (static_cast<double>(n) * static_cast<double>(period));
+  return t;
+}
+
+Timing control_loop(const LoopConfig& base, double rate, double seconds, double spin_us) {
+  LoopConfig c = base;
+  c.rate_hz = rate;
+  c.duration_s = seconds;
+  c.batch = false;
+  c.progress = false;
+  c.realtime.spin_margin_us = spin_us;
+  ControlLoop loop(c, nullptr);
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  Timing t;
+  t.latency = loop.result().wake_latency;
+  t.compute = loop.result().compute;
+  t.overruns = loop.result().overruns;
+  return t;
+}
+
+nlohmann::json row_json(const char* what, double rate, double spin, const Timing& t) {
+  auto us = [](double ns) { return ns * 1e-3; };
+  return {{"what", what},
+          {"rate_hz", rate},
+          {"spin_margin_us", spin},
+          {"latency_us",
+           {{"p50", us(t.latency.percentile_ns(50))},
+            {"p99", us(t.latency.percentile_ns(99))},
+            {"p99_9", us(t.latency.percentile_ns(99.9))},
+            {"max", us(t.latency.max_ns())}}},
+          {"compute_us", {{"p50", us(t.compute.percentile_ns(50))}, {"p99", us(t.compute.percentile_ns(99))}}},
+          {"overruns", t.overruns},
+          {"spin_cpu_fraction", t.spin_fraction}};
+}
+
+void print_row(const char* what, double rate, double spin, const Timing& t) {
+  std::printf("%-13s %6.0f Hz spin %4.0f us | latency p50 %7.1f p99 %7.1f p99.9 %7.1f max %8.1f us | overruns %4ld",
+              what, rate, spin, t.latency.percentile_ns(50) * 1e-3, t.latency.percentile_ns(99) * 1e-3,
+              t.latency.percentile_ns(99.9) * 1e-3, t.latency.max_ns() * 1e-3, t.overruns);
+  if (t.compute.count()) std::printf(" | compute p50 %5.1f p99 %5.1f us", t.compute.percentile_ns(50) * 1e-3, t.compute.percentile_ns(99) * 1e-3);
+  if (spin > 0 && t.spin_fraction > 0) std::printf(" | spinning %.0f %% of a core", 100 * t.spin_fraction);
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const cli::FlagSet flags(argc, argv, 1, {"--seconds", "--fifo", "--json", "--config"});
+  const double seconds = cli::parse_number(flags.get("--seconds", "5"), "--seconds");
+  RealtimeSettings rt;
+  rt.fifo_priority = static_cast<int>(cli::parse_count(flags.get("--fifo", "80"), "--fifo"));
+  rt.lock_memory = true;
+  const LoopConfig base = load_loop_config(flags.get("--config", RRR_DEFAULT_CONFIG));
+  nlohmann::json out = nlohmann::json::array();
+  // Both loops run on one thread with the same scheduling settings.
+  std::thread worker([&] {
+    const std::string warnings = apply_realtime_settings(rt);
+    if (!warnings.empty()) std::fprintf(stderr, "%s", warnings.c_str());
+    std::printf("scheduling: SCHED_FIFO %d, mlockall, timer slack 1 ns; %.0f s per row\n", rt.fifo_priority, seconds);
+    for (double rate : {1000.0, 10000.0}) {
+      for (double spin : {0.0, rate == 1000.0 ? 150.0 : 30.0}) {
+        const Timing bare = bare_loop(rate, seconds, spin);
+        print_row("bare sleep", rate, spin, bare);
+        out.push_back(row_json("bare", rate, spin, bare));
+        const Timing loop = control_loop(base, rate, seconds, spin);
+        print_row("control loop", rate, spin, loop);
+        out.push_back(row_json("loop", rate, spin, loop));
+        const double ratio = loop.latency.percentile_ns(99) / std::max(1.0, bare.latency.percentile_ns(99));
+        std::printf("%-13s   p99 ratio loop/bare %.2f, overruns %ld vs %ld\n", "", ratio, loop.overruns, bare.overruns);
+      }
+    }
+  });
+  worker.join();
+  if (flags.has("--json")) std::ofstream(flags.required("--json")) << out.dump(2) << "\n";
+  return 0;
+}
