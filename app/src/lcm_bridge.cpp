@@ -155,8 +155,27 @@ CommandVerdict decode_command(const void* data, int size, const JointLimits& lim
 TelemetryPublisher::TelemetryPublisher(lcm::LCM* lcm, const LoopConfig& config, SpscRing<TickSample>& samples,
                                        SpscRing<LoopEvent>& events, const CommandCounters& counters,
                                        std::FILE* trace)
-    : lcm_(lcm), config_(config), samples_(samples), events_(events), counters_(counters), trace_(trace) {
-  batch_.samples.reserve(static_cast<std::size_t>(config.lcm.batch_size));
+    : lcm_(lcm),
+      config_(config),
+      samples_(samples),
+      events_(events),
+      counters_(counters),
+      trace_(trace),
+      batch_size_(config.lcm.effective_batch_size(config.rate_hz, config.batch)),
+      min_gap_(config.lcm.effective_max_messages_per_s(config.batch) > 0
+                   ? std::chrono::duration<double>(1.0 / config.lcm.effective_max_messages_per_s(config.batch))
+                   : std::chrono::duration<double>(0)) {
+  batch_.samples.reserve(static_cast<std::size_t>(batch_size_));
+}
+
+void TelemetryPublisher::pace() {
+  if (min_gap_.count() <= 0) return;
+  // Batch mode produces samples far faster than real time; spacing the
+  // messages lets UDP receivers (lcm-logger) keep up. The loop waits on the
+  // ring meanwhile, so nothing is lost.
+  next_send_ = std::max(next_send_, std::chrono::steady_clock::now());
+  std::this_thread::sleep_until(next_send_);
+  next_send_ += std::chrono::duration_cast<std::chrono::steady_clock::duration>(min_gap_);
 }
 
 TelemetryPublisher::~TelemetryPublisher() { finish(); }
@@ -186,6 +205,7 @@ void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted,
 
 void TelemetryPublisher::flush_batch() {
   if (batch_.samples.empty()) return;
+  pace();
   batch_.utime = wall_us();
   batch_.count = static_cast<std::int32_t>(batch_.samples.size());
   if (lcm_->publish(config_.lcm.batch_channel, &batch_) != 0) failures_.fetch_add(1);
@@ -201,14 +221,15 @@ void TelemetryPublisher::publish_sample(const TickSample& s) {
     std::fputc('\n', trace_);
   }
   if (!lcm_ || s.tick % config_.lcm.publish_every != 0) return;
-  if (config_.lcm.batch_size > 1) {
+  if (batch_size_ > 1) {
     batch_.samples.push_back(to_state_message(s));
-    if (static_cast<long>(batch_.samples.size()) >= config_.lcm.batch_size) {
+    if (static_cast<long>(batch_.samples.size()) >= batch_size_) {
       flush_batch();
       const rrr_msgs::loop_timing_t timing = to_timing_message(s, config_.period_s());
       if (lcm_->publish(config_.lcm.timing_channel, &timing) != 0) failures_.fetch_add(1);
     }
   } else {
+    pace();
     const rrr_msgs::arm_state_t state = to_state_message(s);
     if (lcm_->publish(config_.lcm.state_channel, &state) != 0) failures_.fetch_add(1);
     const rrr_msgs::loop_timing_t timing = to_timing_message(s, config_.period_s());
@@ -231,7 +252,7 @@ void TelemetryPublisher::run() {
       any = true;
       last_tick_.store(std::max<std::int64_t>(last_tick_.load(), e.tick));
       if (e.kind == LoopEvent::kStopped) {
-        if (lcm_ && config_.lcm.batch_size > 1) flush_batch();
+        if (lcm_ && batch_size_ > 1) flush_batch();
       }
       mode_.store(e.mode);
       publish_status(e.kind == LoopEvent::kCommandApplied ? e.seq : -1, true, "");
@@ -245,7 +266,7 @@ void TelemetryPublisher::run() {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
   }
-  if (lcm_ && config_.lcm.batch_size > 1) flush_batch();
+  if (lcm_ && batch_size_ > 1) flush_batch();
 }
 
 // --- CommandServer ------------------------------------------------------------

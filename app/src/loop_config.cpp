@@ -293,7 +293,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         if (field->empty() || field->size() > 200) throw ConfigError(s.child(key) + ": must be 1..200 characters");
       }
       s.integer("publish_every", c.lcm.publish_every, 1, 1000000);
-      s.integer("batch_size", c.lcm.batch_size, 1, 1000);
+      s.integer("batch_size", c.lcm.batch_size, 0, 200);
+      s.number("max_messages_per_s", c.lcm.max_messages_per_s, 0.0, 1e6);
     }
     if (const json* j = top.take("faults")) {
       Section s(*j, "faults");

@@ -56,8 +56,9 @@ Timing bare_loop(double rate, double seconds, double spin_us) {
   return t;
 }
 
-Timing control_loop(const LoopConfig& base, double rate, double seconds, double spin_us) {
+Timing control_loop(const LoopConfig& base, double rate, double seconds, double spin_us, IntegratorMethod m) {
   LoopConfig c = base;
+  c.integrator.method = m;
   c.rate_hz = rate;
   c.duration_s = seconds;
   c.batch = false;
@@ -117,11 +118,16 @@ int main(int argc, char** argv) {
         const Timing bare = bare_loop(rate, seconds, spin);
         print_row("bare sleep", rate, spin, bare);
         out.push_back(row_json("bare", rate, spin, bare));
-        const Timing loop = control_loop(base, rate, seconds, spin);
-        print_row("control loop", rate, spin, loop);
-        out.push_back(row_json("loop", rate, spin, loop));
-        const double ratio = loop.latency.percentile_ns(99) / std::max(1.0, bare.latency.percentile_ns(99));
-        std::printf("%-13s   p99 ratio loop/bare %.2f, overruns %ld vs %ld\n", "", ratio, loop.overruns, bare.overruns);
+        for (IntegratorMethod m : {IntegratorMethod::kCvodeAdams, IntegratorMethod::kRk4}) {
+          const char* name = m == IntegratorMethod::kRk4 ? "loop rk4" : "loop cvode";
+          const Timing loop = control_loop(base, rate, seconds, spin, m);
+          print_row(name, rate, spin, loop);
+          nlohmann::json row = row_json(name, rate, spin, loop);
+          const double ratio = loop.latency.percentile_ns(99) / std::max(1.0, bare.latency.percentile_ns(99));
+          row["p99_ratio_to_bare"] = ratio;
+          out.push_back(row);
+          std::printf("%-13s   p99 ratio to bare %.2f, overruns %ld vs %ld\n", "", ratio, loop.overruns, bare.overruns);
+        }
       }
     }
   });

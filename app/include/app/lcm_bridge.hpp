@@ -13,6 +13,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -70,6 +71,7 @@ class TelemetryPublisher {
   void run();
   void publish_sample(const TickSample& s);
   void flush_batch();
+  void pace();
 
   lcm::LCM* lcm_;
   const LoopConfig& config_;
@@ -85,6 +87,9 @@ class TelemetryPublisher {
   std::atomic<int> mode_{LoopEvent::kRunning};
   std::string fault_;
   rrr_msgs::arm_state_batch_t batch_;
+  long batch_size_;
+  std::chrono::duration<double> min_gap_;
+  std::chrono::steady_clock::time_point next_send_{};
 };
 
 class CommandServer {

@@ -45,7 +45,20 @@ struct LcmSettings {
   std::string command_channel = "RRR_COMMAND";      ///< command_t, received
   std::string status_channel = "RRR_STATUS";        ///< status_t
   long publish_every = 1;                           ///< publish every Nth tick
-  long batch_size = 1;                              ///< ticks per message (1: arm_state_t per tick)
+  /// Ticks per message (1: arm_state_t per tick). 0 = automatic: 1 up to
+  /// 2 kHz, rate / 1000 above (one message per ms), 100 in batch mode.
+  long batch_size = 0;
+  /// Most state messages per second (pacing); 0 = automatic: unlimited in
+  /// real time, 1000 in batch mode (so UDP receivers keep up).
+  double max_messages_per_s = 0;
+  long effective_batch_size(double rate_hz, bool batch) const noexcept {
+    if (batch_size > 0) return batch_size;
+    if (batch) return 100;
+    return rate_hz <= 2000.0 ? 1 : static_cast<long>(rate_hz / 1000.0 + 0.5);
+  }
+  double effective_max_messages_per_s(bool batch) const noexcept {
+    return max_messages_per_s > 0 ? max_messages_per_s : (batch ? 1000.0 : 0.0);
+  }
 };
 
 struct LoopConfig {
