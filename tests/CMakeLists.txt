@@ -31,7 +31,11 @@ rrr_add_test(test_task_space_goal controller)
 
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc)
-  rrr_add_test(${t} loop)
+  if(t STREQUAL "test_control_loop_alloc")
+    rrr_add_test(${t} "loop;alloc")  # replaces malloc: not under the sanitizers
+  else()
+    rrr_add_test(${t} loop)
+  endif()
   target_link_libraries(${t} PRIVATE rrr_loop)
   target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
 endforeach()
@@ -57,9 +61,30 @@ foreach(t test_lcm_messages test_lcm_telemetry)
   target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
 endforeach()
 
+rrr_add_test(test_spsc_ring ring)
+target_link_libraries(test_spsc_ring PRIVATE rrr_loop)
+
+if(RRR_NESTED)
+  return()
+endif()
+
 # Cross-process LCM inside a private network namespace (skipped, exit 77,
 # where namespaces cannot be created).
 add_test(NAME lcm_netns
   COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh ${CMAKE_CURRENT_SOURCE_DIR}/lcm_netns_run.sh
           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(lcm_netns PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+
+# Sanitizers: the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer,
+# and the threaded parts (ring, loop, publisher, command server) under
+# ThreadSanitizer, each in a build of its own (build-asan/, build-tsan/).
+add_test(NAME sanitizer_asan_ubsan
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/../build-asan address,undefined)
+add_test(NAME sanitizer_tsan
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/../build-tsan thread)
+set_tests_properties(sanitizer_asan_ubsan sanitizer_tsan PROPERTIES LABELS "sanitizer" TIMEOUT 1800 RUN_SERIAL TRUE)
+
+# Fuzzing (libFuzzer, clang), bounded: the configuration parser and the command decoder.
+add_test(NAME fuzz_config_and_command
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/../build-fuzz 60)
+set_tests_properties(fuzz_config_and_command PROPERTIES LABELS "fuzz" TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

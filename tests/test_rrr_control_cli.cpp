@@ -161,3 +161,11 @@ TEST_CASE("the golden scenario reproduces its stored reference trajectory", "[cl
   CHECK(worst_q < 1e-9);
   CHECK(worst_tau < 1e-7);
 }
+
+TEST_CASE("a number too large for a double is a configuration error, not a crash", "[cli][config]") {
+  // Found by fuzz_config: nlohmann::json throws out_of_range, not parse_error, for 1e999.
+  write("huge_number.json", R"({"loop": {"rate_hz": 1e999}})");
+  const Run r = run_control("--config huge_number.json --batch --quiet");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("not valid JSON") != std::string::npos);
+}
