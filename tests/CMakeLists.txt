@@ -44,6 +44,7 @@ rrr_add_test(test_rrr_control_cli cli)
 target_link_libraries(test_rrr_control_cli PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_rrr_control_cli PRIVATE
   RRR_CONTROL_EXE="$<TARGET_FILE:rrr_control>"
+  RRR_DEFAULT_CONFIG_PATH="${PROJECT_SOURCE_DIR}/app/config/default.json"
   RRR_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
   RRR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 add_dependencies(test_rrr_control_cli rrr_control)
@@ -56,10 +57,18 @@ add_custom_target(regenerate_golden
 
 # LCM: messages, in-process telemetry and commands (memq://).
 foreach(t test_lcm_messages test_lcm_telemetry)
-  rrr_add_test(${t} lcm)
+  if(t STREQUAL "test_lcm_telemetry")
+    rrr_add_test(${t} "lcm;memq")
+  else()
+    rrr_add_test(${t} lcm)
+  endif()
   target_link_libraries(${t} PRIVATE rrr_lcm_bridge)
   target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
 endforeach()
+
+rrr_add_test(test_faults "loop;faults")
+target_link_libraries(test_faults PRIVATE rrr_loop)
+target_compile_definitions(test_faults PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
 
 rrr_add_test(test_spsc_ring ring)
 target_link_libraries(test_spsc_ring PRIVATE rrr_loop)

@@ -169,3 +169,69 @@ TEST_CASE("a number too large for a double is a configuration error, not a crash
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("not valid JSON") != std::string::npos);
 }
+
+TEST_CASE("every key of the default configuration is type-checked and named (table from the file)", "[cli][config]") {
+  // Walk the shipped default configuration; for each leaf, substitute a value
+  // of the wrong type, and for each number a value out of any range (1e300 or
+  // -1e300), and expect exit 2 with the key path in the message.
+  std::ifstream in(RRR_DEFAULT_CONFIG_PATH);
+  std::stringstream text;
+  text << in.rdbuf();
+  const json config = json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+  const json flat = config.flatten();  // "/loop/rate_hz" -> 1000, ...
+  int checked = 0;
+  for (const auto& [pointer, value] : flat.items()) {
+    // "/trajectory/1/tip/0" -> "trajectory[1].tip[0]"
+    std::string key;
+    std::stringstream ss(pointer.substr(1));
+    std::string part;
+    while (std::getline(ss, part, '/')) {
+      if (!part.empty() && std::isdigit(static_cast<unsigned char>(part[0]))) key += "[" + part + "]";
+      else key += (key.empty() ? "" : ".") + part;
+    }
+    std::vector<json> bad = {value.is_string() ? json(5) : json("not the right type")};
+    if (value.is_number()) bad.push_back(value.get<double>() >= 0 ? -1e300 : 1e300);
+    for (const json& b : bad) {
+      json broken = flat;
+      broken[pointer] = b;
+      if (value.is_string() && pointer.find("url") != std::string::npos) continue;  // "" is a valid URL setting
+      write("every_key.json", broken.unflatten().dump());
+      const Run r = run_control("--config every_key.json --batch --quiet --summary ''");
+      INFO(pointer << " = " << b.dump() << "\nstderr: " << r.err);
+      CHECK(r.exit_code == 2);
+      // The message names the key (a waypoint's vector may be named by its element or as a whole).
+      const std::string whole = key.substr(0, key.find_last_of('[') == std::string::npos ? key.size() : key.rfind('['));
+      CHECK((r.err.find(key) != std::string::npos || r.err.find(whole) != std::string::npos));
+      ++checked;
+    }
+  }
+  CHECK(checked > 60);
+}
+
+TEST_CASE("SIGINT right after start-up still gives a summary and exit 0", "[cli][loop]") {
+  std::remove("sigint_summary.json");
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::freopen("sigint.out", "w", stdout);
+    std::freopen("sigint.err", "w", stderr);
+    execl(RRR_CONTROL_EXE, RRR_CONTROL_EXE, "--duration", "30", "--summary", "sigint_summary.json", "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  kill(pid, SIGINT);
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  const json s = json::parse(slurp("sigint_summary.json"));
+  CHECK(s["stop_reason"] == "signal");
+}
+
+TEST_CASE("a full disk for the summary is a clear error and the result is still printed", "[cli][loop]") {
+  const Run r = run_control("--batch --quiet --duration 0.2 --summary /dev/full");
+  CHECK(r.exit_code == 1);
+  CHECK(r.out.find("rrr_control summary") != std::string::npos);
+  CHECK(r.err.find("cannot write summary /dev/full") != std::string::npos);
+}
