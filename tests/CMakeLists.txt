@@ -8,6 +8,7 @@ function(rrr_add_test name label)
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain rrr_controller rrr_core)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # One label per binary: Catch2 2.13's discovery cannot pass a list of labels.
   catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${label}")
 endfunction()
 
@@ -32,7 +33,7 @@ rrr_add_test(test_task_space_goal controller)
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc)
   if(t STREQUAL "test_control_loop_alloc")
-    rrr_add_test(${t} "loop;alloc")  # replaces malloc: not under the sanitizers
+    rrr_add_test(${t} alloc)  # replaces malloc: not under the sanitizers
   else()
     rrr_add_test(${t} loop)
   endif()
@@ -58,7 +59,7 @@ add_custom_target(regenerate_golden
 # LCM: messages, in-process telemetry and commands (memq://).
 foreach(t test_lcm_messages test_lcm_telemetry)
   if(t STREQUAL "test_lcm_telemetry")
-    rrr_add_test(${t} "lcm;memq")
+    rrr_add_test(${t} memq)
   else()
     rrr_add_test(${t} lcm)
   endif()
@@ -66,7 +67,7 @@ foreach(t test_lcm_messages test_lcm_telemetry)
   target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
 endforeach()
 
-rrr_add_test(test_faults "loop;faults")
+rrr_add_test(test_faults faults)
 target_link_libraries(test_faults PRIVATE rrr_loop)
 target_compile_definitions(test_faults PRIVATE RRR_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/app/config/default.json")
 
@@ -83,6 +84,16 @@ add_test(NAME lcm_netns
   COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh ${CMAKE_CURRENT_SOURCE_DIR}/lcm_netns_run.sh
           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(lcm_netns PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+
+# Load and faults over LCM (namespace): 60 s at 1 kHz real time and at 10 kHz
+# batch with the logger, logger killed and restarted, a command storm.
+add_executable(command_storm command_storm.cpp)
+target_link_libraries(command_storm PRIVATE rrr_lcm_types)
+set_target_properties(command_storm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME lcm_load
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh ${CMAKE_CURRENT_SOURCE_DIR}/lcm_load_run.sh
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} 60)
+set_tests_properties(lcm_load PROPERTIES LABELS "lcm;netns;load" SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
 
 # Sanitizers: the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer,
 # and the threaded parts (ring, loop, publisher, command server) under

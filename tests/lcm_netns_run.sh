@@ -13,9 +13,13 @@ PY="$ROOT/.venv/bin/python"
 LCM_BIN="$("$PY" -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "bin"))')"
 rm -rf "$OUT" && mkdir -p "$OUT"
 export RRR_LCM_TYPES="$BUILD/lcm_gen"
+# The logger runs with a real-time priority where permitted, as one would on a
+# rig, so that a busy machine does not starve it into dropping datagrams.
+LOGGER="$LCM_BIN/lcm-logger"
+if chrt -f 10 true 2>/dev/null; then LOGGER="chrt -f 10 $LOGGER"; fi
 
 echo "== run 1: 5 s at 1 kHz with lcm-logger"
-"$LCM_BIN/lcm-logger" --quiet "$OUT/run1.lcmlog" & L=$!
+$LOGGER --quiet "$OUT/run1.lcmlog" & L=$!
 sleep 0.5
 "$BUILD/bin/rrr_control" --duration 5 --quiet --summary "$OUT/run1_summary.json" > "$OUT/run1.out"
 sleep 0.5
@@ -25,7 +29,7 @@ kill -TERM $L; wait $L || true
 "$PY" "$ROOT/tests/check_lcm_run.py" telemetry "$OUT/run1.lcmlog" "$OUT/run1_csv" "$OUT/run1_plots" "$OUT/run1_summary.json"
 
 echo "== run 2: commands from another process"
-"$LCM_BIN/lcm-logger" --quiet "$OUT/run2.lcmlog" & L=$!
+$LOGGER --quiet "$OUT/run2.lcmlog" & L=$!
 sleep 0.5
 set +e
 "$BUILD/bin/rrr_control" --duration 8 --quiet --summary "$OUT/run2_summary.json" > "$OUT/run2.out" & C=$!

@@ -277,6 +277,10 @@ CommandServer::CommandServer(lcm::LCM& lcm, const LoopConfig& config, SpscRing<L
     : lcm_(lcm), config_(config), commands_(commands), emergency_stop_(emergency_stop), counters_(counters),
       status_(status) {
   subscription_ = lcm_.subscribe(config_.lcm.command_channel, &CommandServer::on_message, this);
+  // LCM queues 30 messages per subscription by default and drops the rest
+  // silently when the handler falls behind: a burst of commands must instead
+  // be answered one by one (accepted, or rejected as "queue full").
+  subscription_->setQueueCapacity(100000);
 }
 
 CommandServer::~CommandServer() {

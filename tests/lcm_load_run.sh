@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Load and fault tests over LCM, inside a private network namespace
+# (tools/netns_run.sh; CTest: lcm_load, label "load"). About 90 s.
+#   1. 1 kHz for 60 s in real time with lcm-logger: every tick in the log.
+#   2. 10 kHz for 60 s in batch mode with lcm-logger: every tick in the log.
+#   3. lcm-logger killed and restarted mid-run: the loop publishes every tick.
+#   4. A command storm, 10,000 commands/s for 5 s: every command accepted or
+#      rejected with a reason, every accepted one applied.
+set -euo pipefail
+ROOT="$1"; BUILD="$2"; LONG="${3:-60}"
+OUT="$BUILD/tests/load_out"
+PY="$ROOT/.venv/bin/python"
+LCM_BIN="$("$PY" -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "bin"))')"
+rm -rf "$OUT" && mkdir -p "$OUT"
+export RRR_LCM_TYPES="$BUILD/lcm_gen"
+# The logger runs with a real-time priority where permitted, as one would on a
+# rig, so that a busy machine does not starve it into dropping datagrams.
+LOGGER="$LCM_BIN/lcm-logger"
+if chrt -f 10 true 2>/dev/null; then LOGGER="chrt -f 10 $LOGGER"; fi
+CTL="$BUILD/bin/rrr_control"
+check_log() {  # log summary
+  "$PY" - "$1" "$2" <<'PY'
+import json, sys, os
+sys.path.insert(0, os.path.join(os.environ["ROOT_DIR"], "tools"))
+import rrr_tools_common as common
+rrr_msgs = common.import_types()
+import lcm
+log, summary = sys.argv[1], json.load(open(sys.argv[2]))
+dec = common.decoders(rrr_msgs)
+ticks = []
+for e in lcm.EventLog(log, "r"):
+    k = dec.get(e.data[:8])
+    if k and k[0] in ("state", "state_batch"):
+        m = k[1](e.data)
+        ticks += [s.tick for s in (m.samples if k[0] == "state_batch" else [m])]
+n = summary["ticks"]
+print(f"  {os.path.basename(log)}: {len(ticks)} of {n} ticks logged; overruns {summary['overruns']}, "
+      f"ring dropped {summary['telemetry_dropped']}, publish failures {summary['telemetry_publish_failures']}")
+if ticks != list(range(n)):
+    sys.exit(f"check failed: {n - len(set(ticks))} ticks missing or out of order in {log}")
+PY
+}
+export ROOT_DIR="$ROOT"
+
+echo "== 1. 1 kHz, ${LONG} s, real time, with lcm-logger"
+$LOGGER --quiet "$OUT/rt1k.lcmlog" & L=$!; sleep 0.5
+"$CTL" --duration "$LONG" --quiet --summary "$OUT/rt1k.json" > /dev/null
+sleep 0.5; kill -TERM $L; wait $L || true
+check_log "$OUT/rt1k.lcmlog" "$OUT/rt1k.json"
+
+echo "== 2. 10 kHz, ${LONG} s, batch mode, with lcm-logger"
+$LOGGER --quiet "$OUT/batch10k.lcmlog" & L=$!; sleep 0.5
+"$CTL" --rate 10000 --duration "$LONG" --batch --quiet --summary "$OUT/batch10k.json" > /dev/null
+sleep 0.5; kill -TERM $L; wait $L || true
+check_log "$OUT/batch10k.lcmlog" "$OUT/batch10k.json"
+
+echo "== 3. lcm-logger killed at 2 s and restarted at 3 s"
+$LOGGER --quiet "$OUT/kill_a.lcmlog" & L=$!; sleep 0.5
+"$CTL" --duration 6 --quiet --summary "$OUT/kill.json" > /dev/null & C=$!
+sleep 2; kill -KILL $L; wait $L 2>/dev/null || true
+sleep 1; $LOGGER --quiet "$OUT/kill_b.lcmlog" & L=$!
+wait $C
+sleep 0.5; kill -TERM $L; wait $L || true
+"$PY" - "$OUT/kill.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+print(f"  published {s['telemetry_published']} of {s['ticks']} ticks; ring dropped {s['telemetry_dropped']}, "
+      f"publish failures {s['telemetry_publish_failures']}, overruns {s['overruns']}")
+if s["telemetry_published"] != s["ticks"] or s["telemetry_dropped"] or s["telemetry_publish_failures"]:
+    sys.exit("check failed: the loop lost telemetry of its own while the logger restarted")
+PY
+
+echo "== 4. command storm: 10,000 commands/s for 5 s"
+"$CTL" --duration 8 --quiet --summary "$OUT/storm.json" > /dev/null & C=$!
+sleep 1
+"$BUILD/tests/command_storm" 10000 5 > "$OUT/storm_sent.json"
+wait $C
+"$PY" - "$OUT/storm.json" "$OUT/storm_sent.json" <<'PY'
+import json, sys
+s, sent = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+c = s["commands"]
+answered = c["accepted"] + c["rejected"] + c["malformed"]
+print(f"  sent {sent['sent']} ({sent['valid']} valid): accepted {c['accepted']}, applied {c['applied']}, "
+      f"rejected {c['rejected']}, malformed {c['malformed']}; overruns {s['overruns']} in {s['ticks']} ticks")
+if s["stop_reason"] != "completed":
+    sys.exit(f"check failed: stop reason {s['stop_reason']}")
+if answered != sent["sent"]:
+    sys.exit(f"check failed: {sent['sent'] - answered} commands neither accepted nor rejected (lost on the way in)")
+if c["applied"] != c["accepted"]:
+    sys.exit(f"check failed: {c['accepted'] - c['applied']} accepted commands not applied")
+if c["rejected"] < sent["invalid"]:
+    sys.exit("check failed: invalid commands were accepted")
+PY
+echo "lcm_load: all checks passed"
