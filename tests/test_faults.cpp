@@ -8,10 +8,15 @@ using namespace rrr;
 
 namespace {
 
+// A slow real-time loop (200 Hz, RK4): its natural jitter, even under the
+// sanitizers on a loaded machine, is far below a period, so every overrun in
+// these tests is one that was injected (or its direct consequence).
 LoopConfig realtime(double seconds) {
   LoopConfig c = test::default_config();
   c.batch = false;
   c.duration_s = seconds;
+  c.rate_hz = 200.0;
+  c.integrator.method = IntegratorMethod::kRk4;
   return c;
 }
 
@@ -30,38 +35,37 @@ long overruns_in(SpscRing<TickSample>& ring, double period_ns, std::vector<TickS
 }  // namespace
 
 TEST_CASE("injected overruns are counted exactly and the loop returns to its grid", "[faults][overrun]") {
-  LoopConfig c = realtime(0.5);
+  LoopConfig c = realtime(1.0);
   c.faults.delay_tick = 100;
   c.faults.delay_count = 3;
-  c.faults.delay_us = 1200;  // 1.2 periods each: ticks 100, 101, 102 finish late
+  c.faults.delay_us = 6000;  // 1.2 periods each: ticks 100, 101, 102 finish late
   SpscRing<TickSample> ring(1024);
   const LoopResult r = test::run_batch(c, &ring);
   std::vector<TickSample> samples;
-  const long recomputed = overruns_in(ring, 1e6, &samples);
+  const long recomputed = overruns_in(ring, 5e6, &samples);
   REQUIRE(r.reason == StopReason::kCompleted);
-  CHECK(r.ticks == 500);
+  CHECK(r.ticks == 200);
   // The summary's count is the number of ticks that really finished late ...
   CHECK(r.overruns == recomputed);
   // ... which includes the three injected ones.
   CHECK(r.overruns >= 3);
   CHECK(r.max_consecutive_overruns >= 3);
   // Phase kept: deadlines stay on the grid, so 50 ticks later the loop is on time again.
-  REQUIRE(samples.size() == 500);
-  CHECK(samples[150].wake_latency_ns < 1e6);
-  CHECK(samples[101].wake_latency_ns > 0.1e6);  // the tick after an injected delay started late
+  REQUIRE(samples.size() == 200);
+  CHECK(samples[150].wake_latency_ns < 5e6);
+  CHECK(samples[101].wake_latency_ns > 0.5e6);  // the tick after an injected delay started late
 }
 
 TEST_CASE("the overrun policy stops after N consecutive overruns", "[faults][overrun]") {
-  LoopConfig c = realtime(1.0);
-  c.faults.delay_tick = 200;
+  LoopConfig c = realtime(2.0);
+  c.faults.delay_tick = 100;
   c.faults.delay_count = 10;
-  c.faults.delay_us = 1500;
+  c.faults.delay_us = 7500;  // 1.5 periods
   c.stop_after_consecutive_overruns = 4;
   const LoopResult r = test::run_batch(c);
   CHECK(r.reason == StopReason::kOverruns);
   CHECK(r.max_consecutive_overruns == 4);
-  CHECK(r.ticks <= 204 + 1);
-  CHECK(r.ticks >= 200);
+  CHECK(r.ticks == 104);  // ticks 100..103 overran; the loop stopped after the fourth
   CHECK(r.fault == "4 consecutive overruns (limit 4)");
   CHECK(r.final_torque.isZero());
 }
