@@ -83,9 +83,9 @@ TEMPLATE_TEST_CASE_SIG("energy is conserved with zero torque and no friction ove
     REQUIRE(plant->step_to(Vector3::Zero(), k * 1e-3).ok);
     worst = std::max(worst, std::abs(energy(p, plant->state()) - e0));
   }
-  // Measured here (E0 = 1.78 J): see the README's integrator table; the
-  // bound is about 10x the measured drift of each method.
-  const double bound = method == IntegratorMethod::kRk4 ? 1e-7 : method == IntegratorMethod::kCvodeAdams ? 1e-5 : 1e-4;
+  // Measured here (E0 = 1.78 J): adams 8.6e-8 J, bdf 2.6e-7 J, rk4 2.7e-8 J;
+  // the bounds are about 10x those.
+  const double bound = method == IntegratorMethod::kRk4 ? 3e-7 : method == IntegratorMethod::kCvodeAdams ? 1e-6 : 3e-6;
   INFO(integrator_method_name(method) << ": worst energy drift " << worst << " J of " << e0 << " J");
   WARN(integrator_method_name(method) << ": worst energy drift over 10 s " << worst << " J of " << e0 << " J");
   CHECK(worst < bound);

@@ -2,6 +2,8 @@
 // scheduling setting, in the same run: a bare clock_nanosleep loop (the
 // platform's limit) and the control loop; wake latency p50/p99/p99.9/max,
 // overruns, compute time; with and without a spin margin (and its CPU cost).
+// The machine's noise changes from second to second, so the three loops are
+// interleaved in rounds of one second and each one's rounds are merged.
 //
 //   bench_rt [--seconds S] [--fifo PRIORITY] [--json FILE]
 #include <sched.h>
@@ -112,15 +114,29 @@ int main(int argc, char** argv) {
   std::thread worker([&] {
     const std::string warnings = apply_realtime_settings(rt);
     if (!warnings.empty()) std::fprintf(stderr, "%s", warnings.c_str());
-    std::printf("scheduling: SCHED_FIFO %d, mlockall, timer slack 1 ns; %.0f s per row\n", rt.fifo_priority, seconds);
+    std::printf("scheduling: SCHED_FIFO %d, mlockall, timer slack 1 ns; %.0f s per row, in 1 s rounds interleaved\n",
+                rt.fifo_priority, seconds);
     for (double rate : {1000.0, 10000.0}) {
       for (double spin : {0.0, rate == 1000.0 ? 150.0 : 30.0}) {
-        const Timing bare = bare_loop(rate, seconds, spin);
+        Timing bare, loops[2];
+        const IntegratorMethod methods[2] = {IntegratorMethod::kCvodeAdams, IntegratorMethod::kRk4};
+        const int rounds = std::max(1, static_cast<int>(seconds));
+        for (int round = 0; round < rounds; ++round) {
+          auto add = [](Timing& into, const Timing& t) {
+            into.latency.merge(t.latency);
+            into.compute.merge(t.compute);
+            into.overruns += t.overruns;
+            into.spin_fraction += t.spin_fraction;
+          };
+          add(bare, bare_loop(rate, seconds / rounds, spin));
+          for (int i = 0; i < 2; ++i) add(loops[i], control_loop(base, rate, seconds / rounds, spin, methods[i]));
+        }
+        bare.spin_fraction /= rounds;
         print_row("bare sleep", rate, spin, bare);
         out.push_back(row_json("bare", rate, spin, bare));
-        for (IntegratorMethod m : {IntegratorMethod::kCvodeAdams, IntegratorMethod::kRk4}) {
-          const char* name = m == IntegratorMethod::kRk4 ? "loop rk4" : "loop cvode";
-          const Timing loop = control_loop(base, rate, seconds, spin, m);
+        for (int i = 0; i < 2; ++i) {
+          const char* name = methods[i] == IntegratorMethod::kRk4 ? "loop rk4" : "loop cvode";
+          const Timing& loop = loops[i];
           print_row(name, rate, spin, loop);
           nlohmann::json row = row_json(name, rate, spin, loop);
           const double ratio = loop.latency.percentile_ns(99) / std::max(1.0, bare.latency.percentile_ns(99));

@@ -30,6 +30,14 @@ class DurationHistogram {
     if (ns > max_) max_ = ns;
   }
 
+  /// Adds another histogram's samples (for runs measured in several rounds).
+  void merge(const DurationHistogram& o) noexcept {
+    for (int b = 0; b < kBins; ++b) bins_[b] += o.bins_[b];
+    count_ += o.count_;
+    sum_ += o.sum_;
+    if (o.max_ > max_) max_ = o.max_;
+  }
+
   std::uint64_t count() const noexcept { return count_; }
   double max_ns() const noexcept { return max_; }
   double mean_ns() const noexcept { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
