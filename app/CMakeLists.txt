@@ -23,5 +23,6 @@ foreach(b bench_plant bench_dynamics bench_loop bench_rt)
   target_link_libraries(${b} PRIVATE rrr_loop)
   target_compile_definitions(${b} PRIVATE RRR_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/default.json")
 endforeach()
+target_include_directories(bench_loop PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # alloc_counter.hpp
 add_executable(bench_subscriber ${PROJECT_SOURCE_DIR}/tools/bench/bench_subscriber.cpp)
 target_link_libraries(bench_subscriber PRIVATE rrr_lcm_types)

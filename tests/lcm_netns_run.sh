@@ -9,14 +9,9 @@ set -euo pipefail
 ROOT="$1"
 BUILD="$2"
 OUT="$BUILD/tests/netns_out"
-PY="$ROOT/.venv/bin/python"
-LCM_BIN="$("$PY" -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "bin"))')"
+source "$ROOT/tools/lcm_env.sh"  # PY, LCM_BIN, LOGGER
 rm -rf "$OUT" && mkdir -p "$OUT"
 export RRR_LCM_TYPES="$BUILD/lcm_gen"
-# The logger runs with a real-time priority where permitted, as one would on a
-# rig, so that a busy machine does not starve it into dropping datagrams.
-LOGGER="$LCM_BIN/lcm-logger"
-if chrt -f 10 true 2>/dev/null; then LOGGER="chrt -f 10 $LOGGER"; fi
 
 echo "== run 1: 5 s at 1 kHz with lcm-logger"
 $LOGGER --quiet "$OUT/run1.lcmlog" & L=$!

@@ -8,8 +8,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 DURATION="${1:-10}"
 OUT="$(mkdir -p "${2:-out}" && cd "${2:-out}" && pwd)"
-PY="$ROOT/.venv/bin/python"
-LCM_BIN="$("$PY" -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "bin"))')"
+source "$ROOT/tools/lcm_env.sh"  # PY, LCM_BIN, LOGGER
 [ -x "$ROOT/build/bin/rrr_control" ] || { echo "demo: build first (see README)" >&2; exit 2; }
 rm -f "$OUT/run.lcmlog"
 
@@ -17,7 +16,7 @@ rm -f "$OUT/run.lcmlog"
 # SIGTERM reaches it and it closes the log cleanly.
 set +e
 "$ROOT/tools/netns_run.sh" sh -c "
-  '$LCM_BIN/lcm-logger' --quiet '$OUT/run.lcmlog' & L=\$!
+  $LOGGER --quiet '$OUT/run.lcmlog' & L=\$!
   sleep 0.5
   '$ROOT/build/bin/rrr_control' --duration '$DURATION' --summary '$OUT/summary.json'; rc=\$?
   sleep 0.3; kill -TERM \$L; wait \$L

@@ -17,37 +17,7 @@
 #include "bench_common.hpp"
 #include "cli_args.hpp"
 
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocs{0};
-inline void count() {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-extern "C" void* malloc(size_t n) {
-  count();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t a, size_t b) {
-  count();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  count();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-void* operator new(std::size_t n) {
-  count();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+#include "alloc_counter.hpp"  // tests/: counts malloc and operator new in this binary
 
 using namespace rrr;
 
@@ -83,15 +53,15 @@ int main(int argc, char** argv) {
             bench::do_not_optimize(n);
           });
         }
-        g_allocs = 0;
-        g_armed = true;
-        loop.run(stop);
-        g_armed = false;
+        {
+          test::AllocationScope scope;
+          loop.run(stop);
+          allocs = scope.count();
+        }
         done = true;
         if (consumer.joinable()) consumer.join();
         const LoopResult& res = loop.result();
         ticks = res.ticks;
-        allocs = g_allocs.load();
         us.push_back(res.wall_s * 1e6 / static_cast<double>(res.ticks));
         rtf.push_back(res.sim_s / res.wall_s);
         // The plant alone, from a profiled run of the same configuration.

@@ -6,8 +6,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="$1"; OUT="$2"; S1="${3:-60}"; S10="${4:-10}"
-PY="$ROOT/.venv/bin/python"
-LCM_BIN="$("$PY" -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "bin"))')"
+source "$ROOT/tools/lcm_env.sh"  # PY, LCM_BIN, LOGGER
 mkdir -p "$OUT"
 run_case() {  # rate seconds batch integrator
   local rate=$1 secs=$2 batch=$3 integ=$4 name="telemetry_${1}hz_batch${3}_${4}"
@@ -19,7 +18,7 @@ run_case() {  # rate seconds batch integrator
   "output": {"summary_json": "$OUT/$name.summary.json", "progress": false} }
 CFG
   "$ROOT/tools/netns_run.sh" sh -c "
-    '$LCM_BIN/lcm-logger' --quiet '$OUT/$name.lcmlog' & L=\$!
+    $LOGGER --quiet '$OUT/$name.lcmlog' & L=\$!
     '$BUILD/bin/bench_subscriber' $(awk "BEGIN{print $secs + 3}") > '$OUT/$name.sub.json' & S=\$!
     sleep 1
     '$BUILD/bin/rrr_control' --config '$OUT/$name.json.cfg' > /dev/null
