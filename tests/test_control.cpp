@@ -26,6 +26,8 @@ TEST_CASE("with 20 % mass mismatch the tracking error stays bounded", "[control]
   // over-estimated gravity (computed torque has no integral action), against 4.4e-5 rad
   // with a perfect model.
   INFO("max error " << r.err_max.transpose());
+  WARN("20 % mass mismatch: max tracking error " << r.err_max.transpose() << " rad, final " << r.final_error.transpose()
+                                                 << " rad (README figures)");
   CHECK(r.err_max.maxCoeff() < 2e-2);
   CHECK(r.err_max.maxCoeff() > 1e-5);  // the mismatch is visible
   const LoopResult perfect = test::run_batch(test::default_config());
@@ -62,6 +64,8 @@ TEST_CASE("PD plus gravity tracks worse than computed torque on the same traject
   const LoopResult r_ct = test::run_batch(ct), r_pd = test::run_batch(pd);
   REQUIRE(r_pd.reason == StopReason::kCompleted);
   INFO("computed torque max " << r_ct.err_max.transpose() << ", PD+g max " << r_pd.err_max.transpose());
+  WARN("max tracking error: computed torque " << r_ct.err_max.maxCoeff() << " rad, PD + gravity "
+                                              << r_pd.err_max.maxCoeff() << " rad (README figures)");
   CHECK(r_pd.err_max.maxCoeff() > 10 * r_ct.err_max.maxCoeff());
 }
 
