@@ -164,7 +164,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     }
     if (channels_.commands) {
       // At most 8 commands per tick keep the tick's cost bounded; the rest wait.
-      LoopCommand cmd;
+      LoopCommand& cmd = command_scratch_;  // a member: no 2 kB to construct per tick
       bool stop_requested = false;
       for (int n = 0; n < 8 && channels_.commands->try_pop(cmd); ++n) {
         if (apply_command(cmd, t, x)) {
@@ -292,7 +292,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const LimitCheck lc = check_limits(plant_->state(), c.limits);
     if (lc.violation != LimitViolation::kNone) {
       fault_kind_ = kLimit;
-      fault_joint_ = lc.joint * 10 + static_cast<int>(lc.violation);
+      fault_limit_ = lc;
       fault_tick_ = k;
       r.reason = StopReason::kFault;
       ++k;
@@ -330,8 +330,8 @@ void ControlLoop::finish_fault_text() {
     case kNanState: os << "non-finite plant state at tick " << fault_tick_; break;
     case kNanTorque: os << "non-finite commanded torque at tick " << fault_tick_; break;
     case kLimit: {
-      const int joint = fault_joint_ / 10 + 1;
-      const auto v = static_cast<LimitViolation>(fault_joint_ % 10);
+      const int joint = fault_limit_.joint + 1;
+      const LimitViolation v = fault_limit_.violation;
       os << "joint " << joint << " "
          << (v == LimitViolation::kVelocity ? "velocity above qd_max"
                                             : v == LimitViolation::kPositionLow ? "position below q_min"

@@ -113,7 +113,7 @@ class ControlLoop {
   const LoopConfig& config() const noexcept { return config_; }
 
  private:
-  void finish_fault_text() ;
+  void finish_fault_text();
 
   void emit(LoopEvent::Kind kind, LoopEvent::Mode mode, std::int64_t tick, std::int64_t seq) noexcept;
   bool apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
@@ -127,7 +127,9 @@ class ControlLoop {
   LoopResult result_;
   std::atomic<std::int64_t> ticks_done_{0};
   // Fault details recorded on the RT thread as plain values; text built later.
-  int fault_kind_ = 0, fault_joint_ = -1, fault_flag_ = 0;
+  int fault_kind_ = 0, fault_flag_ = 0;
+  LimitCheck fault_limit_;
+  LoopCommand command_scratch_;
   std::int64_t fault_tick_ = -1;
 };
 
