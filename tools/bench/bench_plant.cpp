@@ -116,6 +116,11 @@ int main(int argc, char** argv) {
         {"adams rtol1e-10 reinit", mk(M::kCvodeAdams, 1e-10, 1e-12, true)},
         {"adams rtol1e-11 reinit (default)", mk(M::kCvodeAdams, 1e-11, 1e-13, true)},
         {"adams rtol1e-12 reinit", mk(M::kCvodeAdams, 1e-12, 1e-14, true)},
+        {"adams rtol1e-11 reinit, no fused ops", [&] {
+           auto x = mk(M::kCvodeAdams, 1e-11, 1e-13, true);
+           x.fused_vector_ops = false;
+           return x;
+         }()},
         {"adams rtol1e-9 reinit", mk(M::kCvodeAdams, 1e-9, 1e-11, true)},
         {"adams rtol1e-9 keep", mk(M::kCvodeAdams, 1e-9, 1e-11, false)},
         {"adams rtol1e-8 reinit h0=2.5e-4", mk(M::kCvodeAdams, 1e-8, 1e-10, true, 2.5e-4)},
