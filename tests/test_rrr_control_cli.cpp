@@ -43,6 +43,29 @@ std::vector<std::vector<double>> read_csv(const std::string& path) {
   return rows;
 }
 
+// Starts a 30 s real-time run in the background (stdout and stderr to
+// NAME.out / NAME.err, summary to NAME_summary.json); returns its pid.
+pid_t start_long_run(const std::string& name) {
+  std::remove((name + "_summary.json").c_str());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen((name + ".out").c_str(), "w", stdout);
+    std::freopen((name + ".err").c_str(), "w", stderr);
+    const std::string summary = name + "_summary.json";
+    execl(RRR_CONTROL_EXE, RRR_CONTROL_EXE, "--duration", "30", "--summary", summary.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for it; its exit code, or -1 if it did not exit normally.
+int wait_exit_code(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
 }  // namespace
 
 TEST_CASE("the default configuration in batch mode exits 0 with a sane summary", "[cli][loop]") {
@@ -109,23 +132,12 @@ TEST_CASE("bad flags exit 2 with a usage error", "[cli][config]") {
 }
 
 TEST_CASE("SIGTERM mid-run stops within a period, writes the summary and exits 0", "[cli][loop]") {
-  std::remove("sigterm_summary.json");
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    std::freopen("sigterm.out", "w", stdout);
-    std::freopen("sigterm.err", "w", stderr);
-    execl(RRR_CONTROL_EXE, RRR_CONTROL_EXE, "--duration", "30", "--summary", "sigterm_summary.json", "--quiet",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_long_run("sigterm");
+  REQUIRE(pid > 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   REQUIRE(kill(pid, SIGTERM) == 0);
   kill(pid, SIGTERM);  // a second signal while stopping must not corrupt the output
-  int status = 0;
-  REQUIRE(waitpid(pid, &status, 0) == pid);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(wait_exit_code(pid) == 0);
   const json s = json::parse(slurp("sigterm_summary.json"));
   CHECK(s["stop_reason"] == "signal");
   CHECK(s["ticks"].get<long>() > 100);
@@ -209,22 +221,11 @@ TEST_CASE("every key of the default configuration is type-checked and named (tab
 }
 
 TEST_CASE("SIGINT right after start-up still gives a summary and exit 0", "[cli][loop]") {
-  std::remove("sigint_summary.json");
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    std::freopen("sigint.out", "w", stdout);
-    std::freopen("sigint.err", "w", stderr);
-    execl(RRR_CONTROL_EXE, RRR_CONTROL_EXE, "--duration", "30", "--summary", "sigint_summary.json", "--quiet",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_long_run("sigint");
+  REQUIRE(pid > 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(60));
-  kill(pid, SIGINT);
-  int status = 0;
-  REQUIRE(waitpid(pid, &status, 0) == pid);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+  REQUIRE(kill(pid, SIGINT) == 0);
+  CHECK(wait_exit_code(pid) == 0);
   const json s = json::parse(slurp("sigint_summary.json"));
   CHECK(s["stop_reason"] == "signal");
 }
