@@ -29,12 +29,13 @@ T* check_ptr(T* ptr, const char* call) {
 
 }  // namespace
 
-CvodePlant::CvodePlant(const ArmModel& model, const IntegratorSettings& s, double t0, const PlantState& x0)
-    : model_(model.clone()), n_(model.dof()), s_(s), tau_(JointVector::Zero(model.dof())), t_(t0), x_(x0) {
+CvodePlant::CvodePlant(const ArmModel& model, const IntegratorSettings& s, double t0, const PlantState& x0,
+                       const PlantOptions& options)
+    : dyn_(model, options), n_(model.dof()), m_(dyn_.size()), s_(s), t_(t0), x_(x0) {
   try {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     load_state_into_y();
-    y_ = check_ptr(N_VMake_Serial(2 * n_, y_storage_.data(), ctx_), "N_VMake_Serial");
+    y_ = check_ptr(N_VMake_Serial(m_, y_storage_.data(), ctx_), "N_VMake_Serial");
     // Fused vector operations (linear combinations in one pass): fewer calls
     // through the N_Vector table per internal step; CVODE clones y for its
     // own vectors, so they inherit the setting.
@@ -50,8 +51,13 @@ CvodePlant::CvodePlant(const ArmModel& model, const IntegratorSettings& s, doubl
     check_flag(CVodeSetMaxNumSteps(cvode_, s.max_steps_per_tick), "CVodeSetMaxNumSteps");
     if (s.max_order > 0) check_flag(CVodeSetMaxOrd(cvode_, s.max_order), "CVodeSetMaxOrd");
     if (s.initial_step > 0) check_flag(CVodeSetInitStep(cvode_, s.initial_step), "CVodeSetInitStep");
+    if (dyn_.stick_slip()) {
+      // One root function per joint: its velocity while it slips, its margin
+      // to breakaway while it sticks (plant_dynamics.hpp).
+      check_flag(CVodeRootInit(cvode_, n_, &CvodePlant::roots), "CVodeRootInit");
+    }
     if (bdf) {
-      A_ = check_ptr(SUNDenseMatrix(2 * n_, 2 * n_, ctx_), "SUNDenseMatrix");
+      A_ = check_ptr(SUNDenseMatrix(m_, m_, ctx_), "SUNDenseMatrix");
       ls_ = check_ptr(SUNLinSol_Dense(y_, A_, ctx_), "SUNLinSol_Dense");
       check_flag(CVodeSetLinearSolver(cvode_, ls_, A_), "CVodeSetLinearSolver");
       // Always our own Jacobian function: analytic where the model has
@@ -64,7 +70,7 @@ CvodePlant::CvodePlant(const ArmModel& model, const IntegratorSettings& s, doubl
       nls_ = check_ptr(SUNNonlinSol_FixedPoint(y_, 0, ctx_), "SUNNonlinSol_FixedPoint");
       check_flag(CVodeSetNonlinearSolver(cvode_, nls_), "CVodeSetNonlinearSolver");
     }
-    restart_pending_ = false;
+    restart_pending_ = true;
     // CVODE sets up the linear solver lazily, allocating inside the first
     // CVode() call (cvLsInitialize clones the matrix). Take one tiny step
     // now, at start-up, and restart from x0, so no tick ever allocates.
@@ -95,46 +101,77 @@ void CvodePlant::release() noexcept {
   ctx_ = nullptr;
 }
 
-void CvodePlant::load_state_into_y() noexcept {
-  for (int i = 0; i < n_; ++i) {
-    y_storage_[i] = x_.q[i];
-    y_storage_[n_ + i] = x_.qd[i];
-  }
-}
+void CvodePlant::load_state_into_y() noexcept { dyn_.pack(x_, y_storage_.data()); }
 
 void CvodePlant::reset(double t0, const PlantState& x0) noexcept {
   t_ = t0;
   x_ = x0;
   load_state_into_y();
+  dyn_.start_modes(y_storage_.data());
   restart_pending_ = true;
+}
+
+int CvodePlant::restart(double t) noexcept {
+  // CVodeReInit allocates nothing; it drops the history (order 1 again).
+  const int flag = CVodeReInit(cvode_, t, y_);
+  if (flag < 0 || !dyn_.stick_slip()) return flag;
+  dyn_.root_directions(root_dir_.data());
+  return CVodeSetRootDirection(cvode_, root_dir_.data());
 }
 
 StepResult CvodePlant::step_to(const JointVector& tau, double t_next) noexcept {
   StepResult r;
-  tau_ = tau;
-  if (restart_pending_ || s_.reinit_each_tick) {
-    // CVodeReInit allocates nothing; it drops the history (order 1 again).
-    load_state_into_y();
-    r.flag = CVodeReInit(cvode_, t_, y_);
+  dyn_.set_torque(tau);
+  load_state_into_y();
+  // A new torque can start or stop a stuck joint at the tick boundary.
+  const bool modes_changed = dyn_.update_modes(y_storage_.data(), nullptr) > 0;
+  long steps0 = 0, rhs0 = 0;
+  CVodeGetNumSteps(cvode_, &steps0);
+  CVodeGetNumRhsEvals(cvode_, &rhs0);
+  // CVodeReInit zeroes CVODE's counters, so the counts are summed per segment.
+  long steps = 0, rhs = 0;
+  auto add_counts = [&] {
+    long s1 = 0, f1 = 0;
+    CVodeGetNumSteps(cvode_, &s1);
+    CVodeGetNumRhsEvals(cvode_, &f1);
+    steps += s1 - steps0;
+    rhs += f1 - rhs0;
+  };
+  if (restart_pending_ || s_.reinit_each_tick || modes_changed) {
+    r.flag = restart(t_);
     if (r.flag < 0) {
       r.ok = false;
       return r;
     }
     restart_pending_ = false;
+    steps0 = rhs0 = 0;
   }
-  long steps0 = 0, rhs0 = 0;
-  CVodeGetNumSteps(cvode_, &steps0);
-  CVodeGetNumRhsEvals(cvode_, &rhs0);
-  // Disabled after each return at the stop time: set it again every tick, so
-  // CVODE never steps past the sample time with the old torque.
-  CVodeSetStopTime(cvode_, t_next);
   sunrealtype t_ret = t_;
-  r.flag = CVode(cvode_, t_next, y_, &t_ret, CV_NORMAL);
-  long steps1 = 0, rhs1 = 0;
-  CVodeGetNumSteps(cvode_, &steps1);
-  CVodeGetNumRhsEvals(cvode_, &rhs1);
-  r.stats.steps = steps1 - steps0;
-  r.stats.rhs_evals = rhs1 - rhs0;
+  while (true) {
+    // Disabled after each return at the stop time: set it again every call,
+    // so CVODE never steps past the sample time with the old torque.
+    CVodeSetStopTime(cvode_, t_next);
+    r.flag = CVode(cvode_, t_next, y_, &t_ret, CV_NORMAL);
+    add_counts();
+    if (r.flag != CV_ROOT_RETURN) break;
+    // A friction event inside the tick: change the modes there and restart
+    // from the event, since the right-hand side is discontinuous across it.
+    if (++r.stats.events > 1000) {
+      r.flag = kTooManyFrictionEvents;
+      break;
+    }
+    CVodeGetRootInfo(cvode_, roots_found_.data());
+    dyn_.update_modes(y_storage_.data(), roots_found_.data());
+    const int f = restart(t_ret);
+    if (f < 0) {
+      r.flag = f;
+      break;
+    }
+    steps0 = rhs0 = 0;
+    if (t_ret >= t_next) break;
+  }
+  r.stats.steps = steps;
+  r.stats.rhs_evals = rhs;
   sunrealtype h_last = 0;
   CVodeGetLastStep(cvode_, &h_last);
   r.stats.last_step = h_last;
@@ -143,54 +180,36 @@ StepResult CvodePlant::step_to(const JointVector& tau, double t_next) noexcept {
     // The state stays at the last good sample; the caller goes to its safe stop.
     r.ok = false;
     restart_pending_ = true;
+    load_state_into_y();
+    dyn_.start_modes(y_storage_.data());
     return r;
   }
   t_ = t_next;
-  for (int i = 0; i < n_; ++i) {
-    x_.q[i] = y_storage_[i];
-    x_.qd[i] = y_storage_[n_ + i];
-  }
+  dyn_.unpack(y_storage_.data(), x_);
   return r;
 }
 
 int CvodePlant::rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user_data) {
   auto* self = static_cast<CvodePlant*>(user_data);
-  const sunrealtype* yv = N_VGetArrayPointer(y);
-  sunrealtype* dv = N_VGetArrayPointer(ydot);
-  const int n = self->n_;
-  const JointVector q = Eigen::Map<const JointVector>(yv, n), qd = Eigen::Map<const JointVector>(yv + n, n);
-  const JointVector qdd = self->model_->forward_dynamics(q, qd, self->tau_);
-  for (int i = 0; i < n; ++i) {
-    dv[i] = qd[i];
-    dv[n + i] = qdd[i];
-  }
   // A non-finite derivative is recoverable once (CVODE retries a smaller
   // step), and becomes CV_REPTD_RHSFUNC_ERR / CV_FIRST_RHSFUNC_ERR if it persists.
-  return qdd.allFinite() && qd.allFinite() ? 0 : 1;
+  return self->dyn_.derivative(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : 1;
 }
 
-int CvodePlant::jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user_data, N_Vector, N_Vector,
+int CvodePlant::roots(sunrealtype, N_Vector y, sunrealtype* g, void* user_data) {
+  static_cast<CvodePlant*>(user_data)->dyn_.root_functions(N_VGetArrayPointer(y), g);
+  return 0;
+}
+
+int CvodePlant::jacobian(sunrealtype, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data, N_Vector, N_Vector,
                          N_Vector) {
   auto* self = static_cast<CvodePlant*>(user_data);
   const sunrealtype* yv = N_VGetArrayPointer(y);
-  const int n = self->n_;
-  const JointVector q = Eigen::Map<const JointVector>(yv, n), qd = Eigen::Map<const JointVector>(yv + n, n);
-  JointMatrix dq, dqd;
-  if (self->s_.analytic_jacobian) {
-    self->model_->forward_dynamics_derivatives(q, qd, self->tau_, dq, dqd);
-  } else {
-    forward_dynamics_difference_quotients(*self->model_, q, qd, self->tau_, dq, dqd);
-  }
-  // J = [0 I; dqdd/dq dqdd/dqd]
-  for (int i = 0; i < 2 * n; ++i)
-    for (int j = 0; j < 2 * n; ++j) SM_ELEMENT_D(J, i, j) = 0.0;
-  for (int i = 0; i < n; ++i) {
-    SM_ELEMENT_D(J, i, n + i) = 1.0;
-    for (int j = 0; j < n; ++j) {
-      SM_ELEMENT_D(J, n + i, j) = dq(i, j);
-      SM_ELEMENT_D(J, n + i, n + j) = dqd(i, j);
-    }
-  }
+  // SUNDenseMatrix is column-major with leading dimension M.
+  sunrealtype* Jd = SM_DATA_D(J);
+  const int ld = static_cast<int>(SM_ROWS_D(J));
+  if (self->s_.analytic_jacobian && self->dyn_.analytic_jacobian(yv, Jd, ld)) return 0;
+  self->dyn_.difference_jacobian(yv, N_VGetArrayPointer(fy), Jd, ld);
   return 0;
 }
 

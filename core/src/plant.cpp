@@ -50,10 +50,19 @@ std::optional<std::string> validate(const IntegratorSettings& s) {
   return os.str();
 }
 
+std::optional<std::string> validate(const PlantOptions& o, int n) {
+  if (auto e = validate(o.friction, n)) return "friction." + *e;
+  if (o.flexible) {
+    if (auto e = validate(o.joints, n)) return "flexible." + *e;
+  }
+  return std::nullopt;
+}
+
 std::unique_ptr<Plant> make_plant(const ArmModel& model, const IntegratorSettings& settings, double t0,
-                                  const PlantState& x0_in) {
+                                  const PlantState& x0_in, const PlantOptions& options) {
   if (auto err = validate(settings)) throw std::invalid_argument(*err);
   const int n = model.dof();
+  if (auto err = validate(options, n)) throw std::invalid_argument(*err);
   // An empty q or qd stands for zeros (a default-constructed PlantState: at rest at q = 0).
   PlantState x0 = x0_in;
   if (x0.q.size() == 0) x0.q = JointVector::Zero(n);
@@ -63,6 +72,18 @@ std::unique_ptr<Plant> make_plant(const ArmModel& model, const IntegratorSetting
                                 std::to_string(x0.qd.size()) + " rates for the " + model.name() + " arm's " +
                                 std::to_string(n) + " joints");
   }
+  if (options.flexible) {
+    // The motors start where the links are unless told otherwise.
+    if (x0.theta.size() == 0) x0.theta = x0.q;
+    if (x0.thetad.size() == 0) x0.thetad = x0.qd;
+    if (x0.theta.size() != n || x0.thetad.size() != n) {
+      throw std::invalid_argument("initial state: " + std::to_string(x0.theta.size()) + " motor angles and " +
+                                  std::to_string(x0.thetad.size()) + " motor rates for " + std::to_string(n) +
+                                  " flexible joints");
+    }
+  } else if (x0.theta.size() != 0 || x0.thetad.size() != 0) {
+    throw std::invalid_argument("initial state: motor angles (theta, thetad) are for flexible joints only");
+  }
   if (settings.method == IntegratorMethod::kCvodeBdf && settings.analytic_jacobian &&
       !model.has_analytic_derivatives()) {
     throw std::invalid_argument(std::string("analytic_jacobian: the ") + model.name() +
@@ -70,9 +91,9 @@ std::unique_ptr<Plant> make_plant(const ArmModel& model, const IntegratorSetting
                                 "forward difference quotients (analytic_jacobian false)");
   }
   if (settings.method == IntegratorMethod::kRk4) {
-    return std::make_unique<Rk4Plant>(model, settings.rk4_substeps, t0, x0);
+    return std::make_unique<Rk4Plant>(model, settings.rk4_substeps, t0, x0, options);
   }
-  return std::make_unique<CvodePlant>(model, settings, t0, x0);
+  return std::make_unique<CvodePlant>(model, settings, t0, x0, options);
 }
 
 std::unique_ptr<Plant> make_plant(const RrrParameters& params, const IntegratorSettings& settings, double t0,
@@ -82,6 +103,7 @@ std::unique_ptr<Plant> make_plant(const RrrParameters& params, const IntegratorS
 }
 
 std::string plant_flag_name(IntegratorMethod method, int flag) {
+  if (flag == kTooManyFrictionEvents) return "TOO_MANY_FRICTION_EVENTS";
   if (method == IntegratorMethod::kRk4) return flag == 0 ? "OK" : "RK4_FAILURE";
   char* name = CVodeGetReturnFlagName(flag);
   std::string out = name ? name : "UNKNOWN";

@@ -1,50 +1,83 @@
 #pragma once
-// Fixed-step classical Runge-Kutta 4 plant (private header), for any ArmModel.
+// Fixed-step classical Runge-Kutta 4 plant (private header), for any ArmModel
+// and every plant option. With stick-slip friction it cannot locate an event
+// inside a step: a joint is found at rest only at the step boundary after its
+// velocity changed sign, and a breakaway only at a boundary. The error this
+// costs is measured in test_plant_friction and bench_integrators.
 #include "core/plant.hpp"
+#include "plant_dynamics.hpp"
 
 namespace rrr {
 
 class Rk4Plant final : public Plant {
  public:
-  Rk4Plant(const ArmModel& model, int substeps, double t0, const PlantState& x0)
-      : model_(model.clone()), substeps_(substeps), t_(t0), x_(x0) {}
+  Rk4Plant(const ArmModel& model, int substeps, double t0, const PlantState& x0, const PlantOptions& options)
+      : dyn_(model, options), substeps_(substeps), t_(t0), x_(x0), y_(dyn_.size()) {
+    dyn_.pack(x_, y_.data());
+    dyn_.start_modes(y_.data());
+  }
 
   void reset(double t0, const PlantState& x0) noexcept override {
     t_ = t0;
     x_ = x0;
+    dyn_.pack(x_, y_.data());
+    dyn_.start_modes(y_.data());
   }
 
   StepResult step_to(const JointVector& tau, double t_next) noexcept override {
+    StepResult r;
     const double h = (t_next - t_) / substeps_;
+    const int m = dyn_.size(), n = dyn_.dof();
+    dyn_.set_torque(tau);
+    dyn_.update_modes(y_.data(), nullptr);
+    StateVector k1(m), k2(m), k3(m), k4(m), yt(m);
+    std::array<int, kMaxJoints> came_to_rest{};
     double t = t_;
-    const ArmModel& m = *model_;
-    auto f = [&](const JointVector& q, const JointVector& qd) { return m.forward_dynamics(q, qd, tau); };
-    for (int i = 0; i < substeps_; ++i) {
-      const JointVector &q = x_.q, &qd = x_.qd;
-      const JointVector k1q = qd, k1v = f(q, qd);
-      const JointVector k2q = qd + 0.5 * h * k1v, k2v = f(q + 0.5 * h * k1q, k2q);
-      const JointVector k3q = qd + 0.5 * h * k2v, k3v = f(q + 0.5 * h * k2q, k3q);
-      const JointVector k4q = qd + h * k3v, k4v = f(q + h * k3q, k4q);
-      x_.q += h / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
-      x_.qd += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    for (int s = 0; s < substeps_; ++s) {
+      dyn_.derivative(y_.data(), k1.data());
+      yt = y_ + 0.5 * h * k1;
+      dyn_.derivative(yt.data(), k2.data());
+      yt = y_ + 0.5 * h * k2;
+      dyn_.derivative(yt.data(), k3.data());
+      yt = y_ + h * k3;
+      dyn_.derivative(yt.data(), k4.data());
+      yt = y_ + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      if (dyn_.stick_slip()) {
+        // Events only at step boundaries: a slipping joint whose velocity
+        // changed sign over the step is taken to be at rest now.
+        bool any = false;
+        for (int i = 0; i < n; ++i) {
+          const int mode = dyn_.mode(i);
+          came_to_rest[i] = mode != 0 && yt[dyn_.velocity_index(i)] * mode <= 0.0;
+          any = any || came_to_rest[i];
+        }
+        const int changed = dyn_.update_modes(yt.data(), any ? came_to_rest.data() : nullptr);
+        r.stats.events += changed;
+      }
+      y_ = yt;
       t += h;
     }
     t_ = t_next;
-    StepResult r;
-    r.stats = {substeps_, 4L * substeps_, h, t};
+    dyn_.unpack(y_.data(), x_);
+    r.stats.steps = substeps_;
+    r.stats.rhs_evals = 4L * substeps_;
+    r.stats.last_step = h;
+    r.stats.reached = t;  // a non-finite state is the caller's to detect (it stops the loop)
     return r;
   }
 
   const PlantState& state() const noexcept override { return x_; }
   double time() const noexcept override { return t_; }
-  void set_state(const PlantState& x) noexcept override { x_ = x; }
-  const ArmModel& model() const noexcept override { return *model_; }
+  void set_state(const PlantState& x) noexcept override { reset(t_, x); }
+  const ArmModel& model() const noexcept override { return dyn_.model(); }
+  int friction_mode(int joint) const noexcept override { return dyn_.mode(joint); }
 
  private:
-  std::unique_ptr<ArmModel> model_;
+  PlantDynamics dyn_;
   int substeps_;
   double t_;
   PlantState x_;
+  StateVector y_;
 };
 
 }  // namespace rrr

@@ -5,6 +5,11 @@
 /// algorithms), torque held constant over each control period (zero-order
 /// hold). The state has 2n entries for an arm of n joints.
 ///
+/// PlantOptions add what makes a plant realistic: joint friction with
+/// Coulomb terms (smooth, or exact stick-slip whose events CVODE locates by
+/// root finding: joint_friction.hpp) and elastic joints (Spong 1987,
+/// flexible_joints.hpp), whose state y = [q; qd; theta; thetad] has 4n entries.
+///
 /// Every Plant allocates at construction only. step_to() integrates exactly to
 /// the next sample time and never past it, does not allocate, does not throw and does no
 /// I/O; a failure is reported in the StepResult, never silently.
@@ -17,6 +22,8 @@
 #include <string>
 
 #include "core/arm_model.hpp"
+#include "core/flexible_joints.hpp"
+#include "core/joint_friction.hpp"
 #include "core/rrr_dynamics.hpp"
 
 namespace rrr {
@@ -25,6 +32,9 @@ namespace rrr {
 struct PlantState {
   JointVector q;   ///< joint angles, rad (RRR: q1, q2 absolute, q3 tool roll)
   JointVector qd;  ///< joint rates, rad/s
+  /// Flexible joints only (empty for a rigid arm): motor angles and rates
+  /// reflected to the joint side of the gear, rad and rad/s.
+  JointVector theta, thetad;
 
   PlantState() = default;
   /// At rest at q = 0, n joints.
@@ -66,6 +76,7 @@ struct StepStats {
   long steps = 0;          ///< internal integrator steps taken this tick
   long rhs_evals = 0;      ///< right-hand-side (forward dynamics) evaluations this tick
   double last_step = 0.0;  ///< size of the last internal step, s
+  long events = 0;         ///< friction events this tick (stick, breakaway), each a restart of the integrator
   /// The time the integrator itself reports reaching, s (CVODE's tret; for
   /// RK4 the start time plus its substeps). Equal to t_next on success.
   double reached = 0.0;
@@ -76,6 +87,21 @@ struct StepResult {
   int flag = 0;  ///< integrator return flag (CVODE's, < 0 on failure; 0 for RK4)
   StepStats stats;
 };
+
+/// What the plant adds to the arm model (all off by default: the ideal plant).
+struct PlantOptions {
+  JointFriction friction;          ///< on the joint (rigid) or on the motor (flexible)
+  bool flexible = false;           ///< elastic joints, parameters in `joints`
+  FlexibleJoints joints;
+};
+
+/// Checks the options for an arm of n joints; the message names the field
+/// ("friction.viscous[2]: ...", "flexible.stiffness[0]: ...").
+std::optional<std::string> validate(const PlantOptions& o, int n);
+
+/// Flag of a step that met more friction events in one tick than it allows
+/// (1000; a Zeno-like chatter of stick and slip).
+inline constexpr int kTooManyFrictionEvents = -1000;
 
 class Plant {
  public:
@@ -90,18 +116,23 @@ class Plant {
   virtual double time() const noexcept = 0;
   /// Overwrites the state (fault injection in tests; restarts CVODE's history).
   virtual void set_state(const PlantState& x) noexcept = 0;
-  /// The arm being simulated (the plant's own copy).
+  /// The arm being simulated (the plant's own copy; for flexible joints the
+  /// link side, without the motors' inertia).
   virtual const ArmModel& model() const noexcept = 0;
+  /// Stick-slip friction: +1 / -1 joint slipping in that direction, 0 stuck
+  /// (for flexible joints: the motor). 0 for every joint without it.
+  virtual int friction_mode(int joint) const noexcept = 0;
 };
 
-/// Creates the plant for `model` (copied) with the given integrator, starting
-/// at t0 (s) from x0; an empty x0.q or x0.qd stands for zeros. Throws
-/// std::invalid_argument naming the field if the settings are invalid, x0
-/// has the wrong number of joints, or an analytic Jacobian is asked of a
-/// model that has none; std::runtime_error if SUNDIALS cannot be set up.
-/// Start-up only.
+/// Creates the plant for `model` (copied) with the given integrator and
+/// options, starting at t0 (s) from x0; an empty x0.q or x0.qd stands for
+/// zeros, and for flexible joints an empty theta or thetad for q or qd.
+/// Throws std::invalid_argument naming the field if the settings or options
+/// are invalid, x0 has the wrong number of joints, or an analytic Jacobian is
+/// asked of a model that has none; std::runtime_error if SUNDIALS cannot be
+/// set up. Start-up only.
 std::unique_ptr<Plant> make_plant(const ArmModel& model, const IntegratorSettings& settings, double t0 = 0.0,
-                                  const PlantState& x0 = PlantState{});
+                                  const PlantState& x0 = PlantState{}, const PlantOptions& options = PlantOptions{});
 
 /// The RRR arm with parameters `params` (validated here; the message names
 /// the field).
