@@ -1,0 +1,207 @@
+// Plant friction (joint_friction.hpp): Coulomb plus viscous, smooth and exact
+// stick-slip, against closed-form answers for one joint and statics for the arm.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/plant.hpp"
+#include "core/puma560_arm.hpp"
+#include "core/rrr_arm_model.hpp"
+#include "one_joint_arm.hpp"
+
+using namespace rrr;
+using rrr::test::joints;
+using rrr::test::OneJointArm;
+
+namespace {
+
+constexpr double kJ = 0.5;  // kg m^2
+constexpr double kB = 0.2;  // N m s/rad
+constexpr double kC = 0.3;  // N m, Coulomb level both ways
+
+PlantOptions stick_slip(double static_ratio) {
+  PlantOptions o;
+  o.friction.model = FrictionModel::kStickSlip;
+  o.friction.viscous = joints({kB});
+  o.friction.coulomb_positive = joints({kC});
+  o.friction.coulomb_negative = joints({kC});
+  o.friction.static_ratio = static_ratio;
+  return o;
+}
+
+IntegratorSettings settings_for(IntegratorMethod m, int rk4_substeps = 1) {
+  IntegratorSettings s;
+  s.method = m;
+  s.rk4_substeps = rk4_substeps;
+  return s;
+}
+
+// Runs `ticks` 1 ms ticks at constant torque; returns the number of events.
+long run(Plant& plant, double tau, int ticks) {
+  long events = 0;
+  const double t0 = plant.time();
+  for (int k = 1; k <= ticks; ++k) {
+    const StepResult r = plant.step_to(JointVector::Constant(1, tau), t0 + k * 1e-3);
+    REQUIRE(r.ok);
+    events += r.stats.events;
+  }
+  return events;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("a joint held below breakaway stays exactly at rest", "[friction]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // Breakaway 1.5 x 0.3 = 0.45 N m; 0.44 N m must not move it at all.
+  auto plant = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), stick_slip(1.5));
+  run(*plant, 0.44, 1000);
+  INFO(integrator_method_name(method));
+  CHECK(plant->state().q[0] == 0.0);
+  CHECK(plant->state().qd[0] == 0.0);
+  CHECK(plant->friction_mode(0) == 0);
+}
+
+TEMPLATE_TEST_CASE_SIG("above breakaway the joint slides as J qdd = tau - b qd - c", "[friction]", ((int M), M), 0, 1,
+                       2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  auto plant = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), stick_slip(1.5));
+  const double tau = 0.46;  // just above the 0.45 N m breakaway
+  run(*plant, tau, 1000);
+  // From rest: v = V (1 - e^(-t/T)), q = V (t - T (1 - e^(-t/T))), V = (tau - c) / b, T = J / b.
+  const double V = (tau - kC) / kB, T = kJ / kB, t = 1.0;
+  INFO(integrator_method_name(method));
+  CHECK(plant->friction_mode(0) == 1);
+  CHECK(plant->state().qd[0] == Approx(V * (1 - std::exp(-t / T))).epsilon(0).margin(1e-8));
+  CHECK(plant->state().q[0] == Approx(V * (t - T * (1 - std::exp(-t / T)))).epsilon(0).margin(1e-8));
+}
+
+TEST_CASE("a sliding joint stops at the analytic time and sticks; RK4 stops late by up to a step",
+          "[friction]") {
+  // v0 = 1 rad/s, tau = 0: J v' = -b v - c until v = 0 at
+  // t* = T ln(1 + b v0 / c), then stuck for good (0 is below breakaway).
+  const double v0 = 1.0, T = kJ / kB;
+  const double t_stop = T * std::log(1 + kB * v0 / kC);  // 1.277 s
+  const double q_stop = T * (v0 + kC / kB) * (1 - std::exp(-t_stop / T)) - kC / kB * t_stop;
+  PlantState x0(1);
+  x0.qd = joints({v0});
+  auto q_error = [&](IntegratorSettings s, long* events) {
+    auto plant = make_plant(OneJointArm(kJ), s, 0.0, x0, stick_slip(1.0));
+    *events = run(*plant, 0.0, 2000);
+    CHECK(plant->friction_mode(0) == 0);
+    CHECK(plant->state().qd[0] == 0.0);
+    return std::abs(plant->state().q[0] - q_stop);
+  };
+  long ev_adams = 0, ev_bdf = 0, ev_rk4 = 0, ev_rk4_fine = 0;
+  const double adams = q_error(settings_for(IntegratorMethod::kCvodeAdams), &ev_adams);
+  const double bdf = q_error(settings_for(IntegratorMethod::kCvodeBdf), &ev_bdf);
+  const double rk4 = q_error(settings_for(IntegratorMethod::kRk4, 1), &ev_rk4);
+  const double rk4_fine = q_error(settings_for(IntegratorMethod::kRk4, 10), &ev_rk4_fine);
+  WARN("stop at t* = " << t_stop << " s, q* = " << q_stop << " rad; |q - q*|: adams " << adams << ", bdf " << bdf
+                       << ", rk4 " << rk4 << ", rk4 x10 " << rk4_fine);
+  // The event is located: what is left is CVODE's tolerance over 1277
+  // restarts (measured 2.1e-9 rad Adams, 1.9e-9 rad BDF; bounds 5x).
+  CHECK(adams < 1e-8);
+  CHECK(bdf < 1e-8);
+  CHECK(ev_adams == 1);
+  CHECK(ev_bdf == 1);
+  // RK4 only notices at the end of the step where v changed sign: it
+  // overshoots by up to one step (error ~ (c/J) h^2 / 2 = 3e-7 rad at 1 ms).
+  CHECK(rk4 > 30 * adams);
+  CHECK(rk4 < 0.5 * kC / kJ * 1e-6 * 1.01);
+  CHECK(rk4_fine < rk4);
+}
+
+TEST_CASE("a stuck joint breaks away at the first tick whose torque exceeds breakaway, in its direction",
+          "[friction]") {
+  // A staircase tau_k = -r (t_k + 0.5 ms) passes the breakaway level 0.45 N m between ticks.
+  auto plant = make_plant(OneJointArm(kJ), settings_for(IntegratorMethod::kCvodeAdams), 0.0, PlantState(1),
+                          stick_slip(1.5));
+  const double r = 1.0;  // N m/s
+  int first_moving_tick = -1;
+  for (int k = 1; k <= 600; ++k) {
+    const double tau = -r * ((k - 1) * 1e-3 + 0.5e-3);  // held over [t_{k-1}, t_k)
+    REQUIRE(plant->step_to(JointVector::Constant(1, tau), k * 1e-3).ok);
+    if (first_moving_tick < 0 && plant->state().q[0] != 0.0) first_moving_tick = k;
+  }
+  // Tick 450 holds -0.4495 N m (below breakaway), tick 451 -0.4505 N m (above).
+  CHECK(first_moving_tick == 451);
+  CHECK(plant->friction_mode(0) == -1);
+  CHECK(plant->state().qd[0] < 0.0);
+}
+
+TEST_CASE("smooth friction creeps under a torque that stick-slip holds", "[friction]") {
+  // With b = 0 the smooth law c tanh(v / v_eps) = tau has the steady creep
+  // v = v_eps atanh(tau / c); stick-slip friction holds the joint still.
+  PlantOptions smooth = stick_slip(1.0);
+  smooth.friction.model = FrictionModel::kSmooth;
+  smooth.friction.viscous = joints({0.0});
+  smooth.friction.smooth_velocity = 1e-3;
+  auto plant = make_plant(OneJointArm(kJ), settings_for(IntegratorMethod::kCvodeBdf), 0.0, PlantState(1), smooth);
+  const double tau = 0.15;
+  run(*plant, tau, 1000);
+  CHECK(plant->state().qd[0] == Approx(1e-3 * std::atanh(tau / kC)).epsilon(1e-6));
+  auto held = make_plant(OneJointArm(kJ), settings_for(IntegratorMethod::kCvodeBdf), 0.0, PlantState(1),
+                         stick_slip(1.0));
+  run(*held, tau, 1000);
+  CHECK(held->state().q[0] == 0.0);
+}
+
+TEST_CASE("the RRR arm at rest holds while gravity is within the elbow's breakaway, and falls past it",
+          "[friction]") {
+  const RrrParameters p;
+  const RrrArmModel arm(p);
+  PlantState x0(3);
+  x0.q = joints({0.2, 0.2, 0.0});
+  // Statics: holding link 3 still takes its gravity torque g2(q) at joint 2
+  // (the arm is planar and vertical; joint 1 is held by a large breakaway).
+  const double g2 = std::abs(arm.gravity_terms(x0.q)[1]);
+  REQUIRE(g2 > 0.5);
+  auto plant_with = [&](double elbow_coulomb) {
+    PlantOptions o;
+    o.friction.model = FrictionModel::kStickSlip;
+    o.friction.coulomb_positive = o.friction.coulomb_negative = joints({100.0, elbow_coulomb, 0.1});
+    auto plant = make_plant(arm, settings_for(IntegratorMethod::kCvodeAdams), 0.0, x0, o);
+    for (int k = 1; k <= 300; ++k) REQUIRE(plant->step_to(JointVector::Zero(3), k * 1e-3).ok);
+    return plant;
+  };
+  auto holds = plant_with(1.01 * g2);
+  CHECK(holds->state().q == x0.q);
+  CHECK(holds->friction_mode(1) == 0);
+  auto falls = plant_with(0.99 * g2);
+  CHECK(falls->state().q[1] < x0.q[1] - 1e-4);  // q2 is absolute, gravity pulls it down
+  CHECK(falls->friction_mode(1) == -1);
+  CHECK(falls->state().q[0] == x0.q[0]);  // joint 1 stays stuck while link 3 falls
+  CHECK(falls->friction_mode(0) == 0);
+}
+
+TEST_CASE("the PUMA 560 friction is the Toolbox's motor-side table reflected through the gears", "[friction]") {
+  const JointFriction f = puma560_friction();
+  // |G| Tc+ and G^2 B from Corke and Armstrong-Helouvry (1994), typed in:
+  // joint 1: 62.6111 x 0.395, 62.6111 x 0.435, 62.6111^2 x 1.48e-3.
+  CHECK(f.coulomb_positive[0] == Approx(24.7314).epsilon(1e-5));
+  CHECK(f.coulomb_negative[0] == Approx(27.2358).epsilon(1e-5));
+  CHECK(f.viscous[0] == Approx(5.80180).epsilon(1e-5));
+  // joint 2: 107.815 x 0.126, x 0.071, 107.815^2 x 0.817e-3.
+  CHECK(f.coulomb_positive[1] == Approx(13.5847).epsilon(1e-5));
+  CHECK(f.coulomb_negative[1] == Approx(7.65487).epsilon(1e-5));
+  CHECK(f.viscous[1] == Approx(9.49688).epsilon(1e-5));
+  // joint 6: 76.686 x 3.96e-3, x 10.5e-3, 76.686^2 x 36.7e-6.
+  CHECK(f.coulomb_positive[5] == Approx(0.303677).epsilon(1e-5));
+  CHECK(f.coulomb_negative[5] == Approx(0.805203).epsilon(1e-5));
+  CHECK(f.viscous[5] == Approx(0.215822).epsilon(1e-5));
+}
+
+TEST_CASE("bad friction options are refused naming the field", "[friction]") {
+  PlantOptions o = stick_slip(1.0);
+  o.friction.coulomb_positive = joints({-0.1});
+  CHECK_THROWS_WITH(make_plant(OneJointArm(kJ), IntegratorSettings{}, 0.0, PlantState(1), o),
+                    Catch::Contains("friction.coulomb_positive[0]"));
+  o = stick_slip(0.5);
+  CHECK_THROWS_WITH(make_plant(OneJointArm(kJ), IntegratorSettings{}, 0.0, PlantState(1), o),
+                    Catch::Contains("friction.static_ratio"));
+  o = stick_slip(1.0);
+  o.friction.viscous = joints({0.1, 0.2});
+  CHECK_THROWS_WITH(make_plant(OneJointArm(kJ), IntegratorSettings{}, 0.0, PlantState(1), o),
+                    Catch::Contains("friction.viscous: 2 entries for 1 joints"));
+  CHECK(parse_friction_model("stick_slip") == FrictionModel::kStickSlip);
+  CHECK_FALSE(parse_friction_model("stickslip"));
+}
