@@ -1,0 +1,236 @@
+// Flexible joints (Spong 1987, flexible_joints.hpp): one elastic joint
+// against its closed-form solution, energy balance on the RRR arm, and the
+// rigid limit (M + B) qdd + c + g = tau as the stiffness grows.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/motor_inertia_arm.hpp"
+#include "core/plant.hpp"
+#include "core/puma560_arm.hpp"
+#include "core/rrr_arm_model.hpp"
+#include "one_joint_arm.hpp"
+#include "plant_dynamics.hpp"  // core's private right-hand side, for its Jacobian
+
+using namespace rrr;
+using rrr::test::joints;
+using rrr::test::OneJointArm;
+
+namespace {
+
+IntegratorSettings settings_for(IntegratorMethod m, int rk4_substeps = 1) {
+  IntegratorSettings s;
+  s.method = m;
+  s.rk4_substeps = rk4_substeps;
+  return s;
+}
+
+PlantOptions flexible(const JointVector& k, const JointVector& d, const JointVector& b) {
+  PlantOptions o;
+  o.flexible = true;
+  o.joints = {k, d, b};
+  return o;
+}
+
+// Total energy of the flexible RRR arm: the link's kinetic and potential
+// energy, the motors' kinetic energy and the springs' energy, J.
+double total_energy(const ArmModel& links, const FlexibleJoints& f, const PlantState& x) {
+  const JointVector stretch = x.theta - x.q;
+  return links.kinetic_energy(x.q, x.qd) + links.potential_energy(x.q) +
+         0.5 * x.thetad.dot(f.motor_inertia.cwiseProduct(x.thetad)) + 0.5 * stretch.dot(f.stiffness.cwiseProduct(stretch));
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("one elastic joint under constant torque follows the two-mass closed form", "[flexible]",
+                       ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // Link J, motor B, spring K, damper D, torque tau from rest. The centre of
+  // inertia x_c = (J q + B theta) / (J + B) accelerates as tau / (J + B); the
+  // stretch r = theta - q obeys mu r'' + D r' + K r = mu tau / B with
+  // mu = J B / (J + B): a damped oscillator from r = r' = 0.
+  const double J = 0.4, B = 0.1, K = 400.0, D = 0.8, tau = 2.0;
+  const double mu = J * B / (J + B), wn = std::sqrt(K / mu), zeta = D / (2 * std::sqrt(K * mu));
+  const double wd = wn * std::sqrt(1 - zeta * zeta), r_ss = mu * tau / (B * K);
+  auto exact = [&](double t, double& q, double& theta) {
+    const double xc = 0.5 * tau / (J + B) * t * t;
+    const double r =
+        r_ss * (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
+    q = xc - B / (J + B) * r;
+    theta = xc + J / (J + B) * r;
+  };
+  auto plant = make_plant(OneJointArm(J), settings_for(method, 4), 0.0, PlantState(1),
+                          flexible(joints({K}), joints({D}), joints({B})));
+  INFO(integrator_method_name(method));
+  for (int k = 1; k <= 500; ++k) {
+    REQUIRE(plant->step_to(JointVector::Constant(1, tau), k * 1e-3).ok);
+    if (k % 50 != 0) continue;
+    double q = 0, theta = 0;
+    exact(k * 1e-3, q, theta);
+    CHECK(plant->state().q[0] == Approx(q).epsilon(0).margin(1e-9));
+    CHECK(plant->state().theta[0] == Approx(theta).epsilon(0).margin(1e-9));
+  }
+}
+
+TEMPLATE_TEST_CASE_SIG("undamped flexible joints conserve link, motor and spring energy", "[flexible]", ((int M), M),
+                       0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  const RrrArmModel links{RrrParameters{}};
+  const PlantOptions o = flexible(joints({2e3, 1e3, 500}), joints({0, 0, 0}), joints({0.05, 0.02, 0.002}));
+  PlantState x0(3);
+  x0.q = joints({0.3, 1.0, 0.0});
+  x0.qd = joints({0.0, 0.0, 2.0});
+  x0.theta = joints({0.32, 0.97, 0.01});  // springs wound up
+  x0.thetad = joints({0.0, 0.5, 2.0});
+  auto plant = make_plant(links, settings_for(method, 10), 0.0, x0, o);
+  const double e0 = total_energy(links, o.joints, x0);
+  double worst = 0;
+  for (int k = 1; k <= 2000; ++k) {
+    REQUIRE(plant->step_to(JointVector::Zero(3), k * 1e-3).ok);
+    worst = std::max(worst, std::abs(total_energy(links, o.joints, plant->state()) - e0));
+  }
+  INFO(integrator_method_name(method) << ": worst energy drift " << worst << " J of " << e0 << " J");
+  WARN(integrator_method_name(method) << ": flexible RRR energy drift over 2 s " << worst << " J of " << e0 << " J");
+  CHECK(worst < 1e-6 * e0);
+  CHECK(plant->state().theta != x0.theta);
+}
+
+TEST_CASE("the damper's work is the energy the flexible arm loses", "[flexible]") {
+  const RrrArmModel links{RrrParameters{}};
+  const PlantOptions o = flexible(joints({2e3, 1e3, 500}), joints({3, 1, 0.2}), joints({0.05, 0.02, 0.002}));
+  PlantState x0(3);
+  x0.q = joints({0.3, 1.0, 0.0});
+  x0.theta = joints({0.35, 0.95, 0.02});
+  auto plant = make_plant(links, settings_for(IntegratorMethod::kCvodeBdf), 0.0, x0, o);
+  // Dissipated power D (thetad - qd)^2, integrated by Simpson's rule over
+  // 0.1 ms samples (tau = 0: no work goes in).
+  const double h = 1e-4;
+  auto power = [&](const PlantState& x) {
+    const JointVector rate = x.thetad - x.qd;
+    return rate.dot(o.joints.damping.cwiseProduct(rate));
+  };
+  double dissipated = 0, p_prev = power(plant->state());
+  for (int k = 1; k <= 2000; k += 2) {
+    REQUIRE(plant->step_to(JointVector::Zero(3), k * h).ok);
+    const double p_mid = power(plant->state());
+    REQUIRE(plant->step_to(JointVector::Zero(3), (k + 1) * h).ok);
+    const double p_end = power(plant->state());
+    dissipated += h / 3 * (p_prev + 4 * p_mid + p_end);
+    p_prev = p_end;
+  }
+  const double loss = total_energy(links, o.joints, x0) - total_energy(links, o.joints, plant->state());
+  INFO("lost " << loss << " J, damper work " << dissipated << " J");
+  REQUIRE(loss > 0.05);
+  CHECK(loss == Approx(dissipated).epsilon(1e-5));
+}
+
+TEST_CASE("stiffer joints approach the rigid arm with the motors' inertia, error about 1/Kj", "[flexible]") {
+  // Rigid limit: (M + B) qdd + c + g = tau. Joints damped near critically so
+  // the fast mode dies out; the slow motion's error shrinks like 1/Kj.
+  const RrrArmModel links{RrrParameters{}};
+  const JointVector B = joints({0.05, 0.02, 0.002});
+  PlantState x0(3);
+  x0.q = joints({0.2, 0.6, 0.0});
+  const JointVector tau = joints({1.0, 0.5, 0.01});
+  IntegratorSettings rigid_settings = settings_for(IntegratorMethod::kCvodeBdf);
+  rigid_settings.analytic_jacobian = false;  // MotorInertiaArm has no analytic derivatives
+  auto rigid = make_plant(MotorInertiaArm(links, B), rigid_settings, 0.0, x0);
+  auto error_at = [&](double scale) {
+    const JointVector K = scale * joints({1.0, 0.5, 0.2});
+    JointVector D(3);
+    for (int i = 0; i < 3; ++i) D[i] = 2 * std::sqrt(K[i] * B[i]);
+    IntegratorSettings s = settings_for(IntegratorMethod::kCvodeBdf);
+    s.analytic_jacobian = true;
+    auto plant = make_plant(links, s, 0.0, x0, flexible(K, D, B));
+    for (int k = 1; k <= 500; ++k) REQUIRE(plant->step_to(tau, k * 1e-3).ok);
+    return plant->state().q;
+  };
+  for (int k = 1; k <= 500; ++k) REQUIRE(rigid->step_to(tau, k * 1e-3).ok);
+  const double e4 = (error_at(1e4) - rigid->state().q).cwiseAbs().maxCoeff();
+  const double e6 = (error_at(1e6) - rigid->state().q).cwiseAbs().maxCoeff();
+  WARN("flexible vs rigid (M + B) after 0.5 s: Kj x 1e4 " << e4 << " rad, x 1e6 " << e6 << " rad");
+  CHECK(e4 > 1e-5);  // flexibility shows
+  CHECK(e6 < e4 / 30);
+}
+
+TEST_CASE("the analytic Jacobian of the flexible arm matches central differences of its right-hand side",
+          "[flexible]") {
+  const RrrArmModel links{RrrParameters{}};
+  for (const FrictionModel fm : {FrictionModel::kNone, FrictionModel::kSmooth}) {
+    PlantOptions o = flexible(joints({1e5, 5e4, 2e4}), joints({5, 2, 0.5}), joints({0.05, 0.02, 0.002}));
+    o.friction.model = fm;
+    o.friction.viscous = joints({0.1, 0.2, 0.01});
+    o.friction.coulomb_positive = o.friction.coulomb_negative = joints({0.5, 0.3, 0.05});
+    o.friction.smooth_velocity = 0.05;
+    PlantDynamics dyn(links, o);
+    dyn.set_torque(joints({1.0, -0.5, 0.02}));
+    const double y[12] = {0.2, 0.6, 0.1, 0.5, -0.4, 1.0, 0.21, 0.59, 0.1, 0.45, -0.41, 1.2};
+    double J[144];
+    REQUIRE(dyn.analytic_jacobian(y, J, 12));
+    double worst = 0;
+    for (int j = 0; j < 12; ++j) {
+      double yp[12], ym[12], fp[12], fm_[12];
+      std::copy(y, y + 12, yp);
+      std::copy(y, y + 12, ym);
+      const double h = 1e-6;
+      yp[j] += h;
+      ym[j] -= h;
+      dyn.derivative(yp, fp);
+      dyn.derivative(ym, fm_);
+      for (int i = 0; i < 12; ++i) {
+        const double fd = (fp[i] - fm_[i]) / (2 * h);
+        worst = std::max(worst, std::abs(J[i + 12 * j] - fd) / std::max(1.0, std::abs(fd)));
+      }
+    }
+    INFO(friction_model_name(fm) << ": worst relative difference " << worst);
+    CHECK(worst < 1e-5);
+  }
+}
+
+TEST_CASE("the analytic and difference-quotient Jacobians give the same flexible motion", "[flexible]") {
+  const RrrArmModel links{RrrParameters{}};
+  const PlantOptions o = flexible(joints({1e5, 5e4, 2e4}), joints({5, 2, 0.5}), joints({0.05, 0.02, 0.002}));
+  PlantState x0(3);
+  x0.q = joints({0.2, 0.6, 0.0});
+  IntegratorSettings a = settings_for(IntegratorMethod::kCvodeBdf), d = a;
+  a.analytic_jacobian = true;
+  d.analytic_jacobian = false;
+  auto pa = make_plant(links, a, 0.0, x0, o), pd = make_plant(links, d, 0.0, x0, o);
+  for (int k = 1; k <= 300; ++k) {
+    const JointVector tau = joints({std::sin(10 * k * 1e-3), 0.5, 0.01});
+    REQUIRE(pa->step_to(tau, k * 1e-3).ok);
+    REQUIRE(pd->step_to(tau, k * 1e-3).ok);
+  }
+  CHECK((pa->state().q - pd->state().q).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK(pa->state().q != x0.q);
+}
+
+TEST_CASE("motor angles start at the links' unless given, and bad flexible options are refused by name",
+          "[flexible]") {
+  const RrrArmModel links{RrrParameters{}};
+  PlantState x0(3);
+  x0.q = joints({0.1, 0.2, 0.3});
+  x0.qd = joints({0.0, 1.0, 0.0});
+  const PlantOptions o = flexible(joints({1e3, 1e3, 1e3}), joints({1, 1, 1}), joints({0.05, 0.02, 0.002}));
+  auto plant = make_plant(links, IntegratorSettings{}, 0.0, x0, o);
+  CHECK(plant->state().theta == x0.q);
+  CHECK(plant->state().thetad == x0.qd);
+  PlantOptions bad = o;
+  bad.joints.stiffness[1] = 0.0;
+  CHECK_THROWS_WITH(make_plant(links, IntegratorSettings{}, 0.0, x0, bad), Catch::Contains("flexible.stiffness[1]"));
+  bad = o;
+  bad.joints.motor_inertia = joints({0.1, 0.1});
+  CHECK_THROWS_WITH(make_plant(links, IntegratorSettings{}, 0.0, x0, bad),
+                    Catch::Contains("flexible.motor_inertia: 2 entries for 3 joints"));
+  PlantState with_motors = x0;
+  with_motors.theta = x0.q;
+  CHECK_THROWS_WITH(make_plant(links, IntegratorSettings{}, 0.0, with_motors),
+                    Catch::Contains("flexible joints only"));
+}
+
+TEST_CASE("the PUMA's reflected motor inertia is G^2 Jm from Armstrong, Khatib and Burdick", "[flexible]") {
+  const JointVector b = puma560_reflected_motor_inertia();
+  // 62.6111^2 x 291e-6 and 107.815^2 x 409e-6, 76.686^2 x 35e-6, typed in.
+  CHECK(b[0] == Approx(1.14076).epsilon(1e-4));
+  CHECK(b[1] == Approx(4.75423).epsilon(1e-4));
+  CHECK(b[5] == Approx(0.205823).epsilon(1e-4));
+}
