@@ -9,6 +9,7 @@ add_library(rrr_core STATIC
   src/cvode_plant.cpp
   src/plant_dynamics.cpp
   src/joint_friction.cpp
+  src/joint_sensors.cpp
 )
 target_include_directories(rrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rrr_core PUBLIC Eigen3::Eigen
