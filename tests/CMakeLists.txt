@@ -36,6 +36,7 @@ add_dependencies(test_rrr_model_cli rrr_model)
 
 rrr_add_test(test_plant plant)
 rrr_add_test(test_plant_friction plant)
+rrr_add_test(test_joint_sensors plant)
 rrr_add_test(test_flexible_joints plant)
 target_include_directories(test_flexible_joints PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # white-box Jacobian test
 rrr_add_test(test_trajectory controller)

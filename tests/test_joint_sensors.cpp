@@ -1,0 +1,99 @@
+// Joint sensors (joint_sensors.hpp): encoder quantization through the gear
+// ratio, seeded Gaussian noise, and the filtered backward-difference velocity.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/joint_sensors.hpp"
+
+using namespace rrr;
+
+namespace {
+
+PlantState state(double q, double qd) {
+  PlantState x(1);
+  x.q[0] = q;
+  x.qd[0] = qd;
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("an ideal sensor passes the true state through unchanged", "[sensors]") {
+  JointSensors s(SensorSettings{}, 1, 1e-3);
+  const PlantState m = s.measure(state(0.123456789, -2.5));
+  CHECK(m.q[0] == 0.123456789);
+  CHECK(m.qd[0] == -2.5);
+}
+
+TEST_CASE("a motor encoder reads whole counts of 2 pi / (N |G|) at the joint", "[sensors]") {
+  SensorSettings ss;
+  ss.counts_per_rev = 1000;
+  ss.gear_ratio = JointVector::Constant(1, 100.0);
+  JointSensors s(ss, 1, 1e-3);
+  // 1000 counts x 100 turns: 1e5 counts per joint turn, 6.2832e-5 rad each.
+  // 0.5 rad is 7957.747 counts: the encoder reads 7957.
+  CHECK(ss.resolution(0) == Approx(6.28318530718e-5).epsilon(1e-10));
+  CHECK(s.measure(state(0.5, 0)).q[0] == Approx(7957 * 6.28318530718e-5).epsilon(1e-10));
+  // -0.5 rad is -7957.747 counts: -7958 passed.
+  CHECK(s.measure(state(-0.5, 0)).q[0] == Approx(-7958 * 6.28318530718e-5).epsilon(1e-10));
+  // 0.50001 rad is 7957.906 counts: still 7957.
+  CHECK(s.measure(state(0.50001, 0)).q[0] == s.measure(state(0.5, 0)).q[0]);
+}
+
+TEST_CASE("noise is Gaussian with the set deviation and repeats for a seed", "[sensors]") {
+  SensorSettings ss;
+  ss.noise_std = 1e-3;
+  ss.seed = 42;
+  JointSensors a(ss, 1, 1e-3), b(ss, 1, 1e-3);
+  ss.seed = 43;
+  JointSensors c(ss, 1, 1e-3);
+  const int N = 40000;
+  double sum = 0, sum_sq = 0, beyond_2sigma = 0;
+  bool same = true, differs = false;
+  for (int k = 0; k < N; ++k) {
+    const double e = a.measure(state(0.3, 0)).q[0] - 0.3;
+    same = same && b.measure(state(0.3, 0)).q[0] - 0.3 == e;
+    differs = differs || c.measure(state(0.3, 0)).q[0] - 0.3 != e;
+    sum += e;
+    sum_sq += e * e;
+    beyond_2sigma += std::abs(e) > 2e-3;
+  }
+  const double mean = sum / N, sd = std::sqrt(sum_sq / N - mean * mean);
+  CHECK(std::abs(mean) < 4 * 1e-3 / std::sqrt(N));
+  CHECK(sd == Approx(1e-3).epsilon(0.02));
+  CHECK(beyond_2sigma / N == Approx(0.0455).margin(0.005));  // P(|z| > 2) for a normal law
+  CHECK(same);
+  CHECK(differs);
+}
+
+TEST_CASE("the backward difference of a ramp is its slope, and the filter reaches 1 - 1/e after one time constant",
+          "[sensors]") {
+  SensorSettings ss;
+  ss.velocity = VelocitySource::kBackwardDifference;
+  const double dt = 1e-3, slope = 0.7;
+  JointSensors raw(ss, 1, dt);
+  ss.velocity_cutoff_hz = 1000.0 / (2 * M_PI * 20);  // time constant 20 ticks
+  JointSensors filtered(ss, 1, dt);
+  CHECK(raw.measure(state(0, slope)).qd[0] == 0.0);  // no history yet: starts at 0
+  filtered.measure(state(0, slope));
+  double v_raw = 0, v_filtered = 0;
+  for (int k = 1; k <= 20; ++k) {
+    v_raw = raw.measure(state(slope * k * dt, slope)).qd[0];
+    v_filtered = filtered.measure(state(slope * k * dt, slope)).qd[0];
+  }
+  CHECK(v_raw == Approx(slope).epsilon(1e-9));
+  CHECK(v_filtered == Approx(slope * (1 - std::exp(-1.0))).epsilon(1e-9));
+}
+
+TEST_CASE("bad sensor settings are refused naming the field", "[sensors]") {
+  SensorSettings ss;
+  ss.gear_ratio = JointVector::Constant(2, 1.0);
+  CHECK(validate(ss, 3).value_or("").find("gear_ratio: 2 entries for 3 joints") != std::string::npos);
+  ss = SensorSettings{};
+  ss.noise_std = std::nan("");
+  CHECK(validate(ss, 3).value_or("").find("noise_std_rad") != std::string::npos);
+  ss = SensorSettings{};
+  ss.counts_per_rev = -1;
+  CHECK(validate(ss, 3).value_or("").find("counts_per_rev") != std::string::npos);
+  CHECK_FALSE(validate(SensorSettings{}, 3));
+}
