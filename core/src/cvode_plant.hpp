@@ -30,6 +30,9 @@ class CvodePlant final : public Plant {
   void set_state(const PlantState& x) noexcept override { reset(t_, x); }
   const ArmModel& model() const noexcept override { return dyn_.model(); }
   int friction_mode(int joint) const noexcept override { return dyn_.mode(joint); }
+  JointVector acceleration(const PlantState& x, const JointVector& tau) const noexcept override {
+    return dyn_.acceleration(x, tau);
+  }
 
  private:
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data);

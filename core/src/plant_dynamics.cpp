@@ -56,10 +56,11 @@ double PlantDynamics::friction_torque(int i, double v) const noexcept {
   return 0.0;
 }
 
-void PlantDynamics::constrained_accelerations(const double* y, JointVector& qdd, JointVector* hold) const noexcept {
+void PlantDynamics::constrained_accelerations(const double* y, const JointVector& tau, JointVector& qdd,
+                                              JointVector* hold) const noexcept {
   const JointVector q = Map(y, n_), qd = Map(y + n_, n_);
   // r = tau - (c + g + F) - f_slipping: what M qdd plus the holding torques must equal.
-  JointVector r = tau_ - model_->inverse_dynamics(q, qd, JointVector::Zero(n_));
+  JointVector r = tau - model_->inverse_dynamics(q, qd, JointVector::Zero(n_));
   for (int i = 0; i < n_; ++i) r[i] -= friction_torque(i, qd[i]);
   const JointMatrix M = model_->mass_matrix(q);
   std::array<int, kMaxJoints> free_idx{};
@@ -86,19 +87,19 @@ void PlantDynamics::constrained_accelerations(const double* y, JointVector& qdd,
   }
 }
 
-bool PlantDynamics::derivative(const double* y, double* ydot) const noexcept {
+bool PlantDynamics::derivative(const double* y, const JointVector& tau_in, double* ydot) const noexcept {
   const int n = n_;
   const JointVector q = Map(y, n), qd = Map(y + n, n);
   if (!flexible_) {
     JointVector qdd;
     if (any_stuck()) {
-      constrained_accelerations(y, qdd, nullptr);
+      constrained_accelerations(y, tau_in, qdd, nullptr);
     } else if (friction_.active()) {
-      JointVector tau = tau_;
+      JointVector tau = tau_in;
       for (int i = 0; i < n; ++i) tau[i] -= friction_torque(i, qd[i]);
       qdd = model_->forward_dynamics(q, qd, tau);
     } else {
-      qdd = model_->forward_dynamics(q, qd, tau_);
+      qdd = model_->forward_dynamics(q, qd, tau_in);
     }
     for (int i = 0; i < n; ++i) {
       ydot[i] = qd[i];
@@ -118,7 +119,7 @@ bool PlantDynamics::derivative(const double* y, double* ydot) const noexcept {
     ydot[2 * n + i] = thetad[i];
     const bool stuck = stick_slip() && mode_[i] == 0;
     // B thetadd = tau - tau_s - f(thetad)
-    ydot[3 * n + i] = stuck ? 0.0 : (tau_[i] - tau_s[i] - friction_torque(i, thetad[i])) / joints_.motor_inertia[i];
+    ydot[3 * n + i] = stuck ? 0.0 : (tau_in[i] - tau_s[i] - friction_torque(i, thetad[i])) / joints_.motor_inertia[i];
     finite = finite && std::isfinite(ydot[3 * n + i]);
   }
   return finite;
@@ -209,7 +210,7 @@ void PlantDynamics::difference_jacobian(const double* y, const double* f0, doubl
 void PlantDynamics::holding_torques(const double* y, JointVector& hold) const noexcept {
   if (!flexible_) {
     JointVector qdd;
-    constrained_accelerations(y, qdd, &hold);
+    constrained_accelerations(y, tau_, qdd, &hold);
     return;
   }
   const int n = n_;

@@ -42,7 +42,16 @@ class PlantDynamics {
   void set_torque(const JointVector& tau) noexcept { tau_ = tau; }
 
   /// y' = f(y) with the current modes. False if it is not finite.
-  bool derivative(const double* y, double* ydot) const noexcept;
+  bool derivative(const double* y, double* ydot) const noexcept { return derivative(y, tau_, ydot); }
+  /// The same under another torque (telemetry).
+  bool derivative(const double* y, const JointVector& tau, double* ydot) const noexcept;
+  /// qdd at x under tau, with the current modes.
+  JointVector acceleration(const PlantState& x, const JointVector& tau) const noexcept {
+    StateVector y(size()), ydot(size());
+    pack(x, y.data());
+    derivative(y.data(), tau, ydot.data());
+    return ydot.segment(n_, n_);
+  }
 
   /// The analytic Jacobian df/dy (column-major, leading dimension ld), where
   /// the model has analytic derivatives and the modes allow it (no stuck
@@ -82,7 +91,8 @@ class PlantDynamics {
   void holding_torques(const double* y, JointVector& hold) const noexcept;
   // Rigid arm, some joints stuck: qdd of the free joints from the reduced
   // system M_FF qdd_F = r_F; qdd_S = 0. Also hold_S = r_S - M_SF qdd_F.
-  void constrained_accelerations(const double* y, JointVector& qdd, JointVector* hold) const noexcept;
+  void constrained_accelerations(const double* y, const JointVector& tau, JointVector& qdd,
+                                 JointVector* hold) const noexcept;
   // f(v) on joint i with the current mode (0 when stuck: the constraint holds it).
   double friction_torque(int i, double v) const noexcept;
   bool any_stuck() const noexcept;

@@ -122,6 +122,11 @@ class Plant {
   /// Stick-slip friction: +1 / -1 joint slipping in that direction, 0 stuck
   /// (for flexible joints: the motor). 0 for every joint without it.
   virtual int friction_mode(int joint) const noexcept = 0;
+  /// The link accelerations qdd (rad/s^2) of the plant's own right-hand side
+  /// at state x under torque tau (N m): friction in its current modes, and
+  /// for flexible joints the spring's torque on the links (tau acts on the
+  /// motors). For telemetry; allocation-free.
+  virtual JointVector acceleration(const PlantState& x, const JointVector& tau) const noexcept = 0;
 };
 
 /// Creates the plant for `model` (copied) with the given integrator and
