@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/motor_inertia_arm.hpp"
 #include "core/puma560_dynamics.hpp"
 #include "core/rrr_arm_model.hpp"
 #include "json_section.hpp"
@@ -42,18 +43,98 @@ void robot_defaults(LoopConfig& c) {
   }
 }
 
+// "plant.friction": the model, and for the PUMA its sourced table unless
+// the values are given; the RRR has no sourced values, so they are required.
+JointFriction friction_from_json(const json& j, const LoopConfig& c) {
+  Section s(j, "plant.friction");
+  std::string model = "none";
+  s.string("model", model);
+  const auto m = parse_friction_model(model);
+  if (!m) throw ConfigError("plant.friction.model: must be \"none\", \"smooth\" or \"stick_slip\" (got \"" + model + "\")");
+  const int n = c.dof();
+  JointFriction f = c.robot == Robot::kPuma560 ? puma560_friction(*m) : JointFriction{};
+  f.model = *m;
+  f = f.resized(n);
+  const bool positive_given = s.has("coulomb_positive"), negative_given = s.has("coulomb_negative");
+  if (c.robot == Robot::kRrr && f.active() && !positive_given) {
+    throw ConfigError("plant.friction.coulomb_positive: required for robot \"rrr\" (it has no sourced friction values)");
+  }
+  s.joints("viscous", f.viscous, n, 0.0, 1e6);
+  s.joints("coulomb_positive", f.coulomb_positive, n, 0.0, 1e6);
+  s.joints("coulomb_negative", f.coulomb_negative, n, 0.0, 1e6);
+  if (positive_given && !negative_given) f.coulomb_negative = f.coulomb_positive;  // symmetric unless told
+  s.number("static_ratio", f.static_ratio, 1.0, 100.0);
+  s.number("smooth_velocity", f.smooth_velocity, 0.0, 10.0, true);
+  return f;
+}
+
+// "plant.flexible": Kj required; Dj zeros unless given; B required for the
+// RRR, G^2 Jm for the PUMA unless given.
+FlexibleJoints flexible_from_json(const json& j, const LoopConfig& c) {
+  Section s(j, "plant.flexible");
+  const int n = c.dof();
+  FlexibleJoints f;
+  f.damping = JointVector::Zero(n);
+  if (c.robot == Robot::kPuma560) f.motor_inertia = puma560_reflected_motor_inertia();
+  if (!s.has("stiffness")) throw ConfigError("plant.flexible.stiffness: required (N m/rad per joint)");
+  if (c.robot == Robot::kRrr && !s.has("motor_inertia")) {
+    throw ConfigError("plant.flexible.motor_inertia: required for robot \"rrr\" (kg m^2 per joint)");
+  }
+  s.joints("stiffness", f.stiffness, n, 0.0, 1e12, true);
+  s.joints("damping", f.damping, n, 0.0, 1e9);
+  s.joints("motor_inertia", f.motor_inertia, n, 0.0, 1e6, true);
+  return f;
+}
+
+SensorSettings sensing_from_json(const json& j, const LoopConfig& c) {
+  Section s(j, "sensing");
+  SensorSettings ss;
+  const int n = c.dof();
+  if (c.robot == Robot::kPuma560) {
+    // The PUMA's encoders sit on its motors: |G| from the dynamic model's table.
+    const Puma560Model m = puma560_model(false);
+    ss.gear_ratio.resize(6);
+    for (int i = 0; i < 6; ++i) ss.gear_ratio[i] = std::abs(m.bodies[i].G);
+  }
+  long counts = 0;
+  s.integer("counts_per_rev", counts, 0, 1L << 31);
+  ss.counts_per_rev = counts;
+  s.joints("gear_ratio", ss.gear_ratio, n, 0.0, 1e6, true);
+  s.number("noise_std_rad", ss.noise_std, 0.0, 1.0);
+  long seed = 1;
+  s.integer("seed", seed, 0, 9007199254740991L);  // integers JSON carries exactly
+  ss.seed = static_cast<std::uint64_t>(seed);
+  std::string velocity = "true";
+  s.string("velocity", velocity);
+  if (velocity == "true") ss.velocity = VelocitySource::kTrue;
+  else if (velocity == "backward_difference") ss.velocity = VelocitySource::kBackwardDifference;
+  else throw ConfigError("sensing.velocity: must be \"true\" or \"backward_difference\" (got \"" + velocity + "\")");
+  s.number("velocity_cutoff_hz", ss.velocity_cutoff_hz, 0.0, 1e6);
+  return ss;
+}
+
 }  // namespace
 
 const char* robot_name(Robot r) noexcept { return r == Robot::kRrr ? "rrr" : "puma560"; }
 
 std::unique_ptr<ArmModel> LoopConfig::plant_model() const {
   if (robot == Robot::kRrr) return std::make_unique<RrrArmModel>(plant);
-  return make_puma560_arm(puma_plant);
+  Puma560Options o = puma_plant;
+  if (plant_options.flexible) o.motor_inertia = false;  // the motors are the flexible model's B
+  return make_puma560_arm(o);
 }
 
 std::unique_ptr<ArmModel> LoopConfig::controller_arm_model() const {
-  if (robot == Robot::kRrr) return std::make_unique<RrrArmModel>(controller_model);
-  return make_puma560_arm(puma_controller);
+  std::unique_ptr<ArmModel> links;
+  if (robot == Robot::kRrr) {
+    links = std::make_unique<RrrArmModel>(controller_model);
+  } else {
+    Puma560Options o = puma_controller;
+    if (plant_options.flexible) o.motor_inertia = false;
+    links = make_puma560_arm(o);
+  }
+  if (!plant_options.flexible) return links;
+  return std::make_unique<MotorInertiaArm>(*links, plant_options.joints.motor_inertia);
 }
 
 long LoopConfig::ticks() const noexcept { return std::lround(duration_s * rate_hz); }
@@ -76,6 +157,14 @@ void validate_loop_config(const LoopConfig& c) {
                       "analytic derivatives); use \"difference-quotient\"");
   }
   if (auto err = validate(c.integrator)) throw ConfigError("integrator." + *err);
+  if (auto err = validate(c.plant_options, n)) throw ConfigError("plant." + *err);
+  if (auto err = validate(c.sensing, n)) throw ConfigError("sensing." + *err);
+  if (c.motor_velocity_gain.size() != 0 && !c.plant_options.flexible) {
+    throw ConfigError("controller.motor_velocity_gain: for flexible joints only (plant.flexible)");
+  }
+  if (c.torque_delay_ticks < 0 || c.torque_delay_ticks > 1) {
+    throw ConfigError("controller.torque_delay_ticks: must be 0 or 1");
+  }
   if (auto err = validate(c.limits)) throw ConfigError("limits." + *err);
   auto joints = [&](const char* what, const JointVector& v) {
     if (v.size() != n) {
@@ -162,7 +251,17 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       }
       s.joints("initial_q", c.initial.q, n, -kBig, kBig);
       s.joints("initial_qd", c.initial.qd, n, -kBig, kBig);
+      if (const json* f = s.take("friction")) c.plant_options.friction = friction_from_json(*f, c);
+      if (const json* f = s.take("flexible")) {
+        c.plant_options.flexible = true;
+        c.plant_options.joints = flexible_from_json(*f, c);
+        if (!rrr && j->contains("puma560") && (*j)["puma560"].value("motor_inertia", false)) {
+          throw ConfigError("plant.puma560.motor_inertia: must be false with plant.flexible (the motors' inertia is "
+                            "plant.flexible.motor_inertia, default G^2 Jm)");
+        }
+      }
     }
+    if (const json* j = top.take("sensing")) c.sensing = sensing_from_json(*j, c);
     // A perfect model unless the controller says otherwise.
     c.controller_model = c.plant;
     c.puma_controller = c.puma_plant;
@@ -213,6 +312,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         s.joints("kp", c.gains.kp, n, 0.0, 1e10);
         s.joints("kd", c.gains.kd, n, 0.0, 1e10);
       }
+      s.joints("motor_velocity_gain", c.motor_velocity_gain, n, 0.0, 1e6);
+      s.integer("torque_delay_ticks", c.torque_delay_ticks, 0, 1);
     }
     if (const json* j = top.take("limits")) {
       Section s(*j, "limits");

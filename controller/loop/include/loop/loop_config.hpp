@@ -12,6 +12,7 @@
 #include "controller/limits.hpp"
 #include "controller/task_space_goal.hpp"
 #include "controller/trajectory.hpp"
+#include "core/joint_sensors.hpp"
 #include "core/plant.hpp"
 #include "core/puma560_arm.hpp"
 #include "loop/config_error.hpp"
@@ -83,11 +84,23 @@ struct LoopConfig {
   Puma560Options puma_plant;   ///< the simulated arm (robot puma560)
   PlantState initial{3};       ///< initial q (rad), qd (rad/s), one per joint
   IntegratorSettings integrator;
+  /// Friction and flexible joints of the simulated arm ("plant.friction",
+  /// "plant.flexible"); for the PUMA with flexible joints its link model
+  /// leaves out the motor inertia, which is B (default G^2 Jm).
+  PlantOptions plant_options;
+  SensorSettings sensing;      ///< what the controller sees ("sensing"); ideal by default
 
   ControllerType controller = ControllerType::kComputedTorque;
   RrrParameters controller_model;  ///< the controller's own estimate of the arm (robot rrr)
   Puma560Options puma_controller;  ///< the controller's own estimate of the arm (robot puma560)
   JointGains gains;
+  /// Flexible joints: the composite law's gain Kf on thetad - qd, N m s/rad
+  /// per joint, tau = tau_rigid - Kf (thetad - qd); empty = rigid computed
+  /// torque alone ("controller.motor_velocity_gain").
+  JointVector motor_velocity_gain;
+  /// Ticks between computing a torque and applying it: 0, or 1 as a real
+  /// controller that applies at the next sample ("controller.torque_delay_ticks").
+  int torque_delay_ticks = 0;
   JointLimits limits;
   std::vector<Waypoint> trajectory;  ///< joint goals (task-space goals already converted)
 
@@ -99,7 +112,10 @@ struct LoopConfig {
   FaultInjection faults;
 
   int dof() const noexcept { return robot == Robot::kRrr ? 3 : 6; }  ///< joints of the robot
-  /// The plant's and the controller's models of the arm. Start-up only.
+  /// The plant's and the controller's models of the arm. For flexible joints
+  /// the plant's is the links alone and the controller's adds the motors'
+  /// inertia B (MotorInertiaArm): the rigid limit it was designed for.
+  /// Start-up only.
   std::unique_ptr<ArmModel> plant_model() const;
   std::unique_ptr<ArmModel> controller_arm_model() const;
   long ticks() const noexcept;       ///< round(duration_s * rate_hz)
