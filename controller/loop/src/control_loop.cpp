@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "controller/computed_torque.hpp"
+#include "controller/flexible_composite.hpp"
 #include "controller/pd_gravity.hpp"
 
 namespace rrr {
@@ -42,22 +43,29 @@ void copy_joints(double* dst, const JointVector& v) noexcept {
   for (Eigen::Index i = 0; i < v.size(); ++i) dst[i] = v[i];
 }
 
-// The motion part of a sample: the measured state at t_k, qdd under the
-// applied torque (plant model), the desired motion, both torques, the tip
-// pose and the error q_d - q. A non-finite state gets NaN qdd and the base
-// frame as its tip pose.
-void fill_motion(TickSample& s, const ArmModel& plant, std::int64_t k, double t, std::int64_t utime,
-                 const PlantState& x, const DesiredState& d, const JointVector& tau_cmd,
+// The motion part of a sample: the measured and the true state at t_k, qdd
+// under the applied torque (the plant's own right-hand side), the desired
+// motion, both torques, the tip pose and the error q_d - q_true. A
+// non-finite state gets NaN qdd and the base frame as its tip pose.
+void fill_motion(TickSample& s, const Plant& plant, std::int64_t k, double t, std::int64_t utime,
+                 const PlantState& x, const PlantState& measured, const DesiredState& d, const JointVector& tau_cmd,
                  const JointVector& tau) noexcept {
   const bool finite = x.q.allFinite() && x.qd.allFinite();
-  const int n = plant.dof();
+  const int n = plant.model().dof();
   s.tick = k;
   s.t = t;
   s.utime = utime;
   s.joints = n;
-  copy_joints(s.q, x.q);
-  copy_joints(s.qd, x.qd);
-  copy_joints(s.qdd, finite ? plant.forward_dynamics(x.q, x.qd, tau)
+  copy_joints(s.q, measured.q);
+  copy_joints(s.qd, measured.qd);
+  copy_joints(s.q_true, x.q);
+  copy_joints(s.qd_true, x.qd);
+  s.motors = x.theta.size() == n ? n : 0;
+  if (s.motors) {
+    copy_joints(s.theta, x.theta);
+    copy_joints(s.thetad, x.thetad);
+  }
+  copy_joints(s.qdd, finite ? plant.acceleration(x, tau)
                             : JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN()));
   copy_joints(s.q_d, d.q);
   copy_joints(s.qd_d, d.qd);
@@ -65,7 +73,7 @@ void fill_motion(TickSample& s, const ArmModel& plant, std::int64_t k, double t,
   copy_joints(s.tau_cmd, tau_cmd);
   copy_joints(s.tau, tau);
   copy_joints(s.error, d.q - x.q);
-  const TipPose tip = finite ? plant.tip_pose(x.q) : TipPose{};
+  const TipPose tip = finite ? plant.model().tip_pose(x.q) : TipPose{};
   for (int i = 0; i < 3; ++i) s.tip_position[i] = tip.position[i];
   s.tip_orientation[0] = tip.orientation.w();
   s.tip_orientation[1] = tip.orientation.x();
@@ -91,14 +99,21 @@ ControlLoop::ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemet
     : ControlLoop(config, LoopChannels{telemetry, nullptr, nullptr, nullptr, nullptr}) {}
 
 ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
-    : config_(config), channels_(channels), telemetry_(channels.telemetry) {
+    : config_(config),
+      channels_(channels),
+      telemetry_(channels.telemetry),
+      sensors_(config.sensing, config.dof(), config.period_s()),
+      delayed_torque_(JointVector::Zero(config.dof())) {
   validate_loop_config(config_);
-  plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial);
+  plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
   if (config_.controller == ControllerType::kComputedTorque) {
     controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
   } else {
     controller_ = std::make_unique<PdGravityController>(*model, config_.gains);
+  }
+  if (config_.motor_velocity_gain.size() != 0) {
+    controller_ = std::make_unique<FlexibleCompositeController>(std::move(controller_), config_.motor_velocity_gain);
   }
   if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
     throw std::invalid_argument("trajectory: " + *err);
@@ -180,7 +195,13 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
 
     // --- control ---------------------------------------------------------
     const double t = static_cast<double>(k) * period;
-    PlantState x = plant_->state();
+    PlantState truth = plant_->state();
+    if (k == c.faults.nan_state_tick) {
+      truth.q[0] = std::numeric_limits<double>::quiet_NaN();
+      plant_->set_state(truth);
+    }
+    // The controller sees the sensors' reading, never the true state.
+    const PlantState x = sensors_.measure(truth);
     if (channels_.emergency_stop) {
       const std::int64_t estop = channels_.emergency_stop->load(std::memory_order_acquire);
       if (estop >= 0) {
@@ -217,14 +238,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       mode = LoopMode::kHolding;
       emit(LoopEvent::kModeChanged, mode, k, -1);
     }
-    if (k == c.faults.nan_state_tick) {
-      x.q[0] = std::numeric_limits<double>::quiet_NaN();
-      plant_->set_state(x);
-    }
     const DesiredState d = trajectory_.evaluate(t);
     JointVector tau_cmd = controller_->compute(d, x);
     if (k == c.faults.nan_torque_tick) tau_cmd[0] = std::numeric_limits<double>::quiet_NaN();
-    if (!x.q.allFinite() || !x.qd.allFinite()) {
+    if (!truth.q.allFinite() || !truth.qd.allFinite()) {
       fault_kind_ = kNanState;
     } else if (!tau_cmd.allFinite()) {
       fault_kind_ = kNanTorque;
@@ -235,26 +252,33 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       break;
     }
     const TorqueSaturation sat = saturate(tau_cmd, c.limits);
+    // With a one-tick delay the arm gets last tick's torque (zero at tick 0).
+    JointVector applied = sat.applied;
+    if (c.torque_delay_ticks == 1) {
+      applied = delayed_torque_;
+      delayed_torque_ = sat.applied;
+    }
     const std::int64_t plant_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
-    const StepResult step = plant_->step_to(sat.applied, static_cast<double>(k + 1) * period);
+    const StepResult step = plant_->step_to(applied, static_cast<double>(k + 1) * period);
     if (c.profile_plant) r.plant.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start));
     for (const auto& w : c.faults.delays) {
       if (w.first >= 0 && k >= w.first && k < w.first + w.count) busy_wait_ns(w.us * 1e3);
     }
 
     // --- bookkeeping -----------------------------------------------------
-    const JointVector e = d.q - x.q;
+    const JointVector e = d.q - truth.q;  // the true tracking error, not what the sensors say
     r.err_sq_sum += e.cwiseProduct(e);
     r.err_max = r.err_max.cwiseMax(e.cwiseAbs());
     r.final_error = e;
-    r.peak_torque = r.peak_torque.cwiseMax(sat.applied.cwiseAbs());
+    r.peak_torque = r.peak_torque.cwiseMax(applied.cwiseAbs());
     r.saturation_count += sat.saturated_joints;
     if (sat.saturated_joints) ++r.saturated_ticks;
     r.steps += step.stats.steps;
     r.rhs_evals += step.stats.rhs_evals;
     if (step.stats.steps > r.max_steps_tick) r.max_steps_tick = step.stats.steps;
     if (step.stats.rhs_evals > r.max_rhs_tick) r.max_rhs_tick = step.stats.rhs_evals;
-    r.final_torque = sat.applied;
+    r.final_torque = applied;
+    r.friction_events += step.stats.events;
 
     const std::int64_t done = now_ns(CLOCK_MONOTONIC);
     const double compute_ns = static_cast<double>(done - wake);
@@ -276,7 +300,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       TickSample* slot = claim_sample(c.offline);
       if (slot) {
         TickSample& s = *slot;
-        fill_motion(s, plant_->model(), k, t, (wake / 1000) + epoch_offset_us, x, d, tau_cmd, sat.applied);
+        fill_motion(s, *plant_, k, t, (wake / 1000) + epoch_offset_us, truth, x, d, tau_cmd, applied);
         s.wake_latency_ns = latency_ns;
         s.compute_ns = compute_ns;
         s.overruns = r.overruns;
@@ -369,7 +393,7 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
     return;
   }
   TickSample& s = *slot;
-  fill_motion(s, plant_->model(), k, t, (wake / 1000) + epoch_offset_us, x, d, zero, zero);
+  fill_motion(s, *plant_, k, t, (wake / 1000) + epoch_offset_us, x, sensors_.measure(x), d, zero, zero);
   s.wake_latency_ns = 0.0;
   s.compute_ns = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wake);
   s.overruns = r.overruns;

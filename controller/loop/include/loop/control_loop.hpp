@@ -2,9 +2,11 @@
 /// \file control_loop.hpp
 /// The fixed-step control loop: each tick k at t_k = k / rate
 ///   1. (real time) sleep until the absolute deadline start + k period
-///   2. q_d, qd_d, qdd_d = trajectory(t_k)
+///   2. q_d, qd_d, qdd_d = trajectory(t_k); the sensors read the plant
+///      (quantized, noisy, estimated rates: JointSensors)
 ///   3. tau = saturate(controller(desired, measured))
-///   4. plant integrates [t_k, t_{k+1}] with tau held (zero-order hold)
+///   4. plant integrates [t_k, t_{k+1}] with tau held (zero-order hold), or
+///      with the previous tick's tau when the torque is delayed a tick
 ///   5. checks: finite state and torque, integrator flag, joint limits
 ///   6. hands a TickSample to the telemetry ring (never waits in real time)
 /// On any stop other than completion (signal, STOP command, emergency stop,
@@ -20,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "core/joint_sensors.hpp"
 #include "loop/loop_channels.hpp"
 #include "loop/loop_config.hpp"
 #include "loop/loop_result.hpp"
@@ -55,6 +58,8 @@ class ControlLoop {
   SpscRing<TickSample>* telemetry_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<Controller> controller_;
+  JointSensors sensors_;
+  JointVector delayed_torque_;  // computed last tick, applied this tick (torque_delay_ticks = 1)
   QuinticTrajectory trajectory_;
   LoopResult result_;
   std::atomic<std::int64_t> ticks_done_{0};

@@ -34,10 +34,11 @@ struct LoopResult {
   JointVector err_sq_sum, err_max, final_error;  ///< rad^2, rad, rad
   JointVector peak_torque;                       ///< N m
   std::int64_t steps = 0, rhs_evals = 0, max_steps_tick = 0, max_rhs_tick = 0;
+  std::int64_t friction_events = 0;   ///< stick and breakaway events the plant located (stick-slip friction)
   /// The safe stop: zero torque was commanded at tick `ticks` (sample
   /// published with safe_stop set) and the plant ran one more period under it.
   bool safe_stop = false;
-  PlantState final_state;              ///< the plant at the end (after the safe-stop period), rad, rad/s
+  PlantState final_state;              ///< the plant at the end (after the safe-stop period), rad, rad/s (theta too if flexible)
   JointVector final_torque;            ///< last applied torque, N m (zero after a safe stop)
 };
 
