@@ -59,12 +59,13 @@ def convert(log_path, out_dir, rrr_msgs):
                 malformed[event.channel] = malformed.get(event.channel, 0) + 1
                 continue
             if kind == "state":
-                writer(event.channel, common.state_columns(msg.num_joints)).writerow(common.state_row(msg))
+                columns = common.state_columns(msg.num_joints, msg.num_motors)
+                writer(event.channel, columns).writerow(common.state_row(msg))
                 note_tick(gaps, event.channel, msg.tick)
             elif kind == "state_batch":
                 if not samples:
                     continue
-                w = writer(event.channel, common.state_columns(samples[0].num_joints))
+                w = writer(event.channel, common.state_columns(samples[0].num_joints, samples[0].num_motors))
                 for s in msg.samples:
                     w.writerow(common.state_row(s))
                     note_tick(gaps, event.channel, s.tick)

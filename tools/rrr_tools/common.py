@@ -32,14 +32,21 @@ def read_text(path):
 
 # Column names and units of each message's fields, in CSV order, for an arm
 # of n joints (arm_state_t.num_joints).
-JOINT_FIELDS = [("q", "rad"), ("qd", "rad_s"), ("qdd", "rad_s2"), ("tau_cmd", "nm"), ("tau", "nm"),
-                ("q_des", "rad"), ("qd_des", "rad_s"), ("qdd_des", "rad_s2"), ("error", "rad")]
+# q and qd are what the controller measured; q_true and qd_true the plant's.
+JOINT_FIELDS = [("q", "rad"), ("qd", "rad_s"), ("q_true", "rad"), ("qd_true", "rad_s"), ("qdd", "rad_s2"),
+                ("tau_cmd", "nm"), ("tau", "nm"), ("q_des", "rad"), ("qd_des", "rad_s"), ("qdd_des", "rad_s2"),
+                ("error", "rad")]
+# Flexible joints only (arm_state_t.num_motors > 0): the motors' true state.
+MOTOR_FIELDS = [("theta", "rad"), ("thetad", "rad_s")]
 
 
-def state_columns(n):
+def state_columns(n, motors=0):
     cols = ["utime_us", "tick", "t_s", "num_joints"]
     for name, unit in JOINT_FIELDS:
         cols += [f"{name}{i}_{unit}" for i in range(1, n + 1)]
+    cols += ["num_motors"]
+    for name, unit in MOTOR_FIELDS:
+        cols += [f"{name}{i}_{unit}" for i in range(1, motors + 1)]
     cols += ["tip_x_m", "tip_y_m", "tip_z_m", "tip_qw", "tip_qx", "tip_qy", "tip_qz", "safe_stop"]
     return cols
 
@@ -47,6 +54,9 @@ def state_columns(n):
 def state_row(m):
     row = [m.utime, m.tick, repr(m.t), m.num_joints]
     for name, _ in JOINT_FIELDS:
+        row += [repr(x) for x in getattr(m, name)]
+    row += [m.num_motors]
+    for name, _ in MOTOR_FIELDS:
         row += [repr(x) for x in getattr(m, name)]
     row += [repr(x) for x in m.tip_position] + [repr(x) for x in m.tip_orientation] + [int(m.safe_stop)]
     return row

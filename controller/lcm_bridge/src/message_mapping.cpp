@@ -18,6 +18,11 @@ rrr_msgs::arm_state_t to_state_message(const TickSample& s) {
   m.num_joints = n;
   m.q = joints(s.q, n);
   m.qd = joints(s.qd, n);
+  m.q_true = joints(s.q_true, n);
+  m.qd_true = joints(s.qd_true, n);
+  m.num_motors = s.motors;
+  m.theta = joints(s.theta, s.motors);
+  m.thetad = joints(s.thetad, s.motors);
   m.qdd = joints(s.qdd, n);
   m.tau_cmd = joints(s.tau_cmd, n);
   m.tau = joints(s.tau, n);
