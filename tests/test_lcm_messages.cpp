@@ -67,7 +67,12 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
     s.tau_cmd[i] = 0.7 + 1e6 * i;
     s.tau[i] = 0.8 + 1e7 * i;
     s.error[i] = 0.9 + 1e8 * i;
+    s.q_true[i] = 0.15 + 2 * i;
+    s.qd_true[i] = 0.25 + 20 * i;
+    s.theta[i] = 0.35 + 3 * i;
+    s.thetad[i] = 0.45 + 30 * i;
   }
+  s.motors = 6;
   for (int i = 0; i < 3; ++i) s.tip_position[i] = 0.4 - 0.3 * i;
   for (int i = 0; i < 4; ++i) s.tip_orientation[i] = 0.1 + 0.2 * i;
   s.wake_latency_ns = 51234;
@@ -82,7 +87,9 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   CHECK(m.tick == 7);
   CHECK(m.t == 0.007);
   REQUIRE(m.num_joints == 6);
-  for (const auto* v : {&m.q, &m.qd, &m.qdd, &m.q_des, &m.qd_des, &m.qdd_des, &m.tau_cmd, &m.tau, &m.error}) {
+  REQUIRE(m.num_motors == 6);
+  for (const auto* v : {&m.q, &m.qd, &m.q_true, &m.qd_true, &m.qdd, &m.q_des, &m.qd_des, &m.qdd_des, &m.tau_cmd,
+                        &m.tau, &m.error, &m.theta, &m.thetad}) {
     CHECK(v->size() == 6);
   }
   for (int i = 0; i < 6; ++i) {
@@ -96,6 +103,10 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
     CHECK(m.tau_cmd[i] == s.tau_cmd[i]);
     CHECK(m.tau[i] == s.tau[i]);
     CHECK(m.error[i] == s.error[i]);
+    CHECK(m.q_true[i] == s.q_true[i]);
+    CHECK(m.qd_true[i] == s.qd_true[i]);
+    CHECK(m.theta[i] == s.theta[i]);
+    CHECK(m.thetad[i] == s.thetad[i]);
   }
   for (int i = 0; i < 3; ++i) CHECK(m.tip_position[i] == s.tip_position[i]);
   for (int i = 0; i < 4; ++i) CHECK(m.tip_orientation[i] == s.tip_orientation[i]);

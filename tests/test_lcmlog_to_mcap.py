@@ -25,7 +25,8 @@ TOOL = os.path.join(ROOT, "tools", "lcmlog_to_mcap.py")
 def state(tick, joints=3):
     s = rrr_msgs.arm_state_t()
     s.utime, s.tick, s.t, s.num_joints = 1_700_000_000_000_000 + 1000 * tick, tick, 1e-3 * tick, joints
-    for i, name in enumerate(["q", "qd", "qdd", "tau_cmd", "tau", "q_des", "qd_des", "qdd_des", "error"]):
+    for i, name in enumerate(["q", "qd", "q_true", "qd_true", "qdd", "tau_cmd", "tau", "q_des", "qd_des", "qdd_des",
+                              "error"]):
         setattr(s, name, [0.1 * tick + i + 0.01 * j + 1e-17 * j for j in range(joints)])
     s.tip_position = [0.3, -0.2, 0.1 * tick]
     s.tip_orientation = [1.0, 0.0, 0.0, 0.0]

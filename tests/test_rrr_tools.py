@@ -33,16 +33,21 @@ def test_the_puma_drawing_passes_through_every_frame_the_cpp_model_computes():
 
 
 def test_state_columns_have_one_column_per_joint_and_unit():
-    for n in (3, 6):
-        cols = common.state_columns(n)
-        assert len(cols) == 4 + 9 * n + 8
+    for n, motors in ((3, 0), (6, 0), (3, 3)):
+        cols = common.state_columns(n, motors)
+        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + 8
         assert f"q{n}_rad" in cols and f"q{n + 1}_rad" not in cols and "tau_cmd1_nm" in cols
+        assert "q_true1_rad" in cols and ("theta1_rad" in cols) == (motors > 0)
         s = rrr_msgs.arm_state_t()
-        s.num_joints = n
+        s.num_joints, s.num_motors = n, motors
         for name, _ in common.JOINT_FIELDS:
             setattr(s, name, [0.5] * n)
+        s.theta, s.thetad = [0.25] * motors, [0.75] * motors
         s.tip_position, s.tip_orientation = [0.0] * 3, [1.0, 0.0, 0.0, 0.0]
-        assert len(common.state_row(s)) == len(cols)
+        row = common.state_row(s)
+        assert len(row) == len(cols)
+        if motors:
+            assert row[cols.index("thetad3_rad_s")] == repr(0.75)
 
 
 def test_missing_ticks_finds_gaps_on_the_publishing_grid():
@@ -64,7 +69,7 @@ def test_schemas_follow_the_generated_types_fixed_and_variable_arrays_and_nestin
     assert cmd["properties"]["q"]["items"]["type"] == "array"  # [num_waypoints][num_joints]
     s = rrr_msgs.arm_state_t()
     s.num_joints, s.q, s.tip_position, s.tip_orientation = 1, [float("nan")], [0.0] * 3, [1.0, 0.0, 0.0, 0.0]
-    for name in ("qd", "qdd", "tau_cmd", "tau", "q_des", "qd_des", "qdd_des", "error"):
+    for name in ("qd", "q_true", "qd_true", "qdd", "tau_cmd", "tau", "q_des", "qd_des", "qdd_des", "error"):
         setattr(s, name, [0.0])
     plain = lcm_json.to_plain(s)
     assert plain["q"] == [None]
