@@ -1,0 +1,190 @@
+// The loop with a realistic plant: the controller acts on what the sensors
+// read, torque applied a tick late, friction and flexible joints, and the
+// same run bit for bit offline and in real time.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "loop_fixtures.hpp"
+
+using namespace rrr;
+
+namespace {
+
+std::vector<TickSample> run_samples(const LoopConfig& c, LoopResult* result = nullptr) {
+  SpscRing<TickSample> ring(static_cast<std::size_t>(c.ticks()) + 16);
+  const LoopResult r = test::run_loop(c, &ring);
+  if (result) *result = r;
+  std::vector<TickSample> out;
+  TickSample s;
+  while (ring.try_pop(s)) out.push_back(s);
+  return out;
+}
+
+LoopConfig realistic_rrr() {
+  LoopConfig c = test::default_config();
+  c.duration_s = 1.5;
+  c.plant_options.friction.model = FrictionModel::kStickSlip;
+  c.plant_options.friction.viscous = JointVector::Constant(3, 0.05);
+  c.plant_options.friction.coulomb_positive = c.plant_options.friction.coulomb_negative = JointVector::Constant(3, 0.2);
+  c.plant_options.friction.static_ratio = 1.3;
+  c.sensing.counts_per_rev = 2000;
+  c.sensing.gear_ratio = JointVector::Constant(3, 50.0);
+  c.sensing.noise_std = 2e-5;
+  c.sensing.seed = 7;
+  c.sensing.velocity = VelocitySource::kBackwardDifference;
+  c.sensing.velocity_cutoff_hz = 150;
+  c.torque_delay_ticks = 1;
+  return c;
+}
+
+// Flexible RRR joints with light damping, where rigid computed torque rings.
+LoopConfig flexible_rrr(double stiffness_scale, bool composite) {
+  LoopConfig c = test::default_config();
+  c.duration_s = 3.0;
+  c.integrator.method = IntegratorMethod::kCvodeBdf;
+  c.plant_options.flexible = true;
+  JointVector k(3), d(3), b(3);
+  k << 1.0, 0.5, 0.2;
+  d << 0.5, 0.2, 0.05;
+  b << 0.05, 0.02, 0.002;
+  c.plant_options.joints = {stiffness_scale * k, d, b};
+  if (composite) {
+    c.motor_velocity_gain.resize(3);
+    c.motor_velocity_gain << 5.0, 2.0, 0.2;
+  }
+  return c;
+}
+
+bool same_bits(const double* a, const double* b, int n) { return std::memcmp(a, b, sizeof(double) * n) == 0; }
+
+}  // namespace
+
+TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-time run", "[realism][realtime]") {
+  for (bool flexible : {false, true}) {
+    INFO((flexible ? "flexible, composite" : "rigid, stick-slip, encoders, noise, delay"));
+    LoopConfig c = flexible ? flexible_rrr(1e4, true) : realistic_rrr();
+    c.sensing.noise_std = 2e-5;  // noise in both
+    c.sensing.seed = 11;
+    c.duration_s = 0.5;
+    c.offline = true;
+    const auto a = run_samples(c);
+    c.offline = false;
+    LoopResult rt;
+    const auto b = run_samples(c, &rt);
+    REQUIRE(rt.reason == StopReason::kCompleted);
+    REQUIRE(rt.wake_latency.count() == 500);  // it really ran in real time
+    REQUIRE(a.size() == b.size());
+    long differing = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const TickSample &x = a[i], &y = b[i];
+      const bool same = x.tick == y.tick && same_bits(x.q, y.q, 3) && same_bits(x.qd, y.qd, 3) &&
+                        same_bits(x.q_true, y.q_true, 3) && same_bits(x.qd_true, y.qd_true, 3) &&
+                        same_bits(x.theta, y.theta, 3) && same_bits(x.tau, y.tau, 3) &&
+                        same_bits(x.tau_cmd, y.tau_cmd, 3) && x.steps == y.steps;
+      differing += !same;
+    }
+    CHECK(differing == 0);
+  }
+}
+
+TEST_CASE("the controller sees encoder counts and noise; the telemetry carries both readings", "[realism]") {
+  LoopConfig c = realistic_rrr();
+  c.sensing.noise_std = 0.0;
+  c.sensing.velocity = VelocitySource::kTrue;
+  c.torque_delay_ticks = 0;
+  const auto samples = run_samples(c);
+  REQUIRE(samples.size() == 1500);
+  const double delta = 2 * M_PI / (2000 * 50.0);  // rad per count at the joint
+  double worst_fraction = 0, worst_lag = 0;
+  long differs = 0;
+  for (const TickSample& s : samples) {
+    for (int i = 0; i < 3; ++i) {
+      const double counts = s.q[i] / delta;
+      worst_fraction = std::max(worst_fraction, std::abs(counts - std::round(counts)));
+      worst_lag = std::max(worst_lag, s.q_true[i] - s.q[i]);
+      CHECK(s.q[i] <= s.q_true[i]);
+      differs += s.q[i] != s.q_true[i];
+      CHECK(s.qd[i] == s.qd_true[i]);  // the true rate, as configured
+    }
+  }
+  CHECK(worst_fraction < 1e-6);  // whole counts
+  CHECK(worst_lag < delta);      // at most one count behind
+  CHECK(differs > 1000);
+  // And it acts on them: a coarse encoder (200 counts per joint turn) costs
+  // tracking that the true state would not.
+  LoopConfig ideal = test::default_config(), coarse = ideal;
+  ideal.duration_s = coarse.duration_s = 1.5;
+  coarse.sensing.counts_per_rev = 200;
+  CHECK(test::run_loop(coarse).err_max.maxCoeff() > 10 * test::run_loop(ideal).err_max.maxCoeff());
+}
+
+TEST_CASE("a one-tick delay applies each computed torque at the next tick, zero at the first", "[realism]") {
+  LoopConfig c = realistic_rrr();
+  c.duration_s = 0.3;
+  const auto s = run_samples(c);
+  REQUIRE(s.size() == 300);
+  for (int i = 0; i < 3; ++i) CHECK(s[0].tau[i] == 0.0);
+  long checked = 0;
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    for (int i = 0; i < 3; ++i) {
+      const double limit = c.limits.tau_max[i];
+      const double expected = std::clamp(s[k - 1].tau_cmd[i], -limit, limit);
+      CHECK(s[k].tau[i] == expected);
+      ++checked;
+    }
+  }
+  CHECK(checked == 897);
+  // On the ideal plant the delay alone costs tracking (measured over the
+  // demo: 5.3e-4 against 4.4e-5 rad).
+  LoopConfig prompt = test::default_config(), late = prompt;
+  late.torque_delay_ticks = 1;
+  CHECK(test::run_loop(late).err_max.maxCoeff() > 5 * test::run_loop(prompt).err_max.maxCoeff());
+}
+
+TEST_CASE("the same seed gives the same noisy run, another seed another", "[realism]") {
+  LoopConfig c = realistic_rrr();
+  c.duration_s = 0.3;
+  const auto a = run_samples(c), b = run_samples(c);
+  c.sensing.seed = 8;
+  const auto other = run_samples(c);
+  REQUIRE(a.size() == b.size());
+  bool all_same = true, any_differs = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    all_same = all_same && same_bits(a[k].q, b[k].q, 3) && same_bits(a[k].tau, b[k].tau, 3);
+    any_differs = any_differs || !same_bits(a[k].q, other[k].q, 3);
+  }
+  CHECK(all_same);
+  CHECK(any_differs);
+}
+
+TEST_CASE("stick-slip friction the controller does not know degrades tracking, and its events are counted",
+          "[realism]") {
+  LoopConfig c = test::default_config();
+  c.duration_s = 9.0;
+  const LoopResult ideal = test::run_loop(c);
+  c.plant_options.friction = realistic_rrr().plant_options.friction;
+  const LoopResult with_friction = test::run_loop(c);
+  INFO("max error: ideal " << ideal.err_max.maxCoeff() << " rad, with friction " << with_friction.err_max.maxCoeff());
+  CHECK(with_friction.err_max.maxCoeff() > 10 * ideal.err_max.maxCoeff());
+  CHECK(with_friction.friction_events > 0);
+  CHECK(ideal.friction_events == 0);
+}
+
+TEST_CASE("on lightly damped flexible joints rigid computed torque fails and the composite law tracks",
+          "[realism][flexible]") {
+  // Measured (3 s of the demo, Kj = s (1, 0.5, 0.2), Dj = (0.5, 0.2, 0.05)):
+  // rigid computed torque leaves its velocity limit or saturates for every s
+  // from 1e3 to 1e5; Kf = (5, 2, 0.2) tracks to 2.4e-3 rad at s = 1e3 and
+  // 2.1e-4 rad at s = 1e4.
+  for (double s : {1e3, 1e4}) {
+    INFO("stiffness scale " << s);
+    const LoopResult rigid = test::run_loop(flexible_rrr(s, false));
+    const LoopResult composite = test::run_loop(flexible_rrr(s, true));
+    CHECK((rigid.reason == StopReason::kFault || rigid.saturated_ticks > 100));
+    CHECK(composite.reason == StopReason::kCompleted);
+    CHECK(composite.saturated_ticks == 0);
+    CHECK(composite.err_max.maxCoeff() < (s == 1e3 ? 4e-3 : 4e-4));
+  }
+}
