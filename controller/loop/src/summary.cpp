@@ -58,13 +58,32 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   if (c.robot == Robot::kRrr) {
     j["plant_parameters"] = parameters_to_json(c.plant);
   } else {
-    j["plant_parameters"] = {{"motor_inertia", c.puma_plant.motor_inertia},
+    // With flexible joints the motors' inertia is B, not in M.
+    j["plant_parameters"] = {{"motor_inertia", c.puma_plant.motor_inertia && !c.plant_options.flexible},
                              {"payload_kg", c.puma_plant.payload_kg},
                              {"payload_com_m", vec(c.puma_plant.payload_com_m)}};
-    j["controller_model"] = {{"motor_inertia", c.puma_controller.motor_inertia},
+    j["controller_model"] = {{"motor_inertia", c.puma_controller.motor_inertia || c.plant_options.flexible},
                              {"payload_kg", c.puma_controller.payload_kg},
                              {"payload_com_m", vec(c.puma_controller.payload_com_m)}};
   }
+  // What made the plant realistic, so a study's table can name each run's conditions.
+  const PlantOptions& po = c.plant_options;
+  nlohmann::json realism = {{"friction", friction_model_name(po.friction.model)},
+                            {"friction_events", r.friction_events},
+                            {"flexible", po.flexible},
+                            {"sensing_ideal", c.sensing.ideal()},
+                            {"counts_per_rev", c.sensing.counts_per_rev},
+                            {"noise_std_rad", c.sensing.noise_std},
+                            {"seed", c.sensing.seed},
+                            {"velocity", c.sensing.velocity == VelocitySource::kTrue ? "true" : "backward_difference"},
+                            {"torque_delay_ticks", c.torque_delay_ticks},
+                            {"composite_gain", vec(c.motor_velocity_gain)}};
+  if (po.flexible) {
+    realism["stiffness"] = vec(po.joints.stiffness);
+    realism["damping"] = vec(po.joints.damping);
+    realism["motor_inertia"] = vec(po.joints.motor_inertia);
+  }
+  j["plant_realism"] = realism;
   j["saturation"] = {{"joint_ticks", r.saturation_count}, {"ticks", r.saturated_ticks}};
   j["integrator_cost"] = {{"steps_per_tick", static_cast<double>(r.steps) / n},
                           {"rhs_evals_per_tick", static_cast<double>(r.rhs_evals) / n},
@@ -77,6 +96,10 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   getrusage(RUSAGE_SELF, &ru);
   j["peak_rss_mib"] = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
   j["final_state"] = {{"q", vec(r.final_state.q)}, {"qd", vec(r.final_state.qd)}};
+  if (r.final_state.theta.size() != 0) {
+    j["final_state"]["theta"] = vec(r.final_state.theta);
+    j["final_state"]["thetad"] = vec(r.final_state.thetad);
+  }
   j["final_torque_nm"] = vec(r.final_torque);
   return j;
 }
@@ -107,6 +130,22 @@ std::string summary_text(const nlohmann::json& j) {
                 j["simulated_s"].get<double>(), j["wall_s"].get<double>(), j["real_time_factor"].get<double>(),
                 j["overruns"].get<long long>(), j["max_consecutive_overruns"].get<long long>());
   os << buf;
+  if (j.contains("plant_realism")) {
+    // One line of what is not ideal about the plant, if anything.
+    const auto& pr = j["plant_realism"];
+    std::string what;
+    auto add = [&](const std::string& s) { what += (what.empty() ? "" : ", ") + s; };
+    if (pr["friction"] != "none") {
+      add(pr["friction"].get<std::string>() + " friction (" + std::to_string(pr["friction_events"].get<long long>()) +
+          " events)");
+    }
+    if (pr["flexible"].get<bool>()) add(pr["composite_gain"].empty() ? "flexible joints" : "flexible joints, composite law");
+    if (pr["counts_per_rev"].get<long long>() > 0) add(std::to_string(pr["counts_per_rev"].get<long long>()) + " counts/rev encoders");
+    if (pr["noise_std_rad"].get<double>() > 0) add("sensor noise");
+    if (pr["velocity"] != "true") add("estimated velocity");
+    if (pr["torque_delay_ticks"].get<int>() > 0) add("torque one tick late");
+    if (!what.empty()) os << "  plant              " << what << "\n";
+  }
   for (const char* key : {"wake_latency_us", "compute_us"}) {
     const auto& h = j[key];
     std::snprintf(buf, sizeof buf, "  %-18s p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n",
