@@ -255,10 +255,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       if (const json* f = s.take("flexible")) {
         c.plant_options.flexible = true;
         c.plant_options.joints = flexible_from_json(*f, c);
-        if (!rrr && j->contains("puma560") && (*j)["puma560"].value("motor_inertia", false)) {
-          throw ConfigError("plant.puma560.motor_inertia: must be false with plant.flexible (the motors' inertia is "
-                            "plant.flexible.motor_inertia, default G^2 Jm)");
-        }
+        // The PUMA's G^2 Jm leaves M whatever plant.puma560.motor_inertia says:
+        // with flexible joints the motors are B (plant_model(); the summary says so).
       }
     }
     if (const json* j = top.take("sensing")) c.sensing = sensing_from_json(*j, c);
