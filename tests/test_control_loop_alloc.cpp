@@ -83,6 +83,59 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
   CHECK(n == 0);
 }
 
+TEMPLATE_TEST_CASE_SIG("no heap allocation per tick with stick-slip friction, sensors, delay and flexible joints",
+                       "[alloc]", ((int M), M), 0, 1, 2) {
+  const bool puma = GENERATE(false, true);
+  const bool flexible = GENERATE(false, true);
+  LoopConfig c = puma ? test::puma_config() : test::default_config();
+  c.integrator.method = static_cast<IntegratorMethod>(M);
+  c.integrator.rk4_substeps = flexible ? 20 : 1;
+  c.integrator.max_steps_per_tick = 20000;  // Adams on the stiff flexible PUMA needs thousands
+  c.duration_s = 2.0;
+  const int n = c.dof();
+  // Friction large enough to stick at the holds: events inside ticks.
+  c.plant_options.friction = puma ? puma560_friction(FrictionModel::kStickSlip) : JointFriction{};
+  if (!puma) {
+    c.plant_options.friction.model = FrictionModel::kStickSlip;
+    c.plant_options.friction.viscous = JointVector::Constant(n, 0.05);
+    c.plant_options.friction.coulomb_positive = c.plant_options.friction.coulomb_negative = JointVector::Constant(n, 0.2);
+  }
+  c.plant_options.flexible = flexible;
+  if (flexible && puma) {
+    c.plant_options.joints.stiffness.resize(6);
+    c.plant_options.joints.stiffness << 1e5, 2e5, 1e5, 1e4, 1e4, 1e4;
+    c.plant_options.joints.damping.resize(6);
+    c.plant_options.joints.damping << 50, 100, 50, 2, 2, 2;
+    c.plant_options.joints.motor_inertia = puma560_reflected_motor_inertia();
+    c.motor_velocity_gain = c.plant_options.joints.damping;
+  } else if (flexible) {
+    c.plant_options.joints.stiffness = JointVector::Constant(n, 2e4);
+    c.plant_options.joints.damping = JointVector::Constant(n, 2.0);
+    c.plant_options.joints.motor_inertia = JointVector::Constant(n, 0.02);
+    c.motor_velocity_gain = JointVector::Constant(n, 1.0);
+  }
+  c.sensing.counts_per_rev = 4096;
+  c.sensing.noise_std = 1e-5;
+  c.sensing.velocity = VelocitySource::kBackwardDifference;
+  c.sensing.velocity_cutoff_hz = 200;
+  c.torque_delay_ticks = 1;
+  SpscRing<TickSample> ring(1 << 13);
+  ControlLoop loop(c, &ring);
+  std::atomic<bool> stop{false};
+  long allocations = 0;
+  {
+    test::AllocationScope scope;
+    loop.run(stop);
+    allocations = scope.count();
+  }
+  INFO(robot_name(c.robot) << (flexible ? " flexible, " : ", ") << integrator_method_name(c.integrator.method) << ": "
+                           << loop.result().ticks << " ticks, " << loop.result().friction_events << " friction events, "
+                           << loop.result().fault);
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(loop.result().friction_events > 0);
+  CHECK(allocations == 0);
+}
+
 TEMPLATE_TEST_CASE_SIG("no heap allocation on the loop thread in real time, with memq telemetry and commands",
                        "[alloc][memq]", ((int M), M), 0, 1, 2) {
   LoopConfig c = test::default_config();
