@@ -8,6 +8,8 @@
 //   rrr_model simulate [--robot rrr|puma560] --q (n) --qd (n) (--tau (n) | --tau-file FILE) --duration T
 //                      [--dt 0.001] [--integrator cvode-adams|cvode-bdf|rk4]
 //                      [--params FILE | --no-motor-inertia] [--every N] [--rtol R] [--atol A]
+//                      [--flexible --stiffness (n) [--joint-damping (n)] [--motor-inertia (n)]
+//                       [--theta (n)] [--thetad (n)]]
 //                      (n = 3 for the RRR arm, 6 for the PUMA 560)
 //   rrr_model --help, rrr_model COMMAND --help
 //
@@ -24,6 +26,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_values.hpp"
+#include "core/flexible_joints.hpp"
 #include "core/plant.hpp"
 #include "core/puma560_arm.hpp"
 #include "core/rrr_arm_model.hpp"
@@ -84,6 +87,8 @@ rrr::RrrParameters load_params(const std::string& path) {
 struct Flags {
   std::string robot, q, qd, tau, params, tau_file, integrator = "cvode-adams";
   bool no_motor_inertia = false;
+  bool flexible = false;  // Spong's elastic joints (flexible_joints.hpp)
+  std::string stiffness, joint_damping, motor_inertia, theta, thetad;
   double duration = 0, dt = 0.001;
   long every = 0;
   double rtol = -1, atol = -1;
@@ -160,15 +165,51 @@ std::vector<rrr::JointVector> read_tau_file(const std::string& path, int n) {
   return rows;
 }
 
-json sample_json(const rrr::Plant& plant, long steps, long rhs_evals) {
+// One sample. Energy: the links' kinetic plus potential energy; with
+// flexible joints also the motors' 0.5 B thetad^2 and the springs'
+// 0.5 Kj (theta - q)^2, J.
+json sample_json(const rrr::Plant& plant, const rrr::PlantOptions& o, long steps, long rhs_evals) {
   const rrr::PlantState& x = plant.state();
   const rrr::ArmModel& arm = plant.model();
-  return {{"t", plant.time()},
-          {"q", vector_json(x.q)},
-          {"qd", vector_json(x.qd)},
-          {"energy", arm.kinetic_energy(x.q, x.qd) + arm.potential_energy(x.q)},
-          {"steps", steps},
-          {"rhs_evals", rhs_evals}};
+  double energy = arm.kinetic_energy(x.q, x.qd) + arm.potential_energy(x.q);
+  json out = {{"t", plant.time()}, {"q", vector_json(x.q)}, {"qd", vector_json(x.qd)}};
+  if (o.flexible) {
+    const rrr::JointVector stretch = x.theta - x.q;
+    energy += 0.5 * x.thetad.dot(o.joints.motor_inertia.cwiseProduct(x.thetad)) +
+              0.5 * stretch.dot(o.joints.stiffness.cwiseProduct(stretch));
+    out["theta"] = vector_json(x.theta);
+    out["thetad"] = vector_json(x.thetad);
+  }
+  out["energy"] = energy;
+  out["steps"] = steps;
+  out["rhs_evals"] = rhs_evals;
+  return out;
+}
+
+// --flexible and its parameters: Kj required, Dj zeros by default, B required
+// for the RRR and G^2 Jm for the PUMA 560 by default (taken out of M).
+rrr::PlantOptions plant_options(const Flags& f, int n) {
+  rrr::PlantOptions o;
+  const bool any = !f.stiffness.empty() || !f.joint_damping.empty() || !f.motor_inertia.empty() ||
+                   !f.theta.empty() || !f.thetad.empty();
+  if (!f.flexible) {
+    if (any) throw UsageError("--stiffness, --joint-damping, --motor-inertia, --theta and --thetad need --flexible");
+    return o;
+  }
+  o.flexible = true;
+  if (f.stiffness.empty()) throw UsageError("--flexible needs --stiffness (N m/rad, one per joint)");
+  o.joints.stiffness = joints(f.stiffness, n, "--stiffness");
+  o.joints.damping = f.joint_damping.empty() ? rrr::JointVector::Zero(n) : joints(f.joint_damping, n, "--joint-damping");
+  const bool puma = f.robot == "puma560";
+  if (!f.motor_inertia.empty()) {
+    o.joints.motor_inertia = joints(f.motor_inertia, n, "--motor-inertia");
+  } else if (puma) {
+    o.joints.motor_inertia = rrr::puma560_reflected_motor_inertia();
+  } else {
+    throw UsageError("--flexible needs --motor-inertia for the RRR arm (kg m^2, one per joint)");
+  }
+  if (auto err = rrr::validate(o.joints, n)) throw UsageError("--flexible: " + *err);
+  return o;
 }
 
 // The arm --robot names: the RRR arm (--params) or the PUMA 560 (--no-motor-inertia).
@@ -180,7 +221,8 @@ std::unique_ptr<rrr::ArmModel> arm_model(const Flags& f) {
   if (f.robot != "puma560") throw UsageError("unknown robot '" + f.robot + "' (known: rrr, puma560)");
   if (!f.params.empty()) throw UsageError("--params is for the RRR model; the PUMA 560 has fixed parameters");
   rrr::Puma560Options o;
-  o.motor_inertia = !f.no_motor_inertia;
+  // With flexible joints the motors are B: their inertia leaves M.
+  o.motor_inertia = !f.no_motor_inertia && !f.flexible;
   return rrr::make_puma560_arm(o);
 }
 
@@ -190,7 +232,11 @@ std::unique_ptr<rrr::ArmModel> arm_model(const Flags& f) {
 json command_simulate(const Flags& f) {
   const std::unique_ptr<rrr::ArmModel> arm = arm_model(f);
   const int n = arm->dof();
-  const rrr::PlantState x0(joints(f.q, n, "--q"), joints(f.qd, n, "--qd"));
+  const rrr::PlantOptions options = plant_options(f, n);
+  rrr::PlantState x0(joints(f.q, n, "--q"), joints(f.qd, n, "--qd"));
+  // The motors start where the links are unless given.
+  if (!f.theta.empty()) x0.theta = joints(f.theta, n, "--theta");
+  if (!f.thetad.empty()) x0.thetad = joints(f.thetad, n, "--thetad");
   const double duration = f.duration, dt = f.dt;
   if (!(dt > 0)) throw UsageError("--dt must be > 0");
   if (!(duration > 0)) throw UsageError("--duration must be > 0");
@@ -218,12 +264,14 @@ json command_simulate(const Flags& f) {
   settings.analytic_jacobian = arm->has_analytic_derivatives();  // BDF: else difference quotients
   if (f.rtol >= 0) settings.rtol = f.rtol;
   if (f.atol >= 0) settings.atol = f.atol;
+  // Offline: no step budget per tick worth failing on (stiff joints under Adams need thousands).
+  settings.max_steps_per_tick = 10000000;
   if (auto err = rrr::validate(settings)) throw UsageError("integrator: " + *err);
-  auto plant = rrr::make_plant(*arm, settings, 0.0, x0);
+  auto plant = rrr::make_plant(*arm, settings, 0.0, x0, options);
 
   json samples = json::array();
   long steps = 0, rhs_evals = 0;
-  if (every) samples.push_back(sample_json(*plant, steps, rhs_evals));
+  if (every) samples.push_back(sample_json(*plant, options, steps, rhs_evals));
   for (long k = 0; k < ticks; ++k) {
     const rrr::JointVector& tau = tau_rows.size() == 1 ? tau_rows[0] : tau_rows[k];
     const rrr::StepResult r = plant->step_to(tau, static_cast<double>(k + 1) * dt);
@@ -236,9 +284,9 @@ json command_simulate(const Flags& f) {
     if (!plant->state().q.allFinite() || !plant->state().qd.allFinite()) {
       throw std::runtime_error("state became non-finite at t = " + std::to_string(plant->time()) + " s");
     }
-    if (every && ((k + 1) % every == 0 || k + 1 == ticks)) samples.push_back(sample_json(*plant, steps, rhs_evals));
+    if (every && ((k + 1) % every == 0 || k + 1 == ticks)) samples.push_back(sample_json(*plant, options, steps, rhs_evals));
   }
-  return every ? samples : sample_json(*plant, steps, rhs_evals);
+  return every ? samples : sample_json(*plant, options, steps, rhs_evals);
 }
 
 // CLI11's number check, plus finiteness (it accepts "nan" and "inf").
@@ -292,6 +340,15 @@ int main(int argc, char** argv) {
   sim->add_option("--every", f.every, "print every Nth sample as a list (N >= 1)")->check(CLI::PositiveNumber);
   sim->add_option("--rtol", f.rtol, "CVODE relative tolerance")->check(kFinite);
   sim->add_option("--atol", f.atol, "CVODE absolute tolerance")->check(kFinite);
+  sim->add_flag("--flexible", f.flexible,
+                "elastic joints (Spong 1987): link M qdd + c + g = Kj (theta - q) + Dj (thetad - qd), motor "
+                "B thetadd + Kj (theta - q) + Dj (thetad - qd) = tau; adds \"theta\", \"thetad\" to the output");
+  sim->add_option("--stiffness", f.stiffness, "Kj, N m/rad, one per joint (with --flexible)");
+  sim->add_option("--joint-damping", f.joint_damping, "Dj, N m s/rad, one per joint (default 0)");
+  sim->add_option("--motor-inertia", f.motor_inertia,
+                  "B, kg m^2, one per joint (RRR: required; PUMA 560: default G^2 Jm, taken out of M)");
+  sim->add_option("--theta", f.theta, "initial motor angles, rad (default: --q)");
+  sim->add_option("--thetad", f.thetad, "initial motor rates, rad/s (default: --qd)");
   // CLI11 says only "A subcommand is required" for these; name the commands.
   const std::string first = argc > 1 ? argv[1] : "";
   bool known = false;
