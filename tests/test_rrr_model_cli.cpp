@@ -204,3 +204,65 @@ TEST_CASE("rrr_model simulate --robot puma560 conserves energy in free fall, eve
                     "--params is for the RRR");
   check_usage_error("simulate --robot kuka --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 1", "unknown robot 'kuka'");
 }
+
+TEST_CASE("rrr_model simulate --flexible: the decoupled tool roll follows the two-mass closed form", "[cli][simulate]") {
+  // Joint 3 rolls the tool only (I3 = 0.005 kg m^2, b3 = 0): with a motor B3
+  // behind a spring K3 and damper D3 it is a two-mass system under tau3.
+  // Centre of inertia: (I3 + B3) x_c'' = tau3; stretch r = theta3 - q3:
+  // mu r'' + D3 r' + K3 r = mu tau3 / B3, mu = I3 B3 / (I3 + B3), from rest.
+  const double J = 0.005, B = 0.002, K = 2e4, D = 0.5, tau = 0.01, T = 0.2;
+  const double mu = J * B / (J + B), wn = std::sqrt(K / mu), zeta = D / (2 * std::sqrt(K * mu));
+  const double wd = wn * std::sqrt(1 - zeta * zeta), r_ss = mu * tau / (B * K);
+  const double r = r_ss * (1 - std::exp(-zeta * wn * T) * (std::cos(wd * T) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * T)));
+  const double xc = 0.5 * tau / (J + B) * T * T;
+  for (const char* integrator : {"cvode-bdf", "cvode-adams"}) {
+    const Run run = run_model(std::string("simulate --flexible --stiffness 1e5,5e4,2e4 --joint-damping 5,2,0.5 "
+                                          "--motor-inertia 0.05,0.02,0.002 --q 0.1,0.2,0 --qd 0,0,0 "
+                                          "--tau 0,0,0.01 --duration 0.2 --integrator ") +
+                              integrator);
+    INFO(integrator << " " << run.err);
+    REQUIRE(run.exit_code == 0);
+    const json j = json::parse(run.out);
+    REQUIRE(j["theta"].size() == 3);
+    REQUIRE(j["thetad"].size() == 3);
+    CHECK(j["q"][2].get<double>() == Approx(xc - B / (J + B) * r).epsilon(0).margin(1e-9));
+    CHECK(j["theta"][2].get<double>() == Approx(xc + J / (J + B) * r).epsilon(0).margin(1e-9));
+  }
+}
+
+TEST_CASE("rrr_model simulate --flexible: undamped energy is conserved, and the stiff PUMA tends to the rigid one",
+          "[cli][simulate]") {
+  const Run r = run_model("simulate --flexible --stiffness 2e3,1e3,500 --motor-inertia 0.05,0.02,0.002 "
+                          "--q 0.3,1.0,0 --qd 0,0,2 --theta 0.32,0.97,0.01 --thetad 0,0.5,2 --tau 0,0,0 "
+                          "--duration 1 --every 100 --integrator cvode-bdf");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j.size() == 11);
+  CHECK(j[0]["theta"][0].get<double>() == 0.32);
+  for (const auto& s : j) CHECK(s["energy"].get<double>() == Approx(j[0]["energy"].get<double>()).epsilon(1e-7));
+  // The PUMA's default B is G^2 Jm, taken out of M: very stiff joints move
+  // like the rigid PUMA with its motor inertia in M.
+  const std::string arm = "--robot puma560 --q 0.3,-0.5,0.4,0.2,-0.6,0.1 --qd 0,0,0,0,0,0 --tau 0,0,0,0,0,0 "
+                          "--duration 0.2 --integrator cvode-bdf";
+  const Run rigid = run_model("simulate " + arm);
+  const Run stiff = run_model("simulate --flexible --stiffness 1e8,1e8,1e8,1e7,1e7,1e7 --joint-damping "
+                              "2e3,4e3,2e3,50,50,50 " + arm);
+  INFO(stiff.err);
+  REQUIRE(rigid.exit_code == 0);
+  REQUIRE(stiff.exit_code == 0);
+  const json a = json::parse(rigid.out), b = json::parse(stiff.out);
+  double worst = 0;
+  for (int i = 0; i < 6; ++i) worst = std::max(worst, std::abs(a["q"][i].get<double>() - b["q"][i].get<double>()));
+  CHECK(std::abs(a["q"][1].get<double>() - (-0.5)) > 0.05);  // it fell
+  CHECK(worst < 1e-4);
+}
+
+TEST_CASE("rrr_model simulate --flexible refuses missing and misplaced parameters by name", "[cli][simulate]") {
+  const std::string base = "simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 0.01 ";
+  check_usage_error(base + "--stiffness 1,2,3", "need --flexible");
+  check_usage_error(base + "--flexible --motor-inertia 1,1,1", "--flexible needs --stiffness");
+  check_usage_error(base + "--flexible --stiffness 1,2,3", "--flexible needs --motor-inertia");
+  check_usage_error(base + "--flexible --stiffness 1,2 --motor-inertia 1,1,1", "--stiffness expects 3");
+  check_usage_error(base + "--flexible --stiffness 1,0,3 --motor-inertia 1,1,1", "stiffness[1]");
+}
