@@ -5,6 +5,7 @@
 #include "core/rigid_body/payload.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace rrr {
 
@@ -64,6 +65,13 @@ Puma560Model::JointVector puma560_torque_limits() noexcept {
 
 std::unique_ptr<ArmModel> make_puma560_arm(const Puma560Options& options) {
   Puma560Model model = puma560_model(options.motor_inertia);
+  if (!(std::isfinite(options.mass_scale) && options.mass_scale > 0)) {
+    throw std::invalid_argument("mass_scale: must be finite and > 0");
+  }
+  for (auto& body : model.bodies) {
+    body.m *= options.mass_scale;
+    body.I *= options.mass_scale;
+  }
   add_point_payload(model, 6, options.payload_kg, options.payload_com_m);
   return std::make_unique<DhArmModel<6>>(model, "puma560");
 }

@@ -15,6 +15,9 @@ struct Puma560Options {
   bool motor_inertia = true;                      ///< add G^2 Jm to M's diagonal
   double payload_kg = 0.0;                        ///< point mass carried by link 6, kg (>= 0)
   Vector3 payload_com_m = Vector3(0, 0, 0.1);     ///< its position in frame {6}, m
+  /// Every link's mass and inertia times this (not the motors'): a model
+  /// that over- or underestimates the arm, for mass-mismatch studies.
+  double mass_scale = 1.0;
 };
 
 /// Throws std::invalid_argument naming the option if one is out of range.
