@@ -136,3 +136,25 @@ TEST_CASE("the difference-quotient Jacobian matches the RRR arm's analytic deriv
     CHECK((dqd - dqd_fd).norm() < 1e-6 * (1.0 + dqd.norm()));
   }
 }
+
+TEST_CASE("a PUMA model with its link masses scaled has M and g scaled alike, the motors' inertia not", "[dynamics]") {
+  // The dynamics are linear in the links' masses and inertias: scaling all of
+  // them by s scales the links' M and g by s; G^2 Jm on M's diagonal stays.
+  Puma560Options heavy, rigid_links, heavy_links;
+  heavy.mass_scale = 1.3;
+  rigid_links.motor_inertia = heavy_links.motor_inertia = false;
+  heavy_links.mass_scale = 1.3;
+  const auto nominal = make_puma560_arm(), scaled = make_puma560_arm(heavy);
+  const auto links = make_puma560_arm(rigid_links), scaled_links = make_puma560_arm(heavy_links);
+  std::mt19937_64 rng(17);
+  for (int trial = 0; trial < 5; ++trial) {
+    const JointVector q = random_joints(rng, 6, 2.5);
+    CHECK((scaled->gravity_terms(q) - 1.3 * nominal->gravity_terms(q)).norm() < 1e-12);
+    CHECK((scaled_links->mass_matrix(q) - 1.3 * links->mass_matrix(q)).norm() < 1e-12);
+    const JointMatrix motors = nominal->mass_matrix(q) - links->mass_matrix(q);
+    CHECK((scaled->mass_matrix(q) - scaled_links->mass_matrix(q) - motors).norm() < 1e-12);
+  }
+  Puma560Options bad;
+  bad.mass_scale = 0.0;
+  CHECK_THROWS_WITH(make_puma560_arm(bad), Catch::Contains("mass_scale"));
+}
