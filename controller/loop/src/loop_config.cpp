@@ -25,6 +25,7 @@ Puma560Options puma_options_from_json(const json& j, const std::string& where, P
   s.boolean("motor_inertia", o.motor_inertia);
   s.number("payload_kg", o.payload_kg, 0.0, 1000.0);
   s.vec3("payload_com_m", o.payload_com_m, -10.0, 10.0);
+  s.number("mass_scale", o.mass_scale, 0.1, 10.0);
   return o;
 }
 

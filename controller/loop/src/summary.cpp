@@ -61,9 +61,11 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
     // With flexible joints the motors' inertia is B, not in M.
     j["plant_parameters"] = {{"motor_inertia", c.puma_plant.motor_inertia && !c.plant_options.flexible},
                              {"payload_kg", c.puma_plant.payload_kg},
+                             {"mass_scale", c.puma_plant.mass_scale},
                              {"payload_com_m", vec(c.puma_plant.payload_com_m)}};
     j["controller_model"] = {{"motor_inertia", c.puma_controller.motor_inertia || c.plant_options.flexible},
                              {"payload_kg", c.puma_controller.payload_kg},
+                             {"mass_scale", c.puma_controller.mass_scale},
                              {"payload_com_m", vec(c.puma_controller.payload_com_m)}};
   }
   // What made the plant realistic, so a study's table can name each run's conditions.
