@@ -129,13 +129,17 @@ StepResult CvodePlant::step_to(const JointVector& tau, double t_next) noexcept {
   CVodeGetNumSteps(cvode_, &steps0);
   CVodeGetNumRhsEvals(cvode_, &rhs0);
   // CVodeReInit zeroes CVODE's counters, so the counts are summed per segment.
-  long steps = 0, rhs = 0;
+  long jac0 = 0;
+  if (A_) CVodeGetNumJacEvals(cvode_, &jac0);
+  long steps = 0, rhs = 0, jac = 0;
   auto add_counts = [&] {
-    long s1 = 0, f1 = 0;
+    long s1 = 0, f1 = 0, j1 = 0;
     CVodeGetNumSteps(cvode_, &s1);
     CVodeGetNumRhsEvals(cvode_, &f1);
+    if (A_) CVodeGetNumJacEvals(cvode_, &j1);
     steps += s1 - steps0;
     rhs += f1 - rhs0;
+    jac += j1 - jac0;
   };
   if (restart_pending_ || s_.reinit_each_tick || modes_changed) {
     r.flag = restart(t_);
@@ -144,7 +148,7 @@ StepResult CvodePlant::step_to(const JointVector& tau, double t_next) noexcept {
       return r;
     }
     restart_pending_ = false;
-    steps0 = rhs0 = 0;
+    steps0 = rhs0 = jac0 = 0;
   }
   sunrealtype t_ret = t_;
   while (true) {
@@ -167,11 +171,12 @@ StepResult CvodePlant::step_to(const JointVector& tau, double t_next) noexcept {
       r.flag = f;
       break;
     }
-    steps0 = rhs0 = 0;
+    steps0 = rhs0 = jac0 = 0;
     if (t_ret >= t_next) break;
   }
   r.stats.steps = steps;
   r.stats.rhs_evals = rhs;
+  r.stats.jacobian_evals = jac;
   sunrealtype h_last = 0;
   CVodeGetLastStep(cvode_, &h_last);
   r.stats.last_step = h_last;

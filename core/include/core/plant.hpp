@@ -77,6 +77,7 @@ struct StepStats {
   long rhs_evals = 0;      ///< right-hand-side (forward dynamics) evaluations this tick
   double last_step = 0.0;  ///< size of the last internal step, s
   long events = 0;         ///< friction events this tick (stick, breakaway), each a restart of the integrator
+  long jacobian_evals = 0; ///< CVODE BDF: Jacobian evaluations this tick (each 2n or 4n RHS calls if by differences)
   /// The time the integrator itself reports reaching, s (CVODE's tret; for
   /// RK4 the start time plus its substeps). Equal to t_next on success.
   double reached = 0.0;
