@@ -25,6 +25,33 @@ def read_json(path):
         return json.load(f)
 
 
+def read_jsonc(path):
+    """A JSON file with // comments (the shipped configurations): comments
+    outside strings are dropped, then the text is parsed as JSON."""
+    text = read_text(path)
+    out, i, in_string = [], 0, False
+    while i < len(text):
+        c = text[i]
+        if in_string:
+            out.append(c)
+            if c == "\\":
+                out.append(text[i + 1 : i + 2])
+                i += 1
+            elif c == '"':
+                in_string = False
+        elif c == '"':
+            in_string = True
+            out.append(c)
+        elif text.startswith("//", i):
+            while i < len(text) and text[i] != "\n":
+                i += 1
+            continue
+        else:
+            out.append(c)
+        i += 1
+    return json.loads("".join(out))
+
+
 def read_text(path):
     with open(path) as f:
         return f.read()
