@@ -1,0 +1,289 @@
+#!/usr/bin/env python3
+"""Robustness study of computed-torque control, one command.
+
+    .venv/bin/python tools/study.py [--robot puma560|rrr] [--duration S] [--jobs N]
+                                    [--out DIR] [--quick] [--scenarios FILE]
+
+Runs rrr_control offline (deterministic: the same configuration gives the
+same numbers) on a grid of plant and controller conditions, one factor at a
+time around the shipped configuration, over all cores:
+
+  mass_mismatch  the controller's model of the links, times this (PUMA:
+                 controller.model.mass_scale; RRR: controller.model m2, m3, I1, I2)
+  payload_kg     a mass the controller does not know (PUMA: on link 6;
+                 RRR: added to link 3's mass)
+  friction       none | smooth | stick_slip (PUMA: Corke and Armstrong-Helouvry's
+                 table; RRR: 0.2 N m Coulomb, 0.05 N m s/rad)
+  counts_per_rev motor encoder counts per revolution (0: exact angles)
+  delay_ticks    torque applied 0 or 1 tick late
+  stiffness      flexible joints, Kj times this (RRR: base Kj = (1e5, 5e4, 2e4);
+                 PUMA: (1e5, 2e5, 1e5, 1e4, 1e4, 1e4)), rigid computed torque on
+                 the rigid limit, and the composite law ("stiffness_composite")
+
+For each run: tracking error RMS and max (rad, worst joint), peak torque as a
+fraction of its limit (worst joint), saturated ticks, friction events, and the
+run's status. A run that faults (a joint leaves its limits, the integrator
+fails) or cannot start is reported with its reason, never dropped.
+
+Writes DIR/study.csv, DIR/study.md and DIR/plots/error_vs_<factor>.png
+(default DIR: build/study). --scenarios FILE takes a JSON list of extra runs
+{"factor": ..., "level": ..., "set": {"key.path": value, ...}}.
+Exit code 0 when every scenario ran (faults included), 1 when one could not
+be run at all (bad configuration, crash, timeout), 2 for bad arguments.
+"""
+
+import argparse
+import concurrent.futures
+import copy
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+
+from rrr_tools import common
+
+CONFIGS = {"rrr": "default.json", "puma560": "puma560.json"}
+
+# Flexible joints: base stiffness (N m/rad), damping (N m s/rad) and the
+# composite law's gain Kf (N m s/rad) per robot. The RRR's B is the issue's
+# (0.05, 0.02, 0.002) kg m^2; the PUMA's B is G^2 Jm (its default).
+FLEXIBLE = {
+    "rrr": {"stiffness": [1e5, 5e4, 2e4], "damping": [0.5, 0.2, 0.05], "motor_inertia": [0.05, 0.02, 0.002],
+            "composite": [5.0, 2.0, 0.2]},
+    "puma560": {"stiffness": [1e5, 2e5, 1e5, 1e4, 1e4, 1e4], "damping": [50, 100, 50, 2, 2, 2],
+                "composite": [50, 100, 50, 2, 2, 2]},
+}
+
+COLUMNS = ["factor", "level", "status", "reason", "rms_error_rad", "max_error_rad", "peak_torque_fraction",
+           "saturated_ticks", "friction_events", "wall_s"]
+
+
+def set_path(cfg, path, value):
+    node = cfg
+    keys = path.split(".")
+    for k in keys[:-1]:
+        node = node.setdefault(k, {})
+    node[keys[-1]] = value
+
+
+def grid(robot, quick):
+    """The one-factor-at-a-time grid: (factor, level, {key path: value})."""
+    rrr = robot == "rrr"
+    n = 3 if rrr else 6
+    runs = []
+
+    def add(factor, level, settings):
+        runs.append({"factor": factor, "level": level, "set": settings})
+
+    for s in ([0.8, 1.0, 1.2] if quick else [0.6, 0.8, 0.9, 1.0, 1.1, 1.2, 1.4]):
+        if rrr:
+            nominal = {"m2": 0.8, "m3": 0.5, "I1": 0.02, "I2": 0.015}
+            add("mass_mismatch", s, {"controller.model": {k: v * s for k, v in nominal.items()}})
+        else:
+            add("mass_mismatch", s, {"controller.model.mass_scale": s})
+    for m in ([0.0, 1.0] if quick else [0.0, 0.5, 1.0, 2.0, 4.0]):
+        if rrr:
+            add("payload_kg", m, {"plant.parameters.m3": 0.5 + m})
+        else:
+            add("payload_kg", m, {"plant.puma560.payload_kg": m})
+    for model in ["none", "smooth", "stick_slip"]:
+        friction = {"model": model}
+        if rrr and model != "none":
+            friction.update({"coulomb_positive": [0.2] * n, "viscous": [0.05] * n, "smooth_velocity": 1e-3})
+        add("friction", model, {"plant.friction": friction})
+    for counts in ([0, 256] if quick else [0, 16384, 4096, 1024, 256, 64]):
+        add("counts_per_rev", counts, {"sensing.counts_per_rev": counts})
+    for d in [0, 1]:
+        add("delay_ticks", d, {"controller.torque_delay_ticks": d})
+    flex = FLEXIBLE[robot]
+    for scale in ([1e-1, 1.0] if quick else [1e-2, 1e-1, 1.0, 1e1]):
+        for composite in (False, True):
+            joints = {"stiffness": [k * scale for k in flex["stiffness"]], "damping": flex["damping"]}
+            if "motor_inertia" in flex:
+                joints["motor_inertia"] = flex["motor_inertia"]
+            settings = {"plant.flexible": joints, "integrator.method": "cvode-bdf"}
+            if not rrr:
+                settings["integrator.jacobian"] = "difference-quotient"
+            if composite:
+                settings["controller.motor_velocity_gain"] = flex["composite"]
+            add("stiffness_composite" if composite else "stiffness", scale * flex["stiffness"][0], settings)
+    return runs
+
+
+def run_one(exe, base_cfg, scenario, duration, workdir, index, timeout):
+    cfg = copy.deepcopy(base_cfg)
+    for path, value in scenario["set"].items():
+        set_path(cfg, path, value)
+    set_path(cfg, "loop.duration_s", duration)
+    set_path(cfg, "loop.offline", True)
+    summary = os.path.join(workdir, f"run{index:03d}_summary.json")
+    set_path(cfg, "output.summary_json", summary)
+    set_path(cfg, "output.trace_csv", "")
+    set_path(cfg, "output.progress", False)
+    cfg_path = os.path.join(workdir, f"run{index:03d}.json")
+    with open(cfg_path, "w") as f:
+        json.dump(cfg, f)
+    row = {"factor": scenario["factor"], "level": scenario["level"], "status": "", "reason": ""}
+    t0 = time.monotonic()
+    try:
+        p = subprocess.run([exe, "--config", cfg_path, "--quiet"], capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        row.update(status="not run", reason=f"timed out after {timeout} s")
+        return row
+    row["wall_s"] = round(time.monotonic() - t0, 3)
+    if p.returncode not in (0, 1) or not os.path.exists(summary):
+        last = (p.stderr.strip().splitlines() or ["no output"])[-1]
+        row.update(status="not run", reason=f"exit {p.returncode}: {last}")
+        return row
+    s = common.read_json(summary)
+    limits = s["torque_limit_nm"]
+    row.update(
+        status="completed" if s["stop_reason"] == "completed" else "fault",
+        reason=s["fault"],
+        rms_error_rad=max(s["tracking_error_rad"]["rms"]),
+        max_error_rad=max(s["tracking_error_rad"]["max"]),
+        peak_torque_fraction=max(p_ / lim for p_, lim in zip(s["peak_torque_nm"], limits, strict=True)),
+        saturated_ticks=s["saturation"]["ticks"],
+        friction_events=s["plant_realism"]["friction_events"],
+    )
+    return row
+
+
+def progress(done, total, failed, t0):
+    width = 30
+    filled = int(width * done / total)
+    elapsed = time.monotonic() - t0
+    eta = elapsed / done * (total - done) if done else 0.0
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} scenarios, {failed} not completed, "
+                     f"{elapsed:.0f} s elapsed, eta {eta:.0f} s ")
+    sys.stderr.flush()
+    if done == total:
+        sys.stderr.write("\n")
+
+
+def fmt(v):
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    return str(v)
+
+
+def write_tables(rows, out):
+    with open(os.path.join(out, "study.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({c: r.get(c, "") for c in COLUMNS})
+    head = ["factor", "level", "status", "RMS error (rad)", "max error (rad)", "peak torque / limit",
+            "saturated ticks", "friction events", "reason"]
+    keys = ["factor", "level", "status", "rms_error_rad", "max_error_rad", "peak_torque_fraction", "saturated_ticks",
+            "friction_events", "reason"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |")
+    with open(os.path.join(out, "study.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def plot(rows, out):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(os.path.join(out, "plots"), exist_ok=True)
+    factors = []
+    for r in rows:
+        if r["factor"] not in factors:
+            factors.append(r["factor"])
+    written = []
+    for factor in factors:
+        pts = [r for r in rows if r["factor"] == factor]
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        labels = [str(r["level"]) for r in pts]
+        x = list(range(len(pts)))
+        for key, label in (("rms_error_rad", "RMS"), ("max_error_rad", "max")):
+            ax.plot(x, [r.get(key, math.nan) for r in pts], "o-", label=label)
+        for xi, r in zip(x, pts, strict=True):
+            if r["status"] != "completed":
+                ax.axvline(xi, color="tab:red", alpha=0.3)
+                ax.annotate(r["status"], (xi, 0.5), xycoords=("data", "axes fraction"), rotation=90, color="tab:red",
+                            ha="center", va="center", fontsize=8)
+        ax.set_xticks(x, labels, rotation=30)
+        ax.set_yscale("log")
+        ax.set_xlabel(factor)
+        ax.set_ylabel("tracking error, rad (worst joint)")
+        ax.set_title(f"tracking error against {factor}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        path = os.path.join(out, "plots", f"error_vs_{factor}.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--robot", choices=sorted(CONFIGS), default="puma560")
+    ap.add_argument("--duration", type=float, default=None, help="s per run (default: the shipped configuration's)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs (default: all cores)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "study"))
+    ap.add_argument("--quick", action="store_true", help="two or three levels per factor")
+    ap.add_argument("--scenarios", help="JSON file: extra runs [{factor, level, set: {key.path: value}}]")
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "bin", "rrr_control"))
+    ap.add_argument("--timeout", type=float, default=600.0, help="s per run")
+    args = ap.parse_args()
+    if args.jobs < 1:
+        ap.error("--jobs must be >= 1")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        ap.error("--duration must be a positive number of seconds")
+    if not os.access(args.exe, os.X_OK):
+        sys.exit(f"study: {args.exe} missing: build first (see README)")
+    base = common.read_jsonc(os.path.join(ROOT, "controller", "rrr_control", "config", CONFIGS[args.robot]))
+    duration = args.duration if args.duration is not None else base["loop"]["duration_s"]
+    scenarios = grid(args.robot, args.quick)
+    if args.scenarios:
+        extra = common.read_json(args.scenarios)
+        if not isinstance(extra, list) or not all(isinstance(e, dict) and {"factor", "level", "set"} <= e.keys()
+                                                  for e in extra):
+            sys.exit(f"study: {args.scenarios}: must be a list of {{factor, level, set}} objects")
+        scenarios += extra
+    os.makedirs(args.out, exist_ok=True)
+    rows = [None] * len(scenarios)
+    failed = 0
+    t0 = time.monotonic()
+    print(f"study: {len(scenarios)} scenarios of {duration:g} s on the {args.robot}, {args.jobs} at a time",
+          file=sys.stderr)
+    with tempfile.TemporaryDirectory(dir=args.out) as work, \
+            concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = {pool.submit(run_one, args.exe, base, s, duration, work, i, args.timeout): i
+                   for i, s in enumerate(scenarios)}
+        progress(0, len(scenarios), 0, t0)
+        for done, fut in enumerate(concurrent.futures.as_completed(futures), start=1):
+            i = futures[fut]
+            rows[i] = fut.result()
+            failed += rows[i]["status"] != "completed"
+            progress(done, len(scenarios), failed, t0)
+    write_tables(rows, args.out)
+    plots = plot(rows, args.out)
+    not_run = [r for r in rows if r["status"] == "not run"]
+    faults = [r for r in rows if r["status"] == "fault"]
+    print(f"study: {len(rows)} scenarios in {time.monotonic() - t0:.0f} s: {len(rows) - len(faults) - len(not_run)} "
+          f"completed, {len(faults)} faulted, {len(not_run)} not run")
+    for r in faults + not_run:
+        print(f"  {r['status']}: {r['factor']} = {r['level']}: {r['reason']}")
+    print(f"study: wrote {os.path.join(args.out, 'study.csv')}, study.md and {len(plots)} plots in "
+          f"{os.path.join(args.out, 'plots')}")
+    return 1 if not_run else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
