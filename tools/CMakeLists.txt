@@ -8,7 +8,7 @@ add_executable(rrr_model rrr_model/main.cpp)
 target_link_libraries(rrr_model PRIVATE rrr_tools_common rrr_loop rrr_core)
 
 # Benchmarks (not part of the test suite; tools/bench/run_benchmarks.sh runs them all).
-foreach(b bench_plant bench_dynamics bench_loop bench_rt)
+foreach(b bench_plant bench_dynamics bench_loop bench_rt bench_integrators)
   add_executable(${b} bench/${b}.cpp)
   target_link_libraries(${b} PRIVATE rrr_loop rrr_tools_common)
   target_compile_definitions(${b} PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}")
