@@ -188,3 +188,45 @@ TEST_CASE("on lightly damped flexible joints rigid computed torque fails and the
     CHECK(composite.err_max.maxCoeff() < (s == 1e3 ? 4e-3 : 4e-4));
   }
 }
+
+TEST_CASE("the realism keys are read with their defaults, and refused by name when wrong", "[realism][config]") {
+  auto parse = [](const std::string& text) { return parse_loop_config(text, "test"); };
+  auto refused = [&](const std::string& text, const std::string& key) {
+    INFO(text);
+    CHECK_THROWS_WITH(parse(text), Catch::Contains(key));
+  };
+  // The PUMA's friction defaults to the sourced table, its B to G^2 Jm, its encoders' gears to |G|.
+  const LoopConfig puma = parse(R"({"robot": "puma560", "plant": {"friction": {"model": "stick_slip"},
+                                    "flexible": {"stiffness": [1e5, 2e5, 1e5, 1e4, 1e4, 1e4]}},
+                                    "sensing": {"counts_per_rev": 1000},
+                                    "integrator": {"method": "cvode-bdf", "jacobian": "difference-quotient"}})");
+  CHECK(puma.plant_options.friction.coulomb_positive[0] == Approx(24.7314).epsilon(1e-5));
+  CHECK(puma.plant_options.friction.coulomb_negative[1] == Approx(7.65487).epsilon(1e-5));
+  CHECK(puma.plant_options.joints.motor_inertia[1] == Approx(4.75423).epsilon(1e-4));
+  CHECK(puma.plant_options.joints.damping == JointVector::Zero(6));
+  CHECK(puma.sensing.gear_ratio[1] == Approx(107.815));
+  // The flexible PUMA's links leave out G^2 Jm; its controller's rigid model puts B back.
+  const JointVector q = JointVector::Constant(6, 0.3);
+  const JointMatrix M_links = puma.plant_model()->mass_matrix(q), M_ctrl = puma.controller_arm_model()->mass_matrix(q);
+  const LoopConfig rigid_puma = parse(R"({"robot": "puma560"})");
+  const JointMatrix M_rigid = rigid_puma.plant_model()->mass_matrix(q);
+  CHECK(((M_rigid - M_links).diagonal() - puma.plant_options.joints.motor_inertia).norm() < 1e-12);
+  CHECK((M_ctrl - M_rigid).norm() < 1e-12);
+  // Symmetric Coulomb friction unless told.
+  const LoopConfig rrr = parse(R"({"plant": {"friction": {"model": "smooth", "coulomb_positive": [0.1, 0.2, 0.3]}}})");
+  CHECK(rrr.plant_options.friction.coulomb_negative == rrr.plant_options.friction.coulomb_positive);
+  refused(R"({"plant": {"friction": {"model": "stick_slip"}}})", "plant.friction.coulomb_positive: required");
+  refused(R"({"plant": {"friction": {"model": "coulomb"}}})", "plant.friction.model");
+  refused(R"({"plant": {"friction": {"model": "smooth", "coulomb_positive": [0.1, 0.2, 0.3], "static_ratio": 0.5}}})",
+          "plant.friction.static_ratio");
+  refused(R"({"plant": {"flexible": {"stiffness": [1, 2, 3]}}})", "plant.flexible.motor_inertia: required");
+  refused(R"({"plant": {"flexible": {"motor_inertia": [1, 2, 3]}}})", "plant.flexible.stiffness: required");
+  refused(R"({"plant": {"flexible": {"stiffness": [1, 0, 3], "motor_inertia": [1, 2, 3]}}})",
+          "plant.flexible.stiffness[1]");
+  refused(R"({"sensing": {"velocity": "kalman"}})", "sensing.velocity");
+  refused(R"({"sensing": {"noise_std_rad": 2}})", "sensing.noise_std_rad");
+  refused(R"({"sensing": {"gear_ratio": [1, 2]}})", "sensing.gear_ratio");
+  refused(R"({"controller": {"torque_delay_ticks": 2}})", "controller.torque_delay_ticks");
+  refused(R"({"controller": {"motor_velocity_gain": [1, 1, 1]}})", "controller.motor_velocity_gain: for flexible");
+  refused(R"({"plant": {"friction": {"model": "none", "coulomb": [1, 1, 1]}}})", "plant.friction.coulomb: unknown key");
+}
