@@ -174,10 +174,11 @@ TEST_CASE("stick-slip friction the controller does not know degrades tracking, a
 
 TEST_CASE("on lightly damped flexible joints rigid computed torque fails and the composite law tracks",
           "[realism][flexible]") {
-  // Measured (3 s of the demo, Kj = s (1, 0.5, 0.2), Dj = (0.5, 0.2, 0.05)):
-  // rigid computed torque leaves its velocity limit or saturates for every s
-  // from 1e3 to 1e5; Kf = (5, 2, 0.2) tracks to 2.4e-3 rad at s = 1e3 and
-  // 2.1e-4 rad at s = 1e4.
+  // Measured over the 10 s demo (README; Kj = s (1, 0.5, 0.2), Dj = (0.5,
+  // 0.2, 0.05)): rigid computed torque leaves its velocity limit or
+  // saturates for every s from 1e3 to 1e5; Kf = (5, 2, 0.2) tracks to
+  // 2.4e-3 rad at s = 1e3 and 2.1e-4 rad at s = 1e4. Here the first 3 s,
+  // which hold the worst of it; bounds 1.7x and 1.9x those figures.
   for (double s : {1e3, 1e4}) {
     INFO("stiffness scale " << s);
     const LoopResult rigid = test::run_loop(flexible_rrr(s, false));
