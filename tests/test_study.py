@@ -40,7 +40,8 @@ def test_the_quick_grid_reports_every_scenario_and_a_bad_one_with_its_reason(tmp
     md = (out / "study.md").read_text()
     assert md.count("\n") == 2 + 18
     plots = sorted(os.listdir(out / "plots"))
-    assert "error_vs_mass_mismatch.png" in plots and "error_vs_stiffness_composite.png" in plots
+    assert plots == sorted(f"error_vs_{f}.png" for f in ("mass_mismatch", "payload_kg", "friction", "counts_per_rev",
+                                                          "delay_ticks", "stiffness", "bad"))
     assert all((out / "plots" / name).stat().st_size > 10_000 for name in plots)
     by = {(r["factor"], r["level"]): r for r in rows}
 

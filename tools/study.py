@@ -26,6 +26,7 @@ run's status. A run that faults (a joint leaves its limits, the integrator
 fails) or cannot start is reported with its reason, never dropped.
 
 Writes DIR/study.csv, DIR/study.md and DIR/plots/error_vs_<factor>.png
+(rigid and composite control share error_vs_stiffness.png)
 (default DIR: build/study). --scenarios FILE takes a JSON list of extra runs
 {"factor": ..., "level": ..., "set": {"key.path": value, ...}}.
 Exit code 0 when every scenario ran (faults included), 1 when one could not
@@ -198,32 +199,41 @@ def plot(rows, out):
     import matplotlib.pyplot as plt
 
     os.makedirs(os.path.join(out, "plots"), exist_ok=True)
-    factors = []
+    # One figure per factor; "stiffness_composite" shares the stiffness figure,
+    # so rigid and composite control read against each other.
+    groups = {}
     for r in rows:
-        if r["factor"] not in factors:
-            factors.append(r["factor"])
+        groups.setdefault(r["factor"].removesuffix("_composite"), []).append(r)
     written = []
-    for factor in factors:
-        pts = [r for r in rows if r["factor"] == factor]
+    for group, members in groups.items():
         fig, ax = plt.subplots(figsize=(6, 3.6))
-        labels = [str(r["level"]) for r in pts]
-        x = list(range(len(pts)))
-        for key, label in (("rms_error_rad", "RMS"), ("max_error_rad", "max")):
-            ax.plot(x, [r.get(key, math.nan) for r in pts], "o-", label=label)
-        for xi, r in zip(x, pts, strict=True):
-            if r["status"] != "completed":
-                ax.axvline(xi, color="tab:red", alpha=0.3)
-                ax.annotate(r["status"], (xi, 0.5), xycoords=("data", "axes fraction"), rotation=90, color="tab:red",
-                            ha="center", va="center", fontsize=8)
-        ax.set_xticks(x, labels, rotation=30)
+        labels = []
+        for r in members:
+            if fmt(r["level"]) not in labels:
+                labels.append(fmt(r["level"]))
+        factors = list(dict.fromkeys(r["factor"] for r in members))
+        for factor in factors:
+            pts = [r for r in members if r["factor"] == factor]
+            x = [labels.index(fmt(r["level"])) for r in pts]
+            for key, label, style in (("rms_error_rad", "RMS", "o-"), ("max_error_rad", "max", "s--")):
+                name = label
+                if len(factors) > 1:
+                    name += ", composite law" if factor.endswith("_composite") else ", rigid computed torque"
+                ax.plot(x, [r.get(key, math.nan) for r in pts], style, label=name)
+            for xi, r in zip(x, pts, strict=True):
+                if r["status"] != "completed":
+                    ax.axvline(xi, color="tab:red", alpha=0.3)
+                    ax.annotate(f"{factor}: {r['status']}", (xi, 0.5), xycoords=("data", "axes fraction"), rotation=90,
+                                color="tab:red", ha="center", va="center", fontsize=7)
+        ax.set_xticks(range(len(labels)), labels, rotation=30)
         ax.set_yscale("log")
-        ax.set_xlabel(factor)
+        ax.set_xlabel(group)
         ax.set_ylabel("tracking error, rad (worst joint)")
-        ax.set_title(f"tracking error against {factor}")
+        ax.set_title(f"tracking error against {group}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
+        ax.legend(fontsize=8)
         fig.tight_layout()
-        path = os.path.join(out, "plots", f"error_vs_{factor}.png")
+        path = os.path.join(out, "plots", f"error_vs_{group}.png")
         fig.savefig(path, dpi=110)
         plt.close(fig)
         written.append(path)
