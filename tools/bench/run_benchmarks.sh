@@ -5,7 +5,8 @@
 #
 # Runs every benchmark on this machine, prints the tables, and writes JSON
 # and a Pareto plot (integrator cost against error) to build/bench/.
-# Full run: about 6 minutes (60 s of 1 kHz telemetry among it); --quick: about 1.5.
+# Full run: about 30 minutes (bench_integrators' stiff rows are most of it,
+# 60 s of 1 kHz telemetry among the rest); --quick: about 2.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="$ROOT/build"
@@ -13,7 +14,7 @@ OUT="$BUILD/bench"
 QUICK=0
 [ "${1:-}" = "--quick" ] && QUICK=1
 mkdir -p "$OUT"
-for b in bench_dynamics bench_plant bench_loop bench_rt bench_subscriber rrr_control; do
+for b in bench_dynamics bench_plant bench_integrators bench_loop bench_rt bench_subscriber rrr_control; do
   [ -x "$BUILD/bin/$b" ] || { echo "run_benchmarks: $BUILD/bin/$b missing: build first (see README)" >&2; exit 2; }
 done
 if [ "$QUICK" -eq 1 ]; then REP=3; RT_S=2; T1=5; T10=3; else REP=7; RT_S=10; T1=60; T10=10; fi
@@ -24,6 +25,9 @@ echo; echo "## dynamics (ns per call)"
 "$BUILD/bin/bench_dynamics" --repeats "$REP" --json "$OUT/dynamics.json"
 echo; echo "## plant integrators (10 s at 1 kHz)"
 "$BUILD/bin/bench_plant" --repeats "$REP" --json "$OUT/plant.json"
+echo; echo "## integrators on flexible joints and stick-slip friction (1e-6 rad end error)"
+if [ "$QUICK" -eq 1 ]; then IQ=--quick; else IQ=; fi
+"$BUILD/bin/bench_integrators" --repeats 3 $IQ --json "$OUT/integrators.json" --markdown "$OUT/integrators.md"
 echo; echo "## full tick in offline mode"
 "$BUILD/bin/bench_loop" --repeats "$REP" --json "$OUT/loop.json"
 echo; echo "## full tick in offline mode, the PUMA 560 (config/puma560.json)"
