@@ -5,7 +5,7 @@
 #
 # Runs every benchmark on this machine, prints the tables, and writes JSON
 # and a Pareto plot (integrator cost against error) to build/bench/.
-# Full run: about 30 minutes (bench_integrators' stiff rows are most of it,
+# Full run: about 15 minutes (bench_integrators, 9 of them, mostly its stiff rows;
 # 60 s of 1 kHz telemetry among the rest); --quick: about 2.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
