@@ -100,6 +100,7 @@ TEST_CASE("the damper's work is the energy the flexible arm loses", "[flexible]"
   PlantState x0(3);
   x0.q = joints({0.3, 1.0, 0.0});
   x0.theta = joints({0.35, 0.95, 0.02});
+  x0.thetad = joints({0.0, 0.0, 0.0});  // the energy below reads it
   auto plant = make_plant(links, settings_for(IntegratorMethod::kCvodeBdf), 0.0, x0, o);
   // Dissipated power D (thetad - qd)^2, integrated by Simpson's rule over
   // 0.1 ms samples (tau = 0: no work goes in).
