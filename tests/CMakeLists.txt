@@ -38,7 +38,8 @@ rrr_add_test(test_plant plant)
 rrr_add_test(test_plant_friction plant)
 rrr_add_test(test_joint_sensors plant)
 rrr_add_test(test_flexible_joints plant)
-target_include_directories(test_flexible_joints PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # white-box Jacobian test
+rrr_add_test(test_plant_dynamics plant)
+target_include_directories(test_plant_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # white-box: the plant's right-hand side
 rrr_add_test(test_trajectory controller)
 rrr_add_test(test_task_space_goal controller)
 rrr_add_test(test_puma560_ik controller)

@@ -119,24 +119,6 @@ TEST_CASE("the RRR arm's tool frame lies along the forearm and rolls with q3", "
   }
 }
 
-TEST_CASE("the difference-quotient Jacobian matches the RRR arm's analytic derivatives", "[dynamics]") {
-  // The Jacobian BDF uses for a model without derivatives (the PUMA): checked
-  // where the analytic one exists.
-  const RrrParameters p;
-  const RrrArmModel arm(p);
-  std::mt19937_64 rng(15);
-  for (int trial = 0; trial < 20; ++trial) {
-    const JointVector q = random_joints(rng, 3, 3.0), qd = random_joints(rng, 3, 4.0),
-                      tau = random_joints(rng, 3, 5.0);
-    JointMatrix dq, dqd, dq_fd, dqd_fd;
-    arm.forward_dynamics_derivatives(q, qd, tau, dq, dqd);
-    forward_dynamics_difference_quotients(arm, q, qd, tau, dq_fd, dqd_fd);
-    INFO("trial " << trial << "\nanalytic dq\n" << dq << "\ndifferences\n" << dq_fd);
-    CHECK((dq - dq_fd).norm() < 1e-6 * (1.0 + dq.norm()));
-    CHECK((dqd - dqd_fd).norm() < 1e-6 * (1.0 + dqd.norm()));
-  }
-}
-
 TEST_CASE("a PUMA model with its link masses scaled has M and g scaled alike, the motors' inertia not", "[dynamics]") {
   // The dynamics are linear in the links' masses and inertias: scaling all of
   // them by s scales the links' M and g by s; G^2 Jm on M's diagonal stays.

@@ -9,7 +9,7 @@
 #include "core/puma560_arm.hpp"
 #include "core/rrr_arm_model.hpp"
 #include "one_joint_arm.hpp"
-#include "plant_dynamics.hpp"  // core's private right-hand side, for its Jacobian
+#include "two_mass.hpp"
 
 using namespace rrr;
 using rrr::test::joints;
@@ -44,30 +44,17 @@ double total_energy(const ArmModel& links, const FlexibleJoints& f, const PlantS
 TEMPLATE_TEST_CASE_SIG("one elastic joint under constant torque follows the two-mass closed form", "[flexible]",
                        ((int M), M), 0, 1, 2) {
   const auto method = static_cast<IntegratorMethod>(M);
-  // Link J, motor B, spring K, damper D, torque tau from rest. The centre of
-  // inertia x_c = (J q + B theta) / (J + B) accelerates as tau / (J + B); the
-  // stretch r = theta - q obeys mu r'' + D r' + K r = mu tau / B with
-  // mu = J B / (J + B): a damped oscillator from r = r' = 0.
+  // Link J, motor B, spring K, damper D, torque tau from rest (two_mass.hpp).
   const double J = 0.4, B = 0.1, K = 400.0, D = 0.8, tau = 2.0;
-  const double mu = J * B / (J + B), wn = std::sqrt(K / mu), zeta = D / (2 * std::sqrt(K * mu));
-  const double wd = wn * std::sqrt(1 - zeta * zeta), r_ss = mu * tau / (B * K);
-  auto exact = [&](double t, double& q, double& theta) {
-    const double xc = 0.5 * tau / (J + B) * t * t;
-    const double r =
-        r_ss * (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
-    q = xc - B / (J + B) * r;
-    theta = xc + J / (J + B) * r;
-  };
   auto plant = make_plant(OneJointArm(J), settings_for(method, 4), 0.0, PlantState(1),
                           flexible(joints({K}), joints({D}), joints({B})));
   INFO(integrator_method_name(method));
   for (int k = 1; k <= 500; ++k) {
     REQUIRE(plant->step_to(JointVector::Constant(1, tau), k * 1e-3).ok);
     if (k % 50 != 0) continue;
-    double q = 0, theta = 0;
-    exact(k * 1e-3, q, theta);
-    CHECK(plant->state().q[0] == Approx(q).epsilon(0).margin(1e-9));
-    CHECK(plant->state().theta[0] == Approx(theta).epsilon(0).margin(1e-9));
+    const test::TwoMassState exact = test::two_mass_response(J, B, K, D, tau, k * 1e-3);
+    CHECK(plant->state().q[0] == Approx(exact.q).epsilon(0).margin(1e-9));
+    CHECK(plant->state().theta[0] == Approx(exact.theta).epsilon(0).margin(1e-9));
   }
 }
 
@@ -151,40 +138,6 @@ TEST_CASE("stiffer joints approach the rigid arm with the motors' inertia, error
   WARN("flexible vs rigid (M + B) after 0.5 s: Kj x 1e4 " << e4 << " rad, x 1e6 " << e6 << " rad");
   CHECK(e4 > 1e-5);  // flexibility shows
   CHECK(e6 < e4 / 30);
-}
-
-TEST_CASE("the analytic Jacobian of the flexible arm matches central differences of its right-hand side",
-          "[flexible]") {
-  const RrrArmModel links{RrrParameters{}};
-  for (const FrictionModel fm : {FrictionModel::kNone, FrictionModel::kSmooth}) {
-    PlantOptions o = flexible(joints({1e5, 5e4, 2e4}), joints({5, 2, 0.5}), joints({0.05, 0.02, 0.002}));
-    o.friction.model = fm;
-    o.friction.viscous = joints({0.1, 0.2, 0.01});
-    o.friction.coulomb_positive = o.friction.coulomb_negative = joints({0.5, 0.3, 0.05});
-    o.friction.smooth_velocity = 0.05;
-    PlantDynamics dyn(links, o);
-    dyn.set_torque(joints({1.0, -0.5, 0.02}));
-    const double y[12] = {0.2, 0.6, 0.1, 0.5, -0.4, 1.0, 0.21, 0.59, 0.1, 0.45, -0.41, 1.2};
-    double J[144];
-    REQUIRE(dyn.analytic_jacobian(y, J, 12));
-    double worst = 0;
-    for (int j = 0; j < 12; ++j) {
-      double yp[12], ym[12], fp[12], fm_[12];
-      std::copy(y, y + 12, yp);
-      std::copy(y, y + 12, ym);
-      const double h = 1e-6;
-      yp[j] += h;
-      ym[j] -= h;
-      dyn.derivative(yp, fp);
-      dyn.derivative(ym, fm_);
-      for (int i = 0; i < 12; ++i) {
-        const double fd = (fp[i] - fm_[i]) / (2 * h);
-        worst = std::max(worst, std::abs(J[i + 12 * j] - fd) / std::max(1.0, std::abs(fd)));
-      }
-    }
-    INFO(friction_model_name(fm) << ": worst relative difference " << worst);
-    CHECK(worst < 1e-5);
-  }
 }
 
 TEST_CASE("the analytic and difference-quotient Jacobians give the same flexible motion", "[flexible]") {

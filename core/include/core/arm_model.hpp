@@ -77,12 +77,4 @@ class ArmModel {
   virtual std::unique_ptr<ArmModel> clone() const = 0;
 };
 
-/// dqdd/dq (1/s^2) and dqdd/dqd (1/s) of any model by forward differences of
-/// its forward dynamics, increment sqrt(eps) max(|x_j|, 1): 2n + 1 calls, no
-/// allocation. For implicit integrators where there are no analytic
-/// derivatives; accurate to about sqrt(eps) relative.
-void forward_dynamics_difference_quotients(const ArmModel& model, const JointVector& q, const JointVector& qd,
-                                           const JointVector& tau, JointMatrix& dqdd_dq,
-                                           JointMatrix& dqdd_dqd) noexcept;
-
 }  // namespace rrr
