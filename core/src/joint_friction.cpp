@@ -90,11 +90,12 @@ std::optional<std::string> validate(const FlexibleJoints& f, int n) {
 
 JointFriction puma560_friction(FrictionModel model) {
   // Robotics Toolbox, models/DH/Puma560.py (Corke and Armstrong-Helouvry
-  // 1994), motor side: B (N m s/rad), Tc = [Tc+, Tc-] (N m), G.
+  // 1994), motor side: B (N m s/rad), Tc = [Tc+, Tc-] (N m). The gear
+  // ratios G are the dynamic model's (the same in both tables).
   const double B[6] = {1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6};
   const double Tc_pos[6] = {0.395, 0.126, 0.132, 11.2e-3, 9.26e-3, 3.96e-3};
   const double Tc_neg[6] = {-0.435, -0.071, -0.105, -16.9e-3, -14.5e-3, -10.5e-3};
-  const double G[6] = {-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686};
+  const Puma560Model puma = puma560_model(false);
   JointFriction f;
   f.model = model;
   f.viscous.resize(6);
@@ -103,9 +104,10 @@ JointFriction puma560_friction(FrictionModel model) {
   for (int i = 0; i < 6; ++i) {
     // Motor torque tau_m gives joint torque G tau_m; motor rate is G qd. So
     // viscous B (G qd) reflects to G^2 B, a Coulomb level Tc to |G| Tc.
-    f.viscous[i] = G[i] * G[i] * B[i];
-    f.coulomb_positive[i] = std::abs(G[i]) * Tc_pos[i];
-    f.coulomb_negative[i] = std::abs(G[i]) * std::abs(Tc_neg[i]);
+    const double G = puma.bodies[i].G;
+    f.viscous[i] = G * G * B[i];
+    f.coulomb_positive[i] = std::abs(G) * Tc_pos[i];
+    f.coulomb_negative[i] = std::abs(G) * std::abs(Tc_neg[i]);
   }
   return f;
 }

@@ -57,8 +57,9 @@ class PlantDynamics {
   /// the model has analytic derivatives and the modes allow it (no stuck
   /// joint of a rigid arm); false otherwise (use difference_jacobian).
   bool analytic_jacobian(const double* y, double* J, int ld) const noexcept;
-  /// df/dy by forward differences of derivative(), f0 = f(y): size() + 0
-  /// more evaluations; the kinematic rows (q' = qd, theta' = thetad) exact.
+  /// df/dy by forward differences of derivative(), f0 = f(y): size() more
+  /// evaluations; the kinematic rows (q' = qd, theta' = thetad) exact. For
+  /// CVODE BDF where the model has no analytic derivatives (the PUMA).
   void difference_jacobian(const double* y, const double* f0, double* J, int ld) const noexcept;
 
   // --- stick-slip ---------------------------------------------------------
