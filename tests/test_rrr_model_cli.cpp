@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
+#include "two_mass.hpp"
 #include <sstream>
 #include <string>
 
@@ -208,13 +209,9 @@ TEST_CASE("rrr_model simulate --robot puma560 conserves energy in free fall, eve
 TEST_CASE("rrr_model simulate --flexible: the decoupled tool roll follows the two-mass closed form", "[cli][simulate]") {
   // Joint 3 rolls the tool only (I3 = 0.005 kg m^2, b3 = 0): with a motor B3
   // behind a spring K3 and damper D3 it is a two-mass system under tau3.
-  // Centre of inertia: (I3 + B3) x_c'' = tau3; stretch r = theta3 - q3:
-  // mu r'' + D3 r' + K3 r = mu tau3 / B3, mu = I3 B3 / (I3 + B3), from rest.
+  // Its closed form: two_mass.hpp.
   const double J = 0.005, B = 0.002, K = 2e4, D = 0.5, tau = 0.01, T = 0.2;
-  const double mu = J * B / (J + B), wn = std::sqrt(K / mu), zeta = D / (2 * std::sqrt(K * mu));
-  const double wd = wn * std::sqrt(1 - zeta * zeta), r_ss = mu * tau / (B * K);
-  const double r = r_ss * (1 - std::exp(-zeta * wn * T) * (std::cos(wd * T) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * T)));
-  const double xc = 0.5 * tau / (J + B) * T * T;
+  const test::TwoMassState exact = test::two_mass_response(J, B, K, D, tau, T);
   for (const char* integrator : {"cvode-bdf", "cvode-adams"}) {
     const Run run = run_model(std::string("simulate --flexible --stiffness 1e5,5e4,2e4 --joint-damping 5,2,0.5 "
                                           "--motor-inertia 0.05,0.02,0.002 --q 0.1,0.2,0 --qd 0,0,0 "
@@ -225,8 +222,8 @@ TEST_CASE("rrr_model simulate --flexible: the decoupled tool roll follows the tw
     const json j = json::parse(run.out);
     REQUIRE(j["theta"].size() == 3);
     REQUIRE(j["thetad"].size() == 3);
-    CHECK(j["q"][2].get<double>() == Approx(xc - B / (J + B) * r).epsilon(0).margin(1e-9));
-    CHECK(j["theta"][2].get<double>() == Approx(xc + J / (J + B) * r).epsilon(0).margin(1e-9));
+    CHECK(j["q"][2].get<double>() == Approx(exact.q).epsilon(0).margin(1e-9));
+    CHECK(j["theta"][2].get<double>() == Approx(exact.theta).epsilon(0).margin(1e-9));
   }
 }
 
