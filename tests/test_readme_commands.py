@@ -1,0 +1,96 @@
+"""Every command block of the READMEs marked `<!-- tested-command -->` runs as
+written: the fenced block that follows the mark is given to bash verbatim,
+in a folder of its own under the build tree that looks like the repository
+root (the source entries linked in, and a build/ whose entries link to the
+build tree's, so what a command writes under build/ stays in that folder),
+and must exit 0 within the timeout without changing the source tree's
+`git status`. LCM stays off: LCM_DEFAULT_URL is removed from the commands'
+environment. Run by CTest through pytest (py_test_readme_commands)."""
+import os
+import subprocess
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BUILD = os.path.abspath(os.environ.get("RRR_BUILD_DIR", os.path.join(ROOT, "build")))
+MARK = "<!-- tested-command -->"
+# The marked blocks take 0.2-1.5 s each on this machine (the longest, 1 s of
+# real time and 1 s offline of rrr_control); 60 s leaves room for a loaded CI
+# machine. Blocks that take longer than 30 s are not marked.
+TIMEOUT_S = 60
+
+
+def readme_files():
+    """Every README.md of the source tree (not the build trees, the
+    virtualenv or git's own folder), in a fixed order."""
+    found = []
+    for d, dirs, files in os.walk(ROOT):
+        dirs[:] = sorted(x for x in dirs if not x.startswith((".", "build", "out")))
+        if "README.md" in files:
+            found.append(os.path.join(d, "README.md"))
+    return found
+
+
+def marked_blocks(path):
+    """(line of the mark, block text) for each marked block of one file. A
+    mark that is not followed by a fenced block is an error, so that a
+    command meant to be tested cannot drop out of the test unseen."""
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    blocks = []
+    for i, line in enumerate(lines):
+        if line.strip() != MARK:
+            continue
+        j = i + 1
+        if j >= len(lines) or not lines[j].startswith("```"):
+            raise ValueError(f"{path}:{i + 1}: {MARK} is not followed by a fenced block")
+        k = j + 1
+        while k < len(lines) and not lines[k].startswith("```"):
+            k += 1
+        if k == len(lines):
+            raise ValueError(f"{path}:{j + 1}: fenced block never closed")
+        blocks.append((i + 1, "\n".join(lines[j + 1:k]) + "\n"))
+    return blocks
+
+
+BLOCKS = [(os.path.relpath(p, ROOT), line, text) for p in readme_files() for line, text in marked_blocks(p)]
+
+
+def git_status():
+    r = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=all"],
+                       capture_output=True, text=True)
+    return r.stdout if r.returncode == 0 else None
+
+
+def repository_like(folder):
+    """A folder whose entries are the repository root's, linked, except
+    build/: a real folder whose entries link to the build tree's."""
+    for name in os.listdir(ROOT):
+        if name in (".git", "build", "out") or name.startswith("build"):
+            continue
+        os.symlink(os.path.join(ROOT, name), os.path.join(folder, name))
+    os.mkdir(os.path.join(folder, "build"))
+    for name in os.listdir(BUILD):
+        os.symlink(os.path.join(BUILD, name), os.path.join(folder, "build", name))
+
+
+def test_the_readmes_mark_the_commands_this_test_runs():
+    # The blocks of rrr_model and of rrr_control must be found, so that this
+    # test cannot pass by finding nothing.
+    files = {f for f, _, _ in BLOCKS}
+    assert os.path.join("tools", "README.md") in files
+    assert os.path.join("controller", "README.md") in files
+    commands = "".join(text for _, _, text in BLOCKS)
+    assert "build/bin/rrr_model" in commands and "build/bin/rrr_control" in commands
+
+
+@pytest.mark.parametrize(("readme", "line", "text"), BLOCKS, ids=[f"{f}:{n}" for f, n, _ in BLOCKS])
+def test_a_marked_readme_block_runs_as_written(readme, line, text, tmp_path):
+    repository_like(str(tmp_path))
+    env = {k: v for k, v in os.environ.items() if k != "LCM_DEFAULT_URL"}
+    before = git_status()
+    r = subprocess.run(["bash", "-euo", "pipefail", "-c", text], cwd=tmp_path, env=env,
+                       capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert r.returncode == 0, (f"{readme}:{line}: exit {r.returncode}\n{text}\n"
+                               f"stdout (end): {r.stdout[-2000:]}\nstderr (end): {r.stderr[-2000:]}")
+    assert git_status() == before, f"{readme}:{line}: the block changed the source tree"
