@@ -150,7 +150,7 @@ set_tests_properties(lcm_spy_jar_holds_our_types PROPERTIES LABELS "lcm" ENVIRON
 
 # The Python tools, through pytest (pinned in .venv): each test's files under
 # build/test_tmp/pytest_*/ (--basetemp), no cache in the source tree.
-foreach(t test_lcmlog_to_mcap test_rrr_tools test_study)
+foreach(t test_lcmlog_to_mcap test_rrr_tools test_study test_readme_commands)
   add_test(NAME py_${t}
     COMMAND ${RRR_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${RRR_TEST_TMP_ROOT}/pytest_${t}
             ${CMAKE_CURRENT_SOURCE_DIR}/${t}.py)
