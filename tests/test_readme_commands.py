@@ -4,8 +4,9 @@ in a folder of its own under the build tree that looks like the repository
 root (the source entries linked in, and a build/ whose entries link to the
 build tree's, so what a command writes under build/ stays in that folder),
 and must exit 0 within the timeout without changing the source tree's
-`git status`. LCM stays off: LCM_DEFAULT_URL is removed from the commands'
-environment. Run by CTest through pytest (py_test_readme_commands)."""
+`git status`. LCM stays off unless a block names a URL: LCM_DEFAULT_URL
+is removed from the commands' environment, as are the tests' own paths.
+Run by CTest through pytest (py_test_readme_commands)."""
 import os
 import subprocess
 
@@ -14,9 +15,9 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BUILD = os.path.abspath(os.environ.get("RRR_BUILD_DIR", os.path.join(ROOT, "build")))
 MARK = "<!-- tested-command -->"
-# The marked blocks take 0.2-1.5 s each on this machine (the longest, 1 s of
-# real time and 1 s offline of rrr_control); 60 s leaves room for a loaded CI
-# machine. Blocks that take longer than 30 s are not marked.
+# The marked blocks take 0.2-12 s each on this machine (the longest: a 2 s
+# offline run, then the CSV, plots and MCAP made from its log); 60 s leaves
+# room for a loaded CI machine. Blocks that take longer than 30 s are not marked.
 TIMEOUT_S = 60
 
 
@@ -87,7 +88,9 @@ def test_the_readmes_mark_the_commands_this_test_runs():
 @pytest.mark.parametrize(("readme", "line", "text"), BLOCKS, ids=[f"{f}:{n}" for f, n, _ in BLOCKS])
 def test_a_marked_readme_block_runs_as_written(readme, line, text, tmp_path):
     repository_like(str(tmp_path))
-    env = {k: v for k, v in os.environ.items() if k != "LCM_DEFAULT_URL"}
+    # As a user would run them: no LCM URL (LCM stays off unless the block
+    # names one), and no test-only paths (the tools find build/ themselves).
+    env = {k: v for k, v in os.environ.items() if k not in ("LCM_DEFAULT_URL", "RRR_LCM_TYPES", "RRR_BUILD_DIR")}
     before = git_status()
     r = subprocess.run(["bash", "-euo", "pipefail", "-c", text], cwd=tmp_path, env=env,
                        capture_output=True, text=True, timeout=TIMEOUT_S)
