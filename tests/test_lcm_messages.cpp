@@ -168,6 +168,7 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   st.commands_not_applied = 27;
   st.telemetry_dropped = 28;
   st.events_dropped = 29;
+  st.telemetry_published = 35;
   st.telemetry_publish_failures = 30;
   st.status_publish_failures = 31;
   st.receive_errors = 32;
@@ -187,6 +188,7 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   CHECK(st2.commands_not_applied == 27);
   CHECK(st2.telemetry_dropped == 28);
   CHECK(st2.events_dropped == 29);
+  CHECK(st2.telemetry_published == 35);
   CHECK(st2.telemetry_publish_failures == 30);
   CHECK(st2.status_publish_failures == 31);
   CHECK(st2.receive_errors == 32);

@@ -81,6 +81,7 @@ void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted,
   st.commands_rejected = counters_.rejected.load();
   st.malformed_messages = counters_.malformed.load();
   st.commands_not_applied = counters_.not_applied.load();
+  st.telemetry_published = counters_.published.load();
   st.telemetry_publish_failures = counters_.publish_failures.load();
   st.status_publish_failures = counters_.status_publish_failures.load();
   st.receive_errors = counters_.receive_errors.load();
