@@ -25,8 +25,11 @@ import os
 import sys
 import time
 
+# rrr_tools first: importing it re-runs the tool under the project's .venv
+# (rrr_tools/__init__.py), before matplotlib is looked for.
+from rrr_tools import common  # isort: split
+
 import matplotlib
-from rrr_tools import common
 
 if not os.environ.get("DISPLAY"):
     matplotlib.use("Agg")
