@@ -2,14 +2,14 @@
 # Cross-process LCM test, run inside a private network namespace by
 # tools/netns_run.sh (CTest: lcm_netns). Bounded: about 15 s.
 #   1. rrr_control at 1 kHz for 5 s with lcm-logger recording: every tick is
-#      published; the log may lack a few lost in UDP transport (at most 0.5%,
-#      each reported by the CSV converter); the converter and the plotting
-#      tool are checked on it.
+#      published; the log may lack some (lcm-logger's LCM queue holds 30
+#      messages, 15 ms at 1 kHz); each is counted from the ticks and reported by
+#      the CSV converter; the converter and the plotting tool are checked on it.
 #   2. rrr_control with commands from another process: a trajectory, invalid
 #      commands, a malformed message, then an emergency stop (and its
 #      zero-torque sample).
 #   3. the live plot while rrr_control runs at 5 kHz (batched messages, on the
-#      batch channel): it must have drawn samples.
+#      batch channel): every sample published is drawn or counted as lost.
 #   4. the PUMA 560 (config/puma560.json) for 3 s with lcm-logger: six joints
 #      in every message, the CSV and the plots (two columns of joints, the 3-D
 #      tip path and animation).
@@ -53,12 +53,14 @@ echo "rrr_control exit code: $rc (3 = emergency stop)"
 "$PY" "$ROOT/tools/plot_run.py" "$OUT/run2.lcmlog" --out "$OUT/run2_plots" > /dev/null 2> "$OUT/run2_plots.err"
 "$PY" "$ROOT/tests/check_lcm_run.py" tools "$OUT/run2_csv" "$OUT/run2_csv.err" "$OUT/run2_plots.err"
 echo "== run 3: the live plot at 5 kHz (batched)"
-"$PY" "$ROOT/tools/plot_run.py" --live --duration 4 --window 2 --out "$OUT/live" > "$OUT/live.out" 2>&1 & P=$!
-sleep 0.7
+# The plot says when it listens; the run starts only then, so every sample it
+# lacks was lost on the way (it reports them, counted against the sender's).
+"$PY" "$ROOT/tools/plot_run.py" --live --duration 60 --until-stop --window 2 --out "$OUT/live" > "$OUT/live.out" 2>&1 & P=$!
+for _ in $(seq 300); do grep -q "^live: listening" "$OUT/live.out" && break; sleep 0.1; done
 "$BUILD/bin/rrr_control" --rate 5000 --duration 2.5 --quiet --summary "$OUT/run3_summary.json" > "$OUT/run3.out"
 wait $P
 cat "$OUT/live.out"
-"$PY" "$ROOT/tests/check_lcm_run.py" live "$OUT/live" "$OUT/live.out"
+"$PY" "$ROOT/tests/check_lcm_run.py" live "$OUT/live" "$OUT/live.out" "$OUT/run3_summary.json"
 echo "== run 4: the PUMA 560, 3 s at 1 kHz with lcm-logger"
 $LOGGER --quiet "$OUT/puma.lcmlog" & L=$!
 sleep 0.5

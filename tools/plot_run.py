@@ -12,7 +12,7 @@ of joints (the messages' num_joints):
   arm.gif             (with --gif) an animation of the arm (3-D for the PUMA)
 
   plot_run.py LOG [--out DIR] [--summary rrr_control_summary.json] [--format png|svg] [--gif]
-  plot_run.py --live [--window 5] [--duration S] [--out DIR]   (LCM_DEFAULT_URL or --lcm-url)
+  plot_run.py --live [--window 5] [--duration S] [--until-stop] [--out DIR]   (LCM_DEFAULT_URL or --lcm-url)
 
 The robot, link lengths and torque limits come from the run's summary JSON
 when given (defaults: the RRR arm for 3 joints, L2 0.4 m, L3 0.35 m, limits
@@ -317,54 +317,109 @@ def save(fig, out, name, fmt):
 
 
 def live(a, rrr_msgs):
+    """Draws the last --window seconds of the bus, every 0.2 s at most.
+
+    Nothing is dropped silently. Each pass first drains every message LCM holds
+    (handle_timeout handles one message per call), and the subscriptions' queues
+    are deep (LCM's default of 30 messages drops silently the moment a redraw
+    takes longer than 30 messages' time: 30 ms at 1 kHz). Samples that never
+    arrive are counted from the tick sequence (a gap of g * publish_every ticks
+    lost g - 1 samples), and from the sender's own count: the final status
+    message's telemetry_published, so that a loss at the end is counted too.
+    Both appear in the plot's title and in the last line printed."""
     import lcm
     url = a.lcm_url or os.environ.get("LCM_DEFAULT_URL")
     if not url:
         sys.exit("error: no LCM URL: pass --lcm-url or set LCM_DEFAULT_URL (use tools/netns_run.sh on a shared host)")
     lc = lcm.LCM(url)
     buf = {"t": [], "q": [], "q_des": []}
+    # received: samples decoded; gap_lost: samples missing between two received
+    # ticks; last_tick: the newest tick; final: the sender's final status.
+    acct = {"received": 0, "gap_lost": 0, "first_tick": None, "last_tick": None, "final": None}
 
-    def on_state(_channel, data):
-        m = rrr_msgs.arm_state_t.decode(data)
+    def take(m):
+        last = acct["last_tick"]
+        if last is not None and m.tick > last + a.publish_every and not m.safe_stop:
+            acct["gap_lost"] += (m.tick - last) // a.publish_every - 1
+        if acct["first_tick"] is None:
+            acct["first_tick"] = m.tick
+        acct["last_tick"] = m.tick if last is None else max(last, m.tick)
+        acct["received"] += 1
         buf["t"].append(m.t)
         buf["q"].append(list(m.q))
         buf["q_des"].append(list(m.q_des))
 
+    def on_state(_channel, data):
+        take(rrr_msgs.arm_state_t.decode(data))
+
     def on_batch(_channel, data):
         for m in rrr_msgs.arm_state_batch_t.decode(data).samples:
-            buf["t"].append(m.t)
-            buf["q"].append(list(m.q))
-            buf["q_des"].append(list(m.q_des))
+            take(m)
 
-    lc.subscribe(a.state_channel, on_state)
-    lc.subscribe(a.batch_channel, on_batch)
+    def on_status(_channel, data):
+        st = rrr_msgs.status_t.decode(data)
+        if st.mode >= rrr_msgs.status_t.STOPPED and acct["final"] is None:
+            acct["final"], acct["final_at"] = st, time.time()
+
+    for channel, handler in ((a.state_channel, on_state), (a.batch_channel, on_batch), (a.status_channel, on_status)):
+        lc.subscribe(channel, handler).set_queue_capacity(100000)
     os.makedirs(a.out, exist_ok=True)
+    png = os.path.join(a.out, "live.png")
+    print(f"live: listening on {url}", flush=True)  # a script may start the sender from here on
+
+    def losses():
+        """The receiver's loss, in words: from the sender's count when its
+        final status came, else from the gaps in the tick sequence."""
+        f = acct["final"]
+        if f is not None and f.telemetry_publish_failures == 0:
+            lost = f.telemetry_published - acct["received"]
+            return lost, (f"received {acct['received']} of {f.telemetry_published} samples published, "
+                          f"{lost} lost in transport ({acct['gap_lost']} in gaps of the tick sequence)")
+        sender = "" if f is None else f"; the sender failed {f.telemetry_publish_failures} publish calls"
+        return acct["gap_lost"], (f"received {acct['received']} samples, {acct['gap_lost']} lost in gaps of the "
+                                  f"tick sequence (the sender's final count not received{sender})")
+
     fig, axes = None, None
-    start, last_draw, received = time.time(), 0.0, 0
+    start, last_draw, drawn = time.time(), 0.0, 0
     while a.duration is None or time.time() - start < a.duration:
+        if a.until_stop and acct["final"] is not None and last_draw > acct["final_at"]:
+            break  # the sender's final status came, and a redraw since
         lc.handle_timeout(50)
+        while lc.handle_timeout(0) > 0:  # everything pending before drawing
+            pass
         if time.time() - last_draw < 0.2 or not buf["t"]:
             continue
-        last_draw = time.time()
         t = np.asarray(buf["t"])
         keep = t >= t[-1] - a.window
         for k in buf:
-            buf[k] = list(np.asarray(buf[k])[keep])
-        received = len(buf["t"])
+            buf[k] = [x for x, kept in zip(buf[k], keep, strict=True) if kept]
+        t = t[keep]
+        drawn = len(t)
         q, qd = np.asarray(buf["q"]), np.asarray(buf["q_des"])
         if fig is None:  # the first samples say how many joints
             fig, axes = joint_axes(q.shape[1])
         for i, ax in enumerate(axes):
             ax.cla()
-            ax.plot(buf["t"], qd[:, i], "--", color="0.4")
-            ax.plot(buf["t"], q[:, i], color=f"C{i}")
+            ax.plot(t, qd[:, i], "--", color="0.4", label="q_des")
+            ax.plot(t, q[:, i], color=f"C{i}", label="q (measured)")
             ax.set_ylabel(f"q{i + 1} (rad)")
-        fig.suptitle(f"live: last {a.window:g} s")
+        axes[0].legend(loc="upper right", fontsize="small")
+        for ax in axes:
+            if ax.get_subplotspec().is_last_row():
+                ax.set_xlabel("t (s, simulated)")
+        lost, _ = losses()
+        # What the window holds, not what it may hold: span and count drawn.
+        fig.suptitle(f"live: {drawn} samples over the last {t[-1] - t[0]:.3f} s (window {a.window:g} s)\n"
+                     f"{lost} samples lost in transport", fontsize="medium")
         if matplotlib.get_backend().lower() == "agg":
-            fig.savefig(os.path.join(a.out, "live.png"), dpi=80)
+            fig.savefig(png, dpi=80)
         else:
             plt.pause(0.001)
-    print(f"live: {received} samples in the last window; {os.path.join(a.out, 'live.png')}")
+        last_draw = time.time()  # after drawing: a slow draw does not starve the receiving
+    _, words = losses()
+    print(f"live: {drawn} samples in the last window; {words}; {png}")
+    if acct["received"] == 0:
+        sys.exit(f"error: no samples received on {a.state_channel} or {a.batch_channel} from {url}")
 
 
 def main():
@@ -376,10 +431,14 @@ def main():
     ap.add_argument("--gif", action="store_true")
     ap.add_argument("--live", action="store_true")
     ap.add_argument("--window", type=float, default=5.0)
-    ap.add_argument("--duration", type=float, default=None)
+    ap.add_argument("--duration", type=float, default=None, help="live: end after S seconds")
+    ap.add_argument("--until-stop", action="store_true",
+                    help="live: end once the run's final status has come (and a last redraw)")
     ap.add_argument("--lcm-url", default=None)
     ap.add_argument("--state-channel", default="RRR_STATE", help="the config's lcm.state_channel")
     ap.add_argument("--batch-channel", default="RRR_STATE_BATCH", help="the config's lcm.batch_channel")
+    ap.add_argument("--status-channel", default="RRR_STATUS", help="the config's lcm.status_channel")
+    ap.add_argument("--publish-every", type=int, default=1, help="the config's lcm.publish_every (for the gap count)")
     ap.add_argument("--types-path", default=None)
     a = ap.parse_args()
     rrr_msgs = common.import_types(a.types_path)
