@@ -112,6 +112,16 @@ add_test(NAME lcm_two_hosts
           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(lcm_two_hosts PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
 
+# A namespace set-up that fails after the namespaces were made (forced by
+# RRR_NETNS_BREAK_SETUP) is a failure (exit 1), not "skipped" (77), in both
+# modes; 77 stays for "no namespaces here at all".
+add_test(NAME netns_setup_failure_fails
+# Skipped only where this test itself cannot make a namespace.
+  COMMAND sh -c "[ $(id -u) -eq 0 ] && command -v ip >/dev/null || exit 77; \
+for m in '' --two-hosts; do RRR_NETNS_BREAK_SETUP=1 '${PROJECT_SOURCE_DIR}/tools/netns_run.sh' $m true; \
+rc=$?; [ $rc -eq 1 ] || { echo \"netns_run $m: exit $rc, expected 1\"; exit 1; }; done")
+set_tests_properties(netns_setup_failure_fails PROPERTIES LABELS "netns" SKIP_RETURN_CODE 77 TIMEOUT 30 RUN_SERIAL TRUE)
+
 # The live Foxglove view (namespace): the bridge serves LCM on a Foxglove
 # WebSocket; a protocol client checks every topic against the loop's trace.
 add_test(NAME foxglove_bridge

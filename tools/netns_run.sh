@@ -15,8 +15,10 @@
 # nothing else: no packet can reach the host's network. COMMAND runs in the
 # host's namespace with RRR_NS_A and RRR_NS_B naming them, to start each
 # side with `ip netns exec "$RRR_NS_A" ...`.
-# Exit code: the command's; 77 when namespaces cannot be made here (not root,
-# no `ip`), with a message saying why (CTest reads 77 as "skipped").
+# Exit code: the command's; 77 only when namespaces cannot be made here at all
+# (not root, no `ip`, `ip netns add` refused), with a message saying why
+# (CTest reads 77 as "skipped"); 1 when a namespace was made but setting it up
+# failed (veth pair, addresses, multicast routes): that is a real failure.
 set -u
 
 TWO_HOSTS=0
@@ -53,12 +55,14 @@ if [ "$TWO_HOSTS" -eq 1 ]; then
   trap cleanup2 EXIT
   trap 'exit 130' INT TERM
   # The veth pair is created inside A, its peer moved to B: it never exists in the host's namespace.
-  if ! { ip netns exec "$A" ip link add vA type veth peer name vB &&
+  # RRR_NETNS_BREAK_SETUP=1 (tests only): the set-up fails here, after the namespaces were made.
+  if ! { [ -z "${RRR_NETNS_BREAK_SETUP:-}" ] && ip netns exec "$A" ip link add vA type veth peer name vB &&
          ip netns exec "$A" ip link set vB netns "$B" &&
          ip netns exec "$A" sh -c 'ip link set lo up && ip addr add 10.77.0.1/24 dev vA && ip link set vA up multicast on && ip route add 224.0.0.0/4 dev vA' &&
          ip netns exec "$B" sh -c 'ip link set lo up && ip addr add 10.77.0.2/24 dev vB && ip link set vB up multicast on && ip route add 224.0.0.0/4 dev vB'; }; then
-    echo "netns_run: cannot join the two namespaces by a veth pair" >&2
-    exit 77
+    # Namespaces work here, so this is a failure, not a reason to skip.
+    echo "netns_run: namespaces were created but joining them by a veth pair failed (see the error above)" >&2
+    exit 1
   fi
   export RRR_NS_A="$A" RRR_NS_B="$B"
   "$@"
@@ -82,8 +86,9 @@ trap 'exit 130' INT TERM
 # A 4 MiB receive buffer (capped by net.core.rmem_max): several seconds of
 # telemetry at 1 kHz, so a receiver starved of CPU for a moment loses nothing.
 export LCM_DEFAULT_URL="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304}"
-ip netns exec "$NS" sh -c 'ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo' || {
-  echo "netns_run: cannot set up loopback multicast in the namespace" >&2
-  exit 77
+[ -z "${RRR_NETNS_BREAK_SETUP:-}" ] &&
+  ip netns exec "$NS" sh -c 'ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo' || {
+  echo "netns_run: the namespace was created but setting up loopback multicast in it failed (see above)" >&2
+  exit 1
 }
 ip netns exec "$NS" "$@"
