@@ -63,6 +63,32 @@ pid_t start_long_run(const std::string& name) {
   return pid;
 }
 
+// Whether rrr_control, as process `pid`, catches `sig` now (main has installed
+// its handler): bit sig - 1 of SigCgt in /proc/PID/status, read from outside.
+// Only once `pid` runs rrr_control: the forked child before its exec is a
+// copy of this test, Catch's own SIGINT handler included.
+bool catches(pid_t pid, int sig) {
+  char exe[4096];
+  const ssize_t n = readlink(("/proc/" + std::to_string(pid) + "/exe").c_str(), exe, sizeof exe - 1);
+  char want[4096];
+  if (n <= 0 || !realpath(RRR_CONTROL_EXE, want) || std::string(exe, static_cast<std::size_t>(n)) != want) return false;
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1;
+  }
+  return false;
+}
+
+// Waits (up to 20 s: a sanitized build starts slowly) until `pid` catches `sig`.
+bool wait_until_catches(pid_t pid, int sig) {
+  for (int i = 0; i < 20000; ++i) {
+    if (catches(pid, sig)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
 // Waits for it; its exit code, or -1 if it did not exit normally.
 int wait_exit_code(pid_t pid) {
   int status = 0;
@@ -295,10 +321,13 @@ TEST_CASE("SIGINT during start-up still gives a safe stop, a summary and exit 0"
   CHECK(s["stop_reason"] == "signal");
   CHECK(s["ticks"] == 0);
   CHECK(s["safe_stop"] == true);
-  // And a signal once the loop runs, 60 ms after exec.
+  // And a signal early in the start-up, as soon as main has installed its
+  // handlers. A fixed delay (it was 60 ms after exec) is a race: a sanitized
+  // build under load may not have reached main by then, and a SIGINT there
+  // kills it (the default disposition), which no code of ours can prevent.
   const pid_t pid2 = start_long_run("sigint");
   REQUIRE(pid2 > 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  REQUIRE(wait_until_catches(pid2, SIGINT));
   REQUIRE(kill(pid2, SIGINT) == 0);
   CHECK(wait_exit_code(pid2) == 0);
   CHECK(json::parse(slurp("sigint_summary.json"))["stop_reason"] == "signal");
