@@ -104,6 +104,14 @@ add_test(NAME lcm_netns
           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(lcm_netns PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
 
+# tools/send_command.py against rrr_control (namespace): trajectory, refused
+# ones with their reason, HOLD, STOP, an unanswered command, an emergency stop.
+# About 10 s.
+add_test(NAME send_command_netns
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh ${CMAKE_CURRENT_SOURCE_DIR}/send_command_run.sh
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(send_command_netns PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 60 RUN_SERIAL TRUE)
+
 # Two hosts on one segment (two namespaces joined by a veth pair): TTL 1
 # carries every tick to the other host, TTL 0 carries none, a command from the
 # other host is answered. About 15 s.
