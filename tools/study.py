@@ -23,7 +23,9 @@ time around the shipped configuration, over all cores:
 For each run: tracking error RMS and max (rad, worst joint), peak torque as a
 fraction of its limit (worst joint), saturated ticks, friction events, and the
 run's status. A run that faults (a joint leaves its limits, the integrator
-fails) or cannot start is reported with its reason, never dropped.
+fails), cannot start, or trips the study itself (an exception: a bad key path
+in --scenarios, a summary lacking a figure) is reported with its reason as a
+"not run" row, never dropped, and the study goes on.
 
 Writes DIR/study.csv, DIR/study.md and DIR/plots/error_vs_<factor>.png
 (rigid and composite control share error_vs_stiffness.png)
@@ -157,6 +159,18 @@ def run_one(exe, base_cfg, scenario, duration, workdir, index, timeout):
     return row
 
 
+def run_safe(*args):
+    """run_one, with any exception of the study's own (a scenario file's bad
+    key path, a summary missing a key) kept as that scenario's row with its
+    reason, so that one scenario never aborts the whole study."""
+    scenario = args[2]
+    try:
+        return run_one(*args)
+    except Exception as e:
+        return {"factor": scenario.get("factor", "?"), "level": scenario.get("level", "?"), "status": "not run",
+                "reason": f"study error: {type(e).__name__}: {e}"}
+
+
 def progress(done, total, failed, t0):
     width = 30
     filled = int(width * done / total)
@@ -192,7 +206,25 @@ def write_tables(rows, out):
         f.write("\n".join(lines) + "\n")
 
 
+# What each factor's axis means, with its unit, and whether its levels are
+# numbers on a scale (plotted at their values, joined by lines) or categories
+# (friction models, encoder resolutions with 0 = exact, whole ticks: plotted as
+# markers at evenly spaced labels, never joined).
+AXES = {
+    "mass_mismatch": ("controller model's link masses and inertias / the plant's (1 = exact model)", "linear"),
+    "payload_kg": ("payload on the last link in the plant, kg (the controller's model has none)", "linear"),
+    "friction": ("friction model in the plant (the controller models none)", "categorical"),
+    "counts_per_rev": ("motor encoder resolution, counts per revolution (0: exact angles)", "categorical"),
+    "delay_ticks": ("torque applied late by this many ticks of the loop", "categorical"),
+    "stiffness": ("joint stiffness Kj1 of the flexible joints, N m/rad (the other joints scaled alike)",
+                  "log"),
+}
+
+
 def plot(rows, out):
+    """One figure per factor (DIR/plots/error_vs_<factor>.png): RMS and max
+    tracking error (rad, worst joint) against the factor's levels.
+    Returns the paths written."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -206,32 +238,49 @@ def plot(rows, out):
         groups.setdefault(r["factor"].removesuffix("_composite"), []).append(r)
     written = []
     for group, members in groups.items():
-        fig, ax = plt.subplots(figsize=(6, 3.6))
-        labels = []
-        for r in members:
-            if fmt(r["level"]) not in labels:
-                labels.append(fmt(r["level"]))
+        xlabel, scale = AXES.get(group, (f"{group} (a --scenarios factor)", "categorical"))
+        if scale != "categorical" and not all(isinstance(r["level"], int | float) for r in members):
+            scale = "categorical"  # extra levels that are not numbers
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+        labels = list(dict.fromkeys(fmt(r["level"]) for r in members))
         factors = list(dict.fromkeys(r["factor"] for r in members))
-        for factor in factors:
+        finite = []
+        for n_factor, factor in enumerate(factors):
             pts = [r for r in members if r["factor"] == factor]
-            x = [labels.index(fmt(r["level"])) for r in pts]
-            for key, label, style in (("rms_error_rad", "RMS", "o-"), ("max_error_rad", "max", "s--")):
+            if scale == "categorical":
+                # Side by side within a category, so that no marker hides another.
+                x = [labels.index(fmt(r["level"])) + 0.12 * (n_factor - (len(factors) - 1) / 2) for r in pts]
+            else:
+                pts.sort(key=lambda r: r["level"])
+                x = [r["level"] for r in pts]
+            for key, label, marker, line in (("rms_error_rad", "RMS", "o", "-"), ("max_error_rad", "max", "s", "--")):
                 name = label
                 if len(factors) > 1:
                     name += ", composite law" if factor.endswith("_composite") else ", rigid computed torque"
-                ax.plot(x, [r.get(key, math.nan) for r in pts], style, label=name)
+                y = [r.get(key, math.nan) for r in pts]
+                finite += [v for v in y if isinstance(v, float) and math.isfinite(v) and v > 0]
+                ax.plot(x, y, marker=marker, linestyle="none" if scale == "categorical" else line, label=name,
+                        color=f"C{2 * n_factor + (key == 'max_error_rad')}")
             for xi, r in zip(x, pts, strict=True):
                 if r["status"] != "completed":
                     ax.axvline(xi, color="tab:red", alpha=0.3)
                     ax.annotate(f"{factor}: {r['status']}", (xi, 0.5), xycoords=("data", "axes fraction"), rotation=90,
                                 color="tab:red", ha="center", va="center", fontsize=7)
-        ax.set_xticks(range(len(labels)), labels, rotation=30)
-        ax.set_yscale("log")
-        ax.set_xlabel(group)
-        ax.set_ylabel("tracking error, rad (worst joint)")
+        if scale == "categorical":
+            ax.set_xticks(range(len(labels)), labels, rotation=30 if len(labels) > 4 else 0)
+            ax.set_xlim(-0.5, len(labels) - 0.5)
+        elif scale == "log":
+            ax.set_xscale("log")
+        if finite:  # a log axis needs a positive value: none when every run failed
+            ax.set_yscale("log")
+        else:
+            ax.text(0.5, 0.9, "no run gave a tracking error", transform=ax.transAxes, ha="center", color="tab:red")
+        ax.set_xlabel(xlabel, fontsize=9)
+        ax.set_ylabel("tracking error (rad, worst joint)")
         ax.set_title(f"tracking error against {group}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
         fig.tight_layout()
         path = os.path.join(out, "plots", f"error_vs_{group}.png")
         fig.savefig(path, dpi=110)
@@ -274,7 +323,7 @@ def main():
           file=sys.stderr)
     with tempfile.TemporaryDirectory(dir=args.out) as work, \
             concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = {pool.submit(run_one, args.exe, base, s, duration, work, i, args.timeout): i
+        futures = {pool.submit(run_safe, args.exe, base, s, duration, work, i, args.timeout): i
                    for i, s in enumerate(scenarios)}
         progress(0, len(scenarios), 0, t0)
         for done, fut in enumerate(concurrent.futures.as_completed(futures), start=1):
