@@ -74,3 +74,27 @@ def test_schemas_follow_the_generated_types_fixed_and_variable_arrays_and_nestin
     plain = lcm_json.to_plain(s)
     assert plain["q"] == [None]
     jsonschema.validate(plain, lcm_json.json_schema(rrr_msgs.arm_state_t, comments))
+
+
+def test_the_status_csv_names_each_mode_as_status_t_lcm_defines_it(tmp_path):
+    import csv
+    import re
+
+    import lcm
+    # The names and values as written in the message definition, read here
+    # from the .lcm text, not from the generated code the converter uses.
+    text = common.read_text(os.path.join(ROOT, "lcm_types", "status_t.lcm"))
+    defined = {int(v): k for k, v in re.findall(r"const int8_t (\w+) = (\d+);", text)}
+    assert sorted(defined.values()) == ["EMERGENCY_STOPPED", "FAULT", "HOLDING", "RUNNING", "STOPPED"]
+    modes = [*sorted(defined), 42]  # 42: a value status_t does not define
+    log = lcm.EventLog(str(tmp_path / "run.lcmlog"), "w", overwrite=True)
+    for k, mode in enumerate(modes):
+        s = rrr_msgs.status_t()
+        s.utime, s.tick, s.mode, s.command_seq = 1_700_000_000_000_000 + k, k, mode, -1
+        log.write_event(s.utime, "RRR_STATUS", s.encode())
+    log.close()
+    lcmlog_to_csv.convert(str(tmp_path / "run.lcmlog"), str(tmp_path / "csv"), rrr_msgs)
+    with open(tmp_path / "csv" / "RRR_STATUS.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["mode"]) for r in rows] == modes  # the number is kept
+    assert [r["mode_name"] for r in rows] == [defined[m] for m in modes[:-1]] + ["UNKNOWN_42"]

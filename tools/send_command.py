@@ -42,9 +42,6 @@ except ImportError:
 
 EXIT_ACCEPTED, EXIT_REFUSED, EXIT_USAGE, EXIT_NO_ANSWER = 0, 1, 2, 3
 
-# status_t.mode -> name (lcm_types/status_t.lcm)
-MODE_NAMES = {1: "RUNNING", 2: "HOLDING", 3: "STOPPED", 4: "FAULT", 5: "EMERGENCY_STOPPED"}
-
 
 def build_command(rrr_msgs, kind, seq, q=(), durations=()):
     """The command_t the loop decodes (controller/lcm_bridge/src/command_decoder.cpp):
@@ -64,7 +61,7 @@ def build_command(rrr_msgs, kind, seq, q=(), durations=()):
 
 def describe(s):
     """One human-readable line for a status_t answering a command."""
-    mode = MODE_NAMES.get(s.mode, f"unknown mode {s.mode}")
+    mode = common.mode_name(s)
     head = f"command {s.command_seq}: " + ("accepted" if s.command_accepted else f"REFUSED: {s.reason}")
     tail = f" (loop at tick {s.tick}, mode {mode}"
     if s.fault:
@@ -74,7 +71,7 @@ def describe(s):
 
 def describe_status(s):
     """One line for any status_t (the loop's state, whatever it answers)."""
-    mode = MODE_NAMES.get(s.mode, f"unknown mode {s.mode}")
+    mode = common.mode_name(s)
     return (f"status: tick {s.tick}, mode {mode}" + (f", fault: {s.fault}" if s.fault else "")
             + f"; commands: {s.commands_accepted} accepted, {s.commands_rejected} refused, "
             f"{s.malformed_messages} malformed, {s.commands_not_applied} not applied")

@@ -129,11 +129,22 @@ def timing_row(m):
 STATUS_COUNTERS = ["commands_accepted", "commands_rejected", "malformed_messages", "commands_not_applied",
                    "telemetry_dropped", "events_dropped", "telemetry_publish_failures", "status_publish_failures",
                    "receive_errors", "trace_write_errors", "trace_missing_rows"]
-STATUS_COLUMNS = ["utime_us", "tick", "mode", "fault", "command_seq", "command_accepted", "reason", *STATUS_COUNTERS]
+STATUS_COLUMNS = ["utime_us", "tick", "mode", "mode_name", "fault", "command_seq", "command_accepted", "reason",
+                  *STATUS_COUNTERS]
+
+
+def mode_name(m):
+    """The name of a status_t's mode: the constant of that value in the
+    generated type (lcm_types/status_t.lcm: RUNNING, HOLDING, STOPPED, FAULT,
+    EMERGENCY_STOPPED), or UNKNOWN_<n> for a value it does not define."""
+    for name, value in vars(type(m)).items():
+        if name.isupper() and isinstance(value, int) and value == m.mode:
+            return name
+    return f"UNKNOWN_{m.mode}"
 
 
 def status_row(m):
-    return [m.utime, m.tick, m.mode, m.fault, m.command_seq, int(m.command_accepted), m.reason] + \
+    return [m.utime, m.tick, m.mode, mode_name(m), m.fault, m.command_seq, int(m.command_accepted), m.reason] + \
         [getattr(m, k) for k in STATUS_COUNTERS]
 
 
