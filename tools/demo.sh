@@ -4,22 +4,27 @@
 # configuration in real time, then the log becomes CSV files and plots.
 #
 #   tools/demo.sh [--robot rrr|puma560] [DURATION_S] [OUT_DIR]
-#       defaults: rrr (config/default.json), 10 s, ./out;
-#       puma560 runs config/puma560.json (the PUMA 560, 6 joints, 3-D plots)
+#       defaults: rrr (config/default.json), 10 s, <repository>/out/<robot>/
+#       (whatever the current directory; /out/ is ignored by git, and each
+#       robot has its own folder, so one demo never overwrites the other's);
+#       puma560 runs config/puma560.json (the PUMA 560, 6 joints, 3-D plots).
+#       An OUT_DIR given is taken relative to the current directory.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CONFIG="$ROOT/controller/rrr_control/config/default.json"
+ROBOT=rrr
 if [ "${1:-}" = "--robot" ]; then
   case "${2:-}" in
     rrr) ;;
-    puma560) CONFIG="$ROOT/controller/rrr_control/config/puma560.json" ;;
+    puma560) CONFIG="$ROOT/controller/rrr_control/config/puma560.json"; ROBOT=puma560 ;;
     *) echo "demo: --robot must be rrr or puma560 (got '${2:-}')" >&2; exit 2 ;;
   esac
   shift 2
 fi
 case "${1:-}" in -*) echo "demo: unknown option '$1' (usage: tools/demo.sh [--robot rrr|puma560] [DURATION_S] [OUT_DIR])" >&2; exit 2 ;; esac
 DURATION="${1:-10}"
-OUT="$(mkdir -p "${2:-out}" && cd "${2:-out}" && pwd)"
+OUT_ARG="${2:-$ROOT/out/$ROBOT}"
+OUT="$(mkdir -p "$OUT_ARG" && cd "$OUT_ARG" && pwd)"
 source "$ROOT/tools/lcm_env.sh"  # PY, LCM_BIN, LOGGER
 [ -x "$ROOT/build/bin/rrr_control" ] || { echo "demo: build first (see README)" >&2; exit 2; }
 rm -f "$OUT/run.lcmlog"
