@@ -157,9 +157,9 @@ def puma(log, csv_dir, plot_dir, summary_path):
             fail(f"{path}: missing, nearly empty or not {size}")
     from PIL import Image
     with Image.open(os.path.join(plot_dir, "arm.gif")) as im:
-        if im.n_frames != 75:  # 3 s at 25 frames/s
-            fail(f"PUMA animation: {im.n_frames} frames, expected 75")
-    print(f"PUMA: {len(states)} six-joint state messages, CSV and plots (3-D tip path, 75-frame animation)")
+        if im.n_frames != 38:  # 3 s at 12.5 frames/s: one every 80 ticks, ticks 0..2960
+            fail(f"PUMA animation: {im.n_frames} frames, expected 38")
+    print(f"PUMA: {len(states)} six-joint state messages, CSV and plots (3-D tip path, 38-frame animation)")
 
 
 def command(seq, kind, q=(), d=()):

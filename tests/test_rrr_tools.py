@@ -8,6 +8,8 @@ import subprocess
 import sys
 
 import jsonschema
+import numpy as np
+import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
@@ -98,3 +100,109 @@ def test_the_status_csv_names_each_mode_as_status_t_lcm_defines_it(tmp_path):
         rows = list(csv.DictReader(f))
     assert [int(r["mode"]) for r in rows] == modes  # the number is kept
     assert [r["mode_name"] for r in rows] == [defined[m] for m in modes[:-1]] + ["UNKNOWN_42"]
+
+
+# --- tools/plot_run.py, on logs rrr_control writes itself through LCM's file
+# provider (file://...?mode=w: every message, no network, no loss).
+
+BUILD = os.environ.get("RRR_BUILD_DIR", os.path.join(ROOT, "build"))
+CONFIG_DIR = os.path.join(ROOT, "controller", "rrr_control", "config")
+
+
+def logged_run(tmp, config, duration):
+    log, summary = str(tmp / "run.lcmlog"), str(tmp / "summary.json")
+    subprocess.run([os.path.join(BUILD, "bin", "rrr_control"), "--config", os.path.join(CONFIG_DIR, config),
+                    "--duration", str(duration), "--quiet", "--lcm-url", f"file://{log}?mode=w",
+                    "--summary", summary], check=True, capture_output=True, timeout=60)
+    return log, summary
+
+
+@pytest.fixture(scope="module")
+def rrr_run(tmp_path_factory):
+    # 2.5 s: past the default trajectory's first waypoint (q = (0.8, 0.2, 1.5) at t = 2 s).
+    return logged_run(tmp_path_factory.mktemp("rrr_run"), "default.json", 2.5)
+
+
+@pytest.fixture
+def figures(monkeypatch):
+    """plot_run with every figure it saves (PNG or GIF) kept for inspection."""
+    import plot_run
+    kept = {}
+    save, write_gif = plot_run.save, plot_run.write_gif
+
+    def keep(fig, out, name, fmt, **kw):
+        kept[name] = fig
+        return save(fig, out, name, fmt, **kw)
+
+    def keep_gif(fig, draw, frames, path, fps, **kw):
+        kept["gif"] = fig
+        return write_gif(fig, draw, frames, path, fps, **kw)
+
+    monkeypatch.setattr(plot_run, "save", keep)
+    monkeypatch.setattr(plot_run, "write_gif", keep_gif)
+    return plot_run, kept
+
+
+def test_the_torque_fraction_panel_peaks_at_the_summarys_peak_torque_over_its_limit(rrr_run, figures, tmp_path):
+    plot_run, kept = figures
+    log, summary = rrr_run
+    d = plot_run.read_log(log, rrr_msgs)
+    s = plot_run.settings(summary, d["joints"])
+    plot_run.plot_torques(d, str(tmp_path), "png", s["limits"])
+    j = common.read_json(summary)
+    panel = kept["torques"].axes[-1]
+    assert panel.get_ylabel() == "|applied| / limit"
+    lines = {ln.get_label().split(":")[0]: ln for ln in panel.get_lines() if not ln.get_label().startswith("_")}
+    assert list(lines.get("limit").get_ydata()) == [1.0, 1.0]  # the limit line is on the panel's scale
+    for i, (peak, limit) in enumerate(zip(j["peak_torque_nm"], j["torque_limit_nm"], strict=True)):
+        # The loop's own peak of |applied torque| (summary), against the panel's maximum.
+        assert max(lines[f"joint {i + 1}"].get_ydata()) == pytest.approx(peak / limit, rel=1e-12)
+    assert "red: limits" not in kept["torques"]._suptitle.get_text()
+
+
+def test_timing_p99_is_the_summarys_bin_computed_from_the_log_alone(rrr_run):
+    import plot_run
+    log, summary = rrr_run
+    d = plot_run.read_log(log, rrr_msgs)
+    j = common.read_json(summary)
+    for key, skey in (("latency_us", "wake_latency_us"), ("compute_us", "compute_us")):
+        for p, name in ((50, "p50_bin"), (99, "p99_bin"), (99.9, "p99_9_bin")):
+            assert plot_run.bin_percentile(d[key], p) == pytest.approx(tuple(j[skey][name]), rel=1e-12), (key, p)
+
+
+def test_the_tip_path_marks_the_waypoint_reached_and_draws_desired_over_actual(rrr_run, figures, tmp_path):
+    plot_run, kept = figures
+    log, summary = rrr_run
+    d = plot_run.read_log(log, rrr_msgs)
+    plot_run.plot_tip(d, str(tmp_path), "png", plot_run.settings(summary, d["joints"]))
+    ax = kept["tip_path"].axes[0]
+    by = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert by["desired tip"].get_zorder() > by["actual tip"].get_zorder()
+    assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m, up)"
+    wp = by["waypoints reached (desired)"]
+    assert len(wp.get_xdata()) == 1  # one waypoint reached in 2.5 s
+    k = int(np.argmin(np.abs(d["t"] - 2.0)))
+    # At the waypoint the loop's own tip position (C++ kinematics, in the log) is where the marker is.
+    assert abs(wp.get_xdata()[0] - d["tip"][k, 0]) < 1e-3 and abs(wp.get_ydata()[0] - d["tip"][k, 1]) < 1e-3
+    # No time text on the drawing to overlap (only the waypoint's number): the instants are in the legend.
+    assert [t.get_text() for t in ax.texts] == ["1"] and sum(lab.startswith("arm at t = ") for lab in by) == 6
+
+
+def test_the_rrr_gif_has_axes_and_a_title_and_the_pumas_stays_small(rrr_run, figures, tmp_path):
+    from PIL import Image
+    plot_run, kept = figures
+    log, summary = rrr_run
+    d = plot_run.read_log(log, rrr_msgs)
+    path = plot_run.animate(d, str(tmp_path), plot_run.settings(summary, 3))
+    ax = kept["gif"].axes[0]
+    assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m, up)" and "RRR" in ax.get_title()
+    with Image.open(path) as im:
+        assert im.size == (500, 500) and im.n_frames == 63  # 2.5 s at 25 frames/s: ticks 0, 40, ..., 2480
+    log, summary = logged_run(tmp_path, "puma560.json", 2.0)
+    d = plot_run.read_log(log, rrr_msgs)
+    path = plot_run.animate(d, str(tmp_path), plot_run.settings(summary, 6))
+    with Image.open(path) as im:
+        assert im.n_frames == 25 and im.size == (320, 320)  # 2 s at 12.5 frames/s, 64 dpi
+    # Measured: 0.112 MB for these 2 s (0.48 MB for the demo's 10 s, which was
+    # 4.4 MB before); bound 0.15 MB, a 34 % margin.
+    assert os.path.getsize(path) < 150_000, os.path.getsize(path)

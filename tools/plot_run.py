@@ -3,13 +3,18 @@
 
 From a log (PNG, or SVG with --format svg), into --out DIR, for any number
 of joints (the messages' num_joints):
-  joints.png          q_i against q_des_i
+  joints.png          q_i against q_des_i (true and measured where they differ)
   tracking_error.png  q_des - q per joint
-  torques.png         commanded and applied torque against the limits
-  tip_path.png        the tip's path with the arm drawn at six instants: in its
-                      vertical plane for the RRR arm, in 3-D for the PUMA 560
-  timing.png          histograms of wake latency and compute time, deadline marked
-  arm.gif             (with --gif) an animation of the arm (3-D for the PUMA)
+  torques.png         commanded and applied torque, and |applied| / limit per
+                      joint (how close each comes to its limit)
+  tip_path.png        the tip's path, desired over actual, each waypoint reached
+                      marked, the arm drawn at six instants: in its vertical
+                      plane for the RRR arm, in 3-D for the PUMA 560
+  timing.png          histograms of wake latency and compute time, deadline marked,
+                      p99 as the summary defines it (its 2 % bin)
+  arm.gif             (with --gif) an animation of the arm from its true angles:
+                      25 frames/s, 500 px for the RRR; 12.5 frames/s, 320 px
+                      for the PUMA (3-D)
 
   plot_run.py LOG [--out DIR] [--summary rrr_control_summary.json] [--format png|svg] [--gif]
   plot_run.py --live [--window 5] [--duration S] [--out DIR]   (LCM_DEFAULT_URL or --lcm-url)
@@ -33,7 +38,7 @@ if not os.environ.get("DISPLAY"):
 import matplotlib.pyplot as plt
 import numpy as np
 
-STATE_FIELDS = ["q", "qd", "tau_cmd", "tau", "q_des", "error"]
+STATE_FIELDS = ["q", "qd", "q_true", "tau_cmd", "tau", "q_des", "qd_des", "error"]
 
 
 def read_log(path, rrr_msgs):
@@ -83,10 +88,11 @@ def read_log(path, rrr_msgs):
 
 def settings(summary_path, joints):
     s = {"robot": "rrr" if joints == 3 else "puma560", "L2": 0.4, "L3": 0.35,
-         "limits": [20.0, 10.0, 2.0] if joints == 3 else None}
+         "limits": [20.0, 10.0, 2.0] if joints == 3 else None, "summary": None}
     if summary_path:
         with open(summary_path) as f:
             j = json.load(f)
+        s["summary"] = j
         s["robot"] = j.get("robot", s["robot"])
         s["limits"] = j.get("torque_limit_nm", s["limits"])
         p = j.get("plant_parameters", {})
@@ -116,16 +122,24 @@ def label_time_axis(axes):
             ax.set_xlabel("t (s)")
 
 
+def differs(d):
+    """True where the plant is not ideal: the measured q is not the true one."""
+    return bool(np.any(d["q"] != d["q_true"]))
+
+
 def plot_joints(d, out, fmt):
     fig, axes = joint_axes(d["joints"])
+    real = differs(d)
     for i, ax in enumerate(axes):
         ax.plot(d["t"], d["q_des"][:, i], "--", color="0.4", label="desired")
-        ax.plot(d["t"], d["q"][:, i], color=f"C{i}", label="measured")
+        ax.plot(d["t"], d["q_true"][:, i], color=f"C{i}", label="true" if real else "measured = true")
+        if real:
+            ax.plot(d["t"], d["q"][:, i], color="k", lw=0.6, alpha=0.6, label="measured")
         ax.set_ylabel(f"q{i + 1} (rad)")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right")
     label_time_axis(axes)
-    fig.suptitle("Joint angles against their desired values")
+    fig.suptitle("Joint angles against their desired values" + (" (true and measured)" if real else ""))
     return save(fig, out, "joints", fmt)
 
 
@@ -142,30 +156,60 @@ def plot_error(d, out, fmt):
     return save(fig, out, "tracking_error", fmt)
 
 
+def torque_fractions(d, limits):
+    """|applied torque| / limit per joint and tick (1 = at the limit): what the
+    summary's peak_torque_nm / torque_limit_nm is the maximum of."""
+    return np.abs(d["tau"]) / np.asarray(limits, dtype=float)
+
+
 def plot_torques(d, out, fmt, limits):
-    fig, axes = joint_axes(d["joints"])
+    """One panel per joint (commanded and applied torque, N m; the limits drawn
+    where they are within 3x the peak), and with the limits known a panel of
+    every joint's |applied| / limit against the limit line at 1."""
+    n = d["joints"]
+    cols = 1 if n <= 3 else 2
+    rows = n if n <= 3 else (n + 1) // 2
+    extra = 1 if limits is not None else 0
+    fig = plt.figure(figsize=(9, 7) if n <= 3 else (12, 7))
+    grid = fig.add_gridspec(rows + extra, cols, height_ratios=[1] * rows + [1.3] * extra)
+    cells = [(r, c) for c in range(cols) for r in range(rows)][:n]
+    first = fig.add_subplot(grid[0, 0])
+    axes = [first, *(fig.add_subplot(grid[r, c], sharex=first) for r, c in cells[1:])]
     for i, ax in enumerate(axes):
         ax.plot(d["t"], d["tau_cmd"][:, i], ":", color="0.3", label="commanded")
         ax.plot(d["t"], d["tau"][:, i], color=f"C{i}", label="applied")
-        if limits is None:  # no summary: the limits are not known here
-            ax.set_ylabel(f"tau{i + 1} (N m)")
-            ax.grid(alpha=0.3)
-            continue
-        for sign in (1, -1):
-            ax.axhline(sign * limits[i], color="r", lw=0.8, ls="--")
-        span = max(np.abs(d["tau_cmd"][:, i]).max(), 1e-3)
-        if limits[i] <= 3 * span:  # limits within reach: show them to scale
-            ax.set_ylim(-1.1 * max(limits[i], span), 1.1 * max(limits[i], span))
-        else:  # far off: keep the torque readable and say where the limit is
-            ax.set_ylim(-1.3 * span, 1.3 * span)
-            ax.text(0.01, 0.92, f"limit +-{limits[i]:g} N m ({limits[i] / span:.0f}x the peak) is off scale",
-                    transform=ax.transAxes, fontsize=8, color="r", va="top")
         ax.set_ylabel(f"tau{i + 1} (N m)")
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right")
-    label_time_axis(axes)
-    fig.suptitle("Joint torques (red: limits +-{} N m)".format(", ".join(f"{x:g}" for x in limits)) if limits
-                 else "Joint torques (limits unknown without --summary)")
+        if limits is None:
+            continue
+        span = max(np.abs(d["tau_cmd"][:, i]).max(), 1e-3)
+        if limits[i] <= 3 * span:  # within reach: drawn to scale
+            for sign in (1, -1):
+                ax.axhline(sign * limits[i], color="r", lw=0.8, ls="--")
+            ax.set_ylim(-1.1 * max(limits[i], span), 1.1 * max(limits[i], span))
+    axes[0].legend(loc="upper right", fontsize=8)
+    if limits is None:
+        for ax in axes:
+            if ax.get_subplotspec().is_last_row():
+                ax.set_xlabel("t (s)")
+        fig.suptitle("Joint torques (limits unknown without --summary)")
+        return save(fig, out, "torques", fmt)
+    frac = torque_fractions(d, limits)
+    ax = fig.add_subplot(grid[rows, :], sharex=first)
+    for i in range(n):
+        k = int(np.argmax(frac[:, i]))
+        ax.plot(d["t"], frac[:, i], color=f"C{i}", lw=1,
+                label=f"joint {i + 1}: peak {frac[k, i]:.2g} of {limits[i]:g} N m")
+        ax.plot(d["t"][k], frac[k, i], "v", color=f"C{i}", ms=6)
+    ax.axhline(1.0, color="r", lw=1, ls="--", label="limit")
+    ax.set_ylim(0, max(1.45, 1.05 * float(frac.max())))  # room for the legend above the limit line
+    ax.set_ylabel("|applied| / limit")
+    ax.set_xlabel("t (s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=min(n + 1, 4), loc="upper right")
+    for a in axes:
+        a.tick_params(labelbottom=False)
+    fig.suptitle("Joint torques (N m); below: how close each joint comes to its limit")
     return save(fig, out, "torques", fmt)
 
 
@@ -179,45 +223,93 @@ def arm_points_3d(q):
     return np.asarray(common.puma560_points(q))
 
 
+def waypoint_ticks(qd_des):
+    """Indices where the desired motion reaches a waypoint: the trajectory is
+    rest-to-rest quintic segments (controller/include/controller/trajectory.hpp),
+    so the desired speed falls to zero at each waypoint and only there. One
+    index per run of near-zero speed (below 1e-3 of the peak), the slowest
+    tick in it; the run at the start (the arm at rest before it moves) is not
+    a waypoint."""
+    v = np.abs(qd_des).max(axis=1)
+    if not len(v) or v.max() <= 0:
+        return []
+    rest = v <= 1e-3 * v.max()
+    out, k = [], 0
+    while k < len(v):
+        if not rest[k]:
+            k += 1
+            continue
+        j = k
+        while j < len(v) and rest[j]:
+            j += 1
+        if k > 0:
+            out.append(k + int(np.argmin(v[k:j])))
+        k = j
+    return out
+
+
+def snapshot_ticks(d):
+    return np.linspace(0, len(d["t"]) - 1, 6).astype(int)
+
+
 def setup_3d(ax, reach=0.9):
     # The pedestal under frame {0} (which sits at the shoulder), for orientation.
     ax.plot([0, 0], [0, 0], [-0.3, 0], color="0.45", lw=6, solid_capstyle="butt")
     ax.set_xlim(-reach, reach)
     ax.set_ylim(-reach, reach)
     ax.set_zlim(-0.3, 1.2 * reach)
-    ax.set_box_aspect((2 * reach, 2 * reach, 1.5 * reach))
+    # zoom < 1 leaves room for the z label, which the full-size box clipped.
+    ax.set_box_aspect((2 * reach, 2 * reach, 1.5 * reach), zoom=0.85)
     ax.set_xlabel("x0 (m)")
     ax.set_ylabel("y0 (m)")
     ax.set_zlabel("z0 (m, up)")
 
 
+def tip_paths(d, points):
+    """The desired tip (the drawing's kinematics at q_des) and the actual one."""
+    des = np.array([points(q)[-1] for q in d["q_des"]])
+    return des, d["tip"]
+
+
+def draw_tip(ax, d, points, dims):
+    """Actual path under the desired one (drawn on top, dashed), the arm (its
+    true angles) at six instants, coloured by time and named in the legend
+    (no labels on the drawing to overlap), and each waypoint reached marked."""
+    des, tip = tip_paths(d, points)
+    ax.plot(*(tip[:, i] for i in range(dims)), color="C0", lw=3.5, alpha=0.45, label="actual tip", zorder=2)
+    ax.plot(*(des[:, i] for i in range(dims)), "--", color="k", lw=1.0, label="desired tip", zorder=3)
+    cmap = plt.get_cmap("viridis")
+    ticks = snapshot_ticks(d)
+    for n, k in enumerate(ticks):
+        p = points(d["q_true"][k])
+        ax.plot(*(p[:, i] for i in range(dims)), "-o", color=cmap(n / max(1, len(ticks) - 1)), ms=3, lw=1.5,
+                alpha=0.8, label=f"arm at t = {d['t'][k]:.1f} s", zorder=1)
+    wps = waypoint_ticks(d["qd_des"])
+    if wps:
+        ax.plot(*(des[wps, i] for i in range(dims)), "X", color="tab:red", ms=9, mec="k", mew=0.6, zorder=4,
+                label="waypoints reached (desired)")
+        for n, k in enumerate(wps, start=1):
+            if dims == 3:
+                ax.text(*des[k], f" {n}", color="tab:red", fontsize=8, zorder=5)
+            else:
+                ax.annotate(str(n), des[k], xytext=(5, 5), textcoords="offset points", color="tab:red", fontsize=8)
+
+
 def plot_tip_3d(d, out, fmt):
     fig = plt.figure(figsize=(6.5, 6.5))
     ax = fig.add_subplot(projection="3d")
-    des = np.array([arm_points_3d(q)[-1] for q in d["q_des"]])
-    ax.plot(des[:, 0], des[:, 1], des[:, 2], "--", color="0.5", label="desired tip")
-    ax.plot(d["tip"][:, 0], d["tip"][:, 1], d["tip"][:, 2], color="C0", label="tip (frame {6})")
-    for k in np.linspace(0, len(d["t"]) - 1, 6).astype(int):
-        p = arm_points_3d(d["q"][k])
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color="C1", alpha=0.35 + 0.65 * k / max(1, len(d["t"]) - 1), ms=3)
-        ax.text(*p[-1], f"{d['t'][k]:.1f} s", fontsize=7)
+    draw_tip(ax, d, arm_points_3d, 3)
     setup_3d(ax)
-    ax.legend(loc="upper left")
+    ax.legend(loc="upper left", fontsize=7)
     ax.set_title("PUMA 560 tip path (arm shown at 6 instants)")
-    return save(fig, out, "tip_path", fmt)
+    return save(fig, out, "tip_path", fmt, tight=False)
 
 
 def plot_tip(d, out, fmt, s):
     if s["robot"] == "puma560":
         return plot_tip_3d(d, out, fmt)
     fig, ax = plt.subplots(figsize=(6.5, 6.5))
-    des = np.array([arm_points(q, s["L2"], s["L3"])[2] for q in d["q_des"]])
-    ax.plot(des[:, 0], des[:, 1], "--", color="0.5", label="desired tip")
-    ax.plot(d["tip"][:, 0], d["tip"][:, 1], color="C0", label="tip")
-    for k in np.linspace(0, len(d["t"]) - 1, 6).astype(int):
-        p = arm_points(d["q"][k], s["L2"], s["L3"])
-        ax.plot(p[:, 0], p[:, 1], "-o", color="C1", alpha=0.35 + 0.65 * k / max(1, len(d["t"]) - 1), ms=3)
-        ax.annotate(f"{d['t'][k]:.1f} s", p[2], fontsize=7)
+    draw_tip(ax, d, lambda q: arm_points(q, s["L2"], s["L3"]), 2)
     r = s["L2"] + s["L3"]
     ax.add_patch(plt.Circle((0, 0), r, fill=False, ls=":", color="0.7"))
     ax.set_xlim(-1.1 * r, 1.1 * r)
@@ -226,27 +318,52 @@ def plot_tip(d, out, fmt, s):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m, up)")
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower left")
+    ax.legend(loc="lower left", fontsize=7)
     ax.set_title("Arm tip path in the vertical plane (arm shown at 6 instants)")
     return save(fig, out, "tip_path", fmt)
 
 
-def plot_timing(d, out, fmt):
+# The loop's DurationHistogram (controller/loop/include/loop/duration_histogram.hpp):
+# bin 0 is [0, 10 ns], bin b >= 1 is [10 ns 1.02^(b-1), 10 ns 1.02^b).
+HIST_FIRST_NS, HIST_RATIO, HIST_BINS = 10.0, 1.02, 1100
+
+
+def bin_percentile(values_us, p):
+    """The p-th percentile of durations (us) as the summary defines it: the
+    2 % histogram bin (lo, hi) in us holding the nearest-rank sample, hi
+    clamped to the maximum. Returns None for no samples."""
+    v = np.sort(np.asarray(values_us, dtype=float))
+    if not len(v):
+        return None
+    x = v[max(1, int(np.ceil(p / 100.0 * len(v)))) - 1] * 1e3
+    b = 0 if x <= HIST_FIRST_NS else min(HIST_BINS - 1, 1 + int(np.log(x / HIST_FIRST_NS) / np.log(HIST_RATIO)))
+    lo = 0.0 if b == 0 else HIST_FIRST_NS * HIST_RATIO ** (b - 1)
+    hi = v[-1] * 1e3 if b == HIST_BINS - 1 else min(HIST_FIRST_NS * HIST_RATIO**b, v[-1] * 1e3)
+    return lo * 1e-3, hi * 1e-3
+
+
+def plot_timing(d, out, fmt, summary=None):
+    """Histograms of wake latency and compute time. p99 as the summary gives
+    it (the 2 % bin over every tick) when the summary is given and has it,
+    else by the same definition from the logged samples."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     period = d["period_us"] or 1000.0
-    for ax, key, title in [(axes[0], "latency_us", "Wake latency"), (axes[1], "compute_us", "Compute time")]:
+    for ax, key, skey, title in [(axes[0], "latency_us", "wake_latency_us", "Wake latency"),
+                                 (axes[1], "compute_us", "compute_us", "Compute time")]:
         v = d[key]
         if len(v):
             hi = max(v.max(), period) * 1.05
             ax.hist(v, bins=np.linspace(0, hi, 120), color="C0")
             ax.set_yscale("log")
-            p99 = np.percentile(v, 99)
-            ax.axvline(p99, color="C1", ls="--", label=f"p99 {p99:.1f} us")
+            fromsum = (summary or {}).get(skey, {}).get("p99_bin")
+            p99, src = (tuple(fromsum), "summary, every tick") if fromsum else (bin_percentile(v, 99), "log")
+            ax.axvspan(p99[0], p99[1], color="C1", alpha=0.5)
+            ax.axvline(p99[1], color="C1", ls="--", label=f"p99 {p99[0]:.3g}-{p99[1]:.3g} us ({src})")
         ax.axvline(period, color="r", label=f"deadline (period {period:.0f} us)")
         ax.set_xlabel(f"{title.lower()} (us)")
         ax.set_ylabel("ticks")
         ax.set_title(title)
-        ax.legend()
+        ax.legend(fontsize=8)
     return save(fig, out, "timing", fmt)
 
 
@@ -255,58 +372,83 @@ def frame_indices(d, fps):
     return range(0, len(d["t"]), step)
 
 
-def animate_3d(d, out, fps=25):
-    from matplotlib.animation import FuncAnimation, PillowWriter
+def write_gif(fig, draw, frames, path, fps, dpi=100, colors=48):
+    """Renders each frame and writes a GIF with one shared palette of `colors`
+    colours and no dithering: frames then differ only where the arm moved,
+    which the GIF encoder stores as small patches (the PUMA's 3-D frames
+    with PillowWriter's per-frame dithered palettes took 4.3 MB for 10 s)."""
+    from PIL import Image
+    fig.set_dpi(dpi)
+
+    def render(k):
+        draw(k)
+        fig.canvas.draw()
+        w, h = fig.canvas.get_width_height()
+        return Image.frombuffer("RGBA", (w, h), fig.canvas.buffer_rgba()).convert("RGB")
+
+    # The palette from the last frame, which holds every colour (the whole trail).
+    palette = render(frames[-1]).quantize(colors=colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    images = [render(k).quantize(palette=palette, dither=Image.Dither.NONE) for k in frames]
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0,
+                   optimize=False)
+    plt.close(fig)
+    return path
+
+
+# The PUMA's 3-D frames change over most of their area (the perspective box,
+# the moving arm): fewer pixels and colours keep the GIF small.
+# With 12.5 frames/s, 64 dpi (320 x 320 px) and 24 colours, 10 s of the PUMA
+# demo take 0.35 MB instead of 4.3 MB (25 frames/s, 500 px, dithered).
+PUMA_GIF = {"dpi": 64, "colors": 24}
+
+
+def animate_3d(d, out, fps=12.5):
     fig = plt.figure(figsize=(5, 5))
     ax = fig.add_subplot(projection="3d")
     setup_3d(ax)
+    ax.set_title("PUMA 560 (true joint angles)", fontsize=10)
     line, = ax.plot([], [], [], "-o", lw=3, color="C1")
     trail, = ax.plot([], [], [], color="C0", lw=1)
     label = ax.text2D(0.02, 0.95, "", transform=ax.transAxes)
 
     def draw(k):
-        p = arm_points_3d(d["q"][k])
+        p = arm_points_3d(d["q_true"][k])
         line.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
         trail.set_data_3d(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1], d["tip"][:k + 1, 2])
         label.set_text(f"t = {d['t'][k]:.2f} s")
-        return line, trail, label
 
-    path = os.path.join(out, "arm.gif")
-    FuncAnimation(fig, draw, frames=frame_indices(d, fps)).save(path, writer=PillowWriter(fps=fps))
-    plt.close(fig)
-    return path
+    return write_gif(fig, draw, frame_indices(d, fps), os.path.join(out, "arm.gif"), fps, **PUMA_GIF)
 
 
 def animate(d, out, s, fps=25):
     if s["robot"] == "puma560":
-        return animate_3d(d, out, fps)
-    from matplotlib.animation import FuncAnimation, PillowWriter
+        return animate_3d(d, out)
     fig, ax = plt.subplots(figsize=(5, 5))
     r = s["L2"] + s["L3"]
     ax.set_xlim(-1.1 * r, 1.1 * r)
     ax.set_ylim(-1.1 * r, 1.1 * r)
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m, up)")
+    ax.set_title("RRR arm in its vertical plane (true joint angles)", fontsize=10)
     line, = ax.plot([], [], "-o", lw=3, color="C1")
     trail, = ax.plot([], [], color="C0", lw=1)
     label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
-    frames = frame_indices(d, fps)
+    fig.tight_layout()
 
     def draw(k):
-        p = arm_points(d["q"][k], s["L2"], s["L3"])
+        p = arm_points(d["q_true"][k], s["L2"], s["L3"])
         line.set_data(p[:, 0], p[:, 1])
         trail.set_data(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1])
         label.set_text(f"t = {d['t'][k]:.2f} s")
-        return line, trail, label
 
-    path = os.path.join(out, "arm.gif")
-    FuncAnimation(fig, draw, frames=frames, blit=True).save(path, writer=PillowWriter(fps=fps))
-    plt.close(fig)
-    return path
+    return write_gif(fig, draw, frame_indices(d, fps), os.path.join(out, "arm.gif"), fps)
 
 
-def save(fig, out, name, fmt):
-    fig.tight_layout()
+def save(fig, out, name, fmt, tight=True):
+    if tight:  # not for 3-D axes, whose labels tight_layout does not see
+        fig.tight_layout()
     path = os.path.join(out, f"{name}.{fmt}")
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -389,7 +531,7 @@ def main():
     s = settings(a.summary, d["joints"])
     paths = [plot_joints(d, a.out, a.format), plot_error(d, a.out, a.format),
              plot_torques(d, a.out, a.format, s["limits"]), plot_tip(d, a.out, a.format, s),
-             plot_timing(d, a.out, a.format)]
+             plot_timing(d, a.out, a.format, s["summary"])]
     if a.gif:
         paths.append(animate(d, a.out, s))
     for p in paths:
