@@ -74,3 +74,51 @@ TEST_CASE("empty, zero, negative, NaN and huge durations are handled", "[histogr
   CHECK(h.max_ns() == 1e15);
   CHECK(h.percentile_ns(100) == 1e15);
 }
+
+TEST_CASE("a percentile's range is its 2 % bin: it holds the exact value and tells apart only what the bins do",
+          "[histogram]") {
+  std::mt19937_64 rng(11);
+  std::lognormal_distribution<double> d(std::log(50e3), 1.5);
+  std::vector<double> v;
+  DurationHistogram h;
+  for (int i = 0; i < 100000; ++i) {
+    v.push_back(d(rng));
+    h.record(v.back());
+  }
+  for (double p : {1.0, 50.0, 99.0, 99.9}) {
+    const DurationHistogram::Range r = h.percentile_range_ns(p);
+    const double exact = exact_percentile(v, p);
+    INFO("p" << p << ": [" << r.lo << ", " << r.hi << "] ns, exact " << exact << " ns");
+    CHECK(r.lo <= exact * (1 + 1e-12));
+    CHECK(r.hi >= exact * (1 - 1e-12));
+    CHECK(r.hi / r.lo == Approx(1.02).epsilon(1e-9));  // 2 % wide: the precision to print
+    CHECK(r.hi == h.percentile_ns(p));
+  }
+  // Two sets of durations 1 % apart, 59.0 and 59.6 us, both in bin k = 439:
+  // [10 ns 1.02^438, 10 ns 1.02^439) = [58.46, 59.63) us (computed by hand with
+  // a calculator; 59.63 us is the issue's "p50 59.63" of both wake latency and
+  // compute). One range for both: the bins cannot tell them apart.
+  DurationHistogram a, b;
+  for (int i = 0; i < 100; ++i) {
+    a.record(59000.0);
+    b.record(59600.0);
+  }
+  CHECK(a.percentile_range_ns(50).lo == b.percentile_range_ns(50).lo);
+  CHECK(a.percentile_range_ns(50).lo == Approx(10.0 * std::pow(1.02, 438)).epsilon(1e-12));
+  // The range is clamped to the exact maximum: a single value's bin ends at it.
+  CHECK(a.percentile_range_ns(50).hi == 59000.0);
+  CHECK(b.percentile_range_ns(50).hi == 59600.0);
+  DurationHistogram c;  // unclamped: the bin's own upper edge
+  c.record(59000.0);
+  c.record(70000.0);
+  CHECK(c.percentile_range_ns(50).hi == Approx(59631.4546).epsilon(1e-8));
+  // Beyond the last bin's lower edge (10 ns 1.02^1098, about 28 s): up to the exact maximum.
+  DurationHistogram big;
+  big.record(1e15);
+  CHECK(big.percentile_range_ns(50).lo == Approx(10.0 * std::pow(1.02, DurationHistogram::kBins - 2)));
+  CHECK(big.percentile_range_ns(50).lo > 27e9);
+  CHECK(big.percentile_range_ns(50).hi == 1e15);
+  DurationHistogram empty;
+  CHECK(empty.percentile_range_ns(50).lo == 0.0);
+  CHECK(empty.percentile_range_ns(50).hi == 0.0);
+}

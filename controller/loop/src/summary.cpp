@@ -4,9 +4,12 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace rrr {
 namespace {
@@ -17,13 +20,27 @@ nlohmann::json vec(const JointVector& v) {
   return a;
 }
 
+// pNN: the upper edge of the 2 % bin holding the percentile (an upper bound);
+// pNN_bin: that bin, [lo, hi] us, the percentile's true precision.
 nlohmann::json percentiles_us(const DurationHistogram& h) {
-  return {{"count", h.count()},
-          {"mean", h.mean_ns() * 1e-3},
-          {"p50", h.percentile_ns(50) * 1e-3},
-          {"p99", h.percentile_ns(99) * 1e-3},
-          {"p99_9", h.percentile_ns(99.9) * 1e-3},
-          {"max", h.max_ns() * 1e-3}};
+  nlohmann::json j = {{"count", h.count()}, {"mean", h.mean_ns() * 1e-3}, {"max", h.max_ns() * 1e-3}};
+  for (const auto& [key, p] : {std::pair<const char*, double>{"p50", 50.0}, {"p99", 99.0}, {"p99_9", 99.9}}) {
+    const DurationHistogram::Range r = h.percentile_range_ns(p);
+    j[key] = r.hi * 1e-3;
+    j[std::string(key) + "_bin"] = {r.lo * 1e-3, r.hi * 1e-3};
+  }
+  return j;
+}
+
+// A percentile as its bin's range, to the digits that tell the edges apart
+// (the bins are 2 % wide: three significant digits of the upper edge), e.g.
+// "58.5-59.6", "216-218", "5.25-5.36".
+std::string bin_range(const nlohmann::json& bin) {
+  const double lo = bin[0].get<double>(), hi = bin[1].get<double>();
+  const int decimals = hi > 0 ? std::max(0, 2 - static_cast<int>(std::floor(std::log10(hi)))) : 2;
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f-%.*f", decimals, lo, decimals, hi);
+  return b;
 }
 
 }  // namespace
@@ -150,9 +167,10 @@ std::string summary_text(const nlohmann::json& j) {
   }
   for (const char* key : {"wake_latency_us", "compute_us"}) {
     const auto& h = j[key];
-    std::snprintf(buf, sizeof buf, "  %-18s p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f us\n",
-                  std::string(key).substr(0, std::string(key).size() - 3).c_str(), h["p50"].get<double>(),
-                  h["p99"].get<double>(), h["p99_9"].get<double>(), h["max"].get<double>());
+    // Percentiles as the 2 % bin holding them; the maximum is exact.
+    std::snprintf(buf, sizeof buf, "  %-18s p50 %s  p99 %s  p99.9 %s  max %.2f us (percentiles: their 2 %% bin)\n",
+                  std::string(key).substr(0, std::string(key).size() - 3).c_str(), bin_range(h["p50_bin"]).c_str(),
+                  bin_range(h["p99_bin"]).c_str(), bin_range(h["p99_9_bin"]).c_str(), h["max"].get<double>());
     os << buf;
   }
   os << "  tracking error rms " << joints(j["tracking_error_rad"]["rms"], "%.3e") << " rad\n";

@@ -2,7 +2,9 @@
 /// \file duration_histogram.hpp
 /// Fixed-size log-spaced histogram of durations (ns) for percentiles without
 /// storing every sample: bins grow by 2 % from 10 ns to beyond 10 s, so a
-/// percentile is exact to within 2 %; the maximum and count are exact.
+/// percentile is known to the width of its bin, 2 %, and no better: print it
+/// as the bin's range (percentile_range_ns) or to two or three significant
+/// digits, never as if exact. The maximum, count and mean are exact.
 /// record() is real-time safe.
 
 #include <array>
@@ -45,19 +47,31 @@ class DurationHistogram {
   /// The p-th percentile (0 < p <= 100), ns: the upper edge of the bin that
   /// holds it, never above the exact maximum (and the maximum itself for
   /// durations beyond the last bin, about 28 s).
-  double percentile_ns(double p) const noexcept {
-    if (count_ == 0) return 0.0;
+  double percentile_ns(double p) const noexcept { return percentile_range_ns(p).hi; }
+
+  /// The bin holding the p-th percentile (nearest rank), ns: lo <= percentile
+  /// <= hi. Bin 0 is [0, 10 ns]; bin b >= 1 is [10 ns 1.02^(b-1), 10 ns 1.02^b),
+  /// so hi / lo = 1.02, hi clamped to the exact maximum; the last bin (from
+  /// about 28 s) has no upper edge: hi is the maximum. Two percentiles in one
+  /// bin are indistinguishable: equal ranges, not equal durations.
+  struct Range {
+    double lo = 0.0;
+    double hi = 0.0;
+  };
+  Range percentile_range_ns(double p) const noexcept {
+    if (count_ == 0) return {};
     const double target = std::ceil(p / 100.0 * static_cast<double>(count_));
     std::uint64_t seen = 0;
     for (int b = 0; b < kBins; ++b) {
       seen += bins_[b];
       if (static_cast<double>(seen) >= target) {
-        if (b == kBins - 1) return max_;  // the overflow bin has no upper edge of its own
+        const double lower = b == 0 ? 0.0 : kFirstNs * std::pow(kRatio, b - 1);
+        if (b == kBins - 1) return {lower, max_};  // no upper edge of its own
         const double upper = kFirstNs * std::pow(kRatio, b);
-        return upper < max_ ? upper : max_;
+        return {lower, upper < max_ ? upper : max_};
       }
     }
-    return max_;
+    return {max_, max_};
   }
 
  private:
