@@ -140,22 +140,92 @@ TEST_CASE("stiffer joints approach the rigid arm with the motors' inertia, error
   CHECK(e6 < e4 / 30);
 }
 
-TEST_CASE("the analytic and difference-quotient Jacobians give the same flexible motion", "[flexible]") {
+namespace {
+
+constexpr int kJacobianTicks = 300;  // 1 ms ticks
+
+// The flexible RRR arm under a sinusoid on joint 1 for 0.3 s, CVODE BDF with
+// the analytic Jacobian and with difference quotients at the tolerances
+// given: the final states and the integrators' summed work.
+struct JacobianRun {
+  PlantState analytic, differences;
+  StepStats work_analytic, work_differences;  // steps, rhs_evals, jacobian_evals summed over the ticks
+};
+
+JacobianRun run_both_jacobians(double rtol, double atol) {
   const RrrArmModel links{RrrParameters{}};
   const PlantOptions o = flexible(joints({1e5, 5e4, 2e4}), joints({5, 2, 0.5}), joints({0.05, 0.02, 0.002}));
   PlantState x0(3);
   x0.q = joints({0.2, 0.6, 0.0});
-  IntegratorSettings a = settings_for(IntegratorMethod::kCvodeBdf), d = a;
+  IntegratorSettings a = settings_for(IntegratorMethod::kCvodeBdf);
+  a.rtol = rtol;
+  a.atol = atol;
+  IntegratorSettings d = a;
   a.analytic_jacobian = true;
   d.analytic_jacobian = false;
   auto pa = make_plant(links, a, 0.0, x0, o), pd = make_plant(links, d, 0.0, x0, o);
-  for (int k = 1; k <= 300; ++k) {
+  JacobianRun run;
+  auto add = [](StepStats& sum, const StepStats& s) {
+    sum.steps += s.steps;
+    sum.rhs_evals += s.rhs_evals;
+    sum.jacobian_evals += s.jacobian_evals;
+  };
+  for (int k = 1; k <= kJacobianTicks; ++k) {
     const JointVector tau = joints({std::sin(10 * k * 1e-3), 0.5, 0.01});
-    REQUIRE(pa->step_to(tau, k * 1e-3).ok);
-    REQUIRE(pd->step_to(tau, k * 1e-3).ok);
+    const StepResult ra = pa->step_to(tau, k * 1e-3), rd = pd->step_to(tau, k * 1e-3);
+    REQUIRE(ra.ok);
+    REQUIRE(rd.ok);
+    add(run.work_analytic, ra.stats);
+    add(run.work_differences, rd.stats);
   }
-  CHECK((pa->state().q - pd->state().q).cwiseAbs().maxCoeff() < 1e-8);
-  CHECK(pa->state().q != x0.q);
+  run.analytic = pa->state();
+  run.differences = pd->state();
+  REQUIRE(run.analytic.q != x0.q);
+  return run;
+}
+
+}  // namespace
+
+// The Jacobians themselves are checked against central differences of the
+// right-hand side, flexible joints included, in test_plant_dynamics. Here:
+// what a wrong one does to the integration.
+TEST_CASE("the analytic and difference-quotient Jacobians give the same flexible motion", "[flexible]") {
+  // At the plant's default tolerances (rtol 1e-11) Newton converges with
+  // either, to the same point within its own tolerance: the two motions
+  // agree to 3.2e-13 rad (measured), bound 5e-12 (15x). A Jacobian with the
+  // motor's K/B dropped puts them 1.3e-10 apart, one with Kj 10 % low 1.6e-11.
+  const JacobianRun run = run_both_jacobians(1e-11, 1e-13);
+  const double dq = (run.analytic.q - run.differences.q).cwiseAbs().maxCoeff();
+  const double dtheta = (run.analytic.theta - run.differences.theta).cwiseAbs().maxCoeff();
+  INFO("motions apart by " << dq << " rad (links), " << dtheta << " rad (motors)");
+  CHECK(dq < 5e-12);
+  CHECK(dtheta < 5e-12);
+}
+
+TEST_CASE("a correct Jacobian costs Newton no extra iterations or evaluations", "[flexible]") {
+  // At rtol 1e-6 the steps are long against the springs' period (about
+  // 4 ms at Kj = 1e5, 0.1 kg m^2), so modified Newton relies on the
+  // Jacobian. Measured, the analytic and the difference-quotient runs do the
+  // same work: 2820 steps, 5017 right-hand sides (one per Newton iteration
+  // and one per step's prediction), and 300 Jacobians, one at the restart of
+  // each of the 300 ticks. Bounds: within 5 % of each other and at most 10 %
+  // more Jacobians than ticks. Dropping the motor's K/B from the analytic
+  // Jacobian takes 3297 steps, 7744 right-hand sides and 684 Jacobians.
+  const JacobianRun run = run_both_jacobians(1e-6, 1e-8);
+  const StepStats& a = run.work_analytic;
+  const StepStats& d = run.work_differences;
+  INFO("analytic: " << a.steps << " steps, " << a.rhs_evals << " right-hand sides, " << a.jacobian_evals
+                    << " Jacobians; differences: " << d.steps << ", " << d.rhs_evals << ", " << d.jacobian_evals);
+  auto within = [](long x, long y, double fraction) { return std::abs(x - y) <= fraction * static_cast<double>(y); };
+  CHECK(within(a.steps, d.steps, 0.05));
+  CHECK(within(a.rhs_evals, d.rhs_evals, 0.05));
+  CHECK(within(a.jacobian_evals, d.jacobian_evals, 0.05));
+  CHECK(a.jacobian_evals <= 1.1 * kJacobianTicks);
+  CHECK(d.jacobian_evals <= 1.1 * kJacobianTicks);
+  CHECK(a.rhs_evals < 2 * a.steps);  // measured 1.78 per step
+  // The two still follow the same motion: measured 1.6e-11 rad apart, bound
+  // 1e-9; a Jacobian with Kj 10 % low, which costs no extra work, 1.1e-7.
+  CHECK((run.analytic.q - run.differences.q).cwiseAbs().maxCoeff() < 1e-9);
 }
 
 TEST_CASE("motor angles start at the links' unless given, and bad flexible options are refused by name",
