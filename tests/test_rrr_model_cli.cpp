@@ -114,6 +114,55 @@ TEST_CASE("rrr_model rejects bad arguments with one line and exit code 2", "[cli
                     "mass2: unknown key");
 }
 
+TEST_CASE("rrr_model dynamics agrees with the seed's Equations 1-3 solved by Cramer's rule", "[cli]") {
+  // The seed's scalar equations of motion (Lagrange-Euler, its Equations 1-3,
+  // with g in the second row of K: the seed's erratum), written out here with
+  // parameters typed in, and solved for qdd1, qdd2 by Cramer's rule on the
+  // 2x2 block, qdd3 = tau3 / I3: not the code's formula nor its solve.
+  const double m2 = 1.3, m3 = 0.7, L2 = 0.45, L3 = 0.3, I1 = 0.03, I2 = 0.012, I3 = 0.004, g = 9.7;
+  {
+    std::ofstream f("seed_params.json");
+    f << R"({ "m2": 1.3, "m3": 0.7, "L2": 0.45, "L3": 0.3, "I1": 0.03, "I2": 0.012, "I3": 0.004, "g": 9.7 })";
+  }
+  struct Case {
+    double q1, q2, q3, qd1, qd2, qd3, tau1, tau2, tau3;
+  };
+  for (const Case& c : {Case{0.1, 0.2, 0.3, 1, 2, 3, 0.5, -0.2, 0.1}, Case{-0.7, 1.9, 0, -2.5, 0.4, 0, 3, 1.5, -0.02},
+                       Case{2.0, -1.0, 1.0, 0, 0, 0, 0, 0, 0}}) {
+    std::ostringstream args;
+    args << "dynamics --params seed_params.json --q " << c.q1 << "," << c.q2 << "," << c.q3 << " --qd " << c.qd1 << ","
+         << c.qd2 << "," << c.qd3 << " --tau " << c.tau1 << "," << c.tau2 << "," << c.tau3;
+    const Run r = run_model(args.str());
+    INFO(args.str() << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const json j = json::parse(r.out);
+    // Equation 1: tau1 = a11 qdd1 + a12 qdd2 + v1 + k1; Equation 2: tau2 = a12 qdd1 + a22 qdd2 + v2 + k2.
+    const double a11 = I1 + 0.25 * L2 * L2 * m2 + L2 * L2 * m3;
+    const double a12 = 0.5 * L2 * L3 * m3 * std::cos(c.q1 - c.q2);
+    const double a22 = I2 + 0.25 * L3 * L3 * m3;
+    const double v1 = 0.5 * L2 * L3 * m3 * std::sin(c.q1 - c.q2) * c.qd2 * c.qd2;
+    const double v2 = -0.5 * L2 * L3 * m3 * std::sin(c.q1 - c.q2) * c.qd1 * c.qd1;
+    const double k1 = 0.5 * L2 * g * m2 * std::cos(c.q1) + L2 * g * m3 * std::cos(c.q1);
+    const double k2 = 0.5 * L3 * g * m3 * std::cos(c.q2);
+    const double r1 = c.tau1 - v1 - k1, r2 = c.tau2 - v2 - k2;
+    const double det = a11 * a22 - a12 * a12;
+    const double qdd1 = (r1 * a22 - a12 * r2) / det, qdd2 = (a11 * r2 - a12 * r1) / det, qdd3 = c.tau3 / I3;
+    const double expected_M[3][3] = {{a11, a12, 0}, {a12, a22, 0}, {0, 0, I3}};
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col)
+        CHECK(j["M"][row][col].get<double>() == Approx(expected_M[row][col]).epsilon(1e-12).margin(1e-15));
+    CHECK(j["V"][0].get<double>() == Approx(v1).epsilon(1e-12).margin(1e-15));
+    CHECK(j["V"][1].get<double>() == Approx(v2).epsilon(1e-12).margin(1e-15));
+    CHECK(j["V"][2].get<double>() == 0.0);
+    CHECK(j["K"][0].get<double>() == Approx(k1).epsilon(1e-12).margin(1e-15));
+    CHECK(j["K"][1].get<double>() == Approx(k2).epsilon(1e-12).margin(1e-15));
+    CHECK(j["K"][2].get<double>() == 0.0);
+    CHECK(j["qdd"][0].get<double>() == Approx(qdd1).epsilon(1e-12).margin(1e-12));
+    CHECK(j["qdd"][1].get<double>() == Approx(qdd2).epsilon(1e-12).margin(1e-12));
+    CHECK(j["qdd"][2].get<double>() == Approx(qdd3).epsilon(1e-12).margin(1e-12));
+  }
+}
+
 TEST_CASE("rrr_model simulate follows the exact quadratic of the decoupled q3", "[cli][simulate]") {
   // q3(T) = q3_0 + qd3_0 T + tau3 T^2 / (2 I3) with I3 = 0.005: 0.1 + 0.2*2 + 0.01*4/0.01 = 4.5
   for (const char* integrator : {"cvode-adams", "cvode-bdf", "rk4"}) {
