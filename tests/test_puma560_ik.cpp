@@ -108,3 +108,81 @@ TEST_CASE("an unreachable pose and an out-of-limits goal are rejected with the r
   CHECK(none.error.find("out of limits") != std::string::npos);
   CHECK(none.error.find("joint 5") != std::string::npos);
 }
+
+TEST_CASE("the nearest solution takes the whole turn of an angle nearest the current one, or the one the limits allow",
+          "[controller][ik]") {
+  // The branches come in (-pi, pi]; joint 6 may turn +-266 deg and joint 3
+  // from -225 to 45 deg, so the same pose has joints a whole turn away.
+  const auto limits = puma560_joint_limits();
+  const auto chain = puma560_chain();
+  V6 q;
+  q << 0.3, 0.4, -0.5, 0.2, 0.6, 2.5;
+  const Transform pose = chain.forward_kinematics(q).back();
+  // Current joint 6 at 2.5 - 2 pi + 0.01: the equivalent q6 - 2 pi is 0.01
+  // away, q6 itself 6.27; both inside the limits.
+  V6 current = q;
+  current[5] = 2.5 - 2 * M_PI + 0.01;
+  Puma560IkResult r = puma560_nearest_solution(pose, current, limits);
+  REQUIRE(r.q);
+  INFO("chosen " << r.q->transpose());
+  CHECK((*r.q).head<5>().isApprox(q.head<5>(), 1e-7));
+  CHECK((*r.q)[5] == Approx(2.5 - 2 * M_PI).margin(1e-7));
+  CHECK(pose_error(chain.forward_kinematics(*r.q).back(), pose) < 1e-9);
+  // The mirror image: q6 = -2.5 with the current one at -2.5 + 2 pi - 0.01
+  // takes q6 + 2 pi.
+  q[5] = -2.5;
+  const Transform mirrored = chain.forward_kinematics(q).back();
+  current[5] = -2.5 + 2 * M_PI - 0.01;
+  r = puma560_nearest_solution(mirrored, current, limits);
+  REQUIRE(r.q);
+  INFO("chosen " << r.q->transpose());
+  CHECK((*r.q).head<5>().isApprox(q.head<5>(), 1e-7));
+  CHECK((*r.q)[5] == Approx(-2.5 + 2 * M_PI).margin(1e-7));
+  // Joint 3 at -3.5 rad (-200.5 deg): its branch comes back as -3.5 + 2 pi =
+  // 2.78 rad, above the 45 deg limit; only -3.5 itself is inside, though the
+  // current joints (0) are nearer 2.78.
+  q << 0.3, 0.4, -3.5, 0.2, 0.6, 0.1;
+  const Transform pose3 = chain.forward_kinematics(q).back();
+  current = q;
+  current[2] = 0.0;
+  r = puma560_nearest_solution(pose3, current, limits);
+  REQUIRE(r.q);
+  INFO("chosen " << r.q->transpose());
+  CHECK((*r.q).isApprox(q, 1e-7));
+  CHECK((*r.q)[2] == Approx(-3.5).margin(1e-7));
+}
+
+TEST_CASE("when the nearest branch is outside the limits a farther one within them is chosen", "[controller][ik]") {
+  // The wrist's other branch reaches the same pose: (q4 +- pi, -q5, q6 +- pi),
+  // since Ry(pi) Rz(-q5) Ry(pi) = Rz(q5) in W = Ry(-q4) Rz(q5) Ry(-q6)
+  // (puma560_ik.hpp). With joint 5 limited to [-1.0, 0.3] rad its own branch
+  // (q5 = 0.6) is out, the flipped one (q5 = -0.6) in; joint 4's only
+  // equivalent inside [-110, 170] deg is 1.5 - pi, and the current q6 + 0.2
+  // makes q6 + pi the nearer of joint 6's two.
+  auto limits = puma560_joint_limits();
+  limits[0][4] = -1.0;
+  limits[1][4] = 0.3;
+  const auto chain = puma560_chain();
+  V6 q;
+  q << 0.3, 0.4, -0.5, 1.5, 0.6, 0.3;
+  const Transform pose = chain.forward_kinematics(q).back();
+  V6 current = q;
+  current[5] += 0.2;
+  V6 flipped = q;
+  flipped[3] = 1.5 - M_PI;
+  flipped[4] = -0.6;
+  flipped[5] = 0.3 + M_PI;
+  REQUIRE(pose_error(chain.forward_kinematics(flipped).back(), pose) < 1e-12);  // the identity above
+  const Puma560IkResult r = puma560_nearest_solution(pose, current, limits);
+  REQUIRE(r.q);
+  INFO("chosen " << r.q->transpose());
+  CHECK((*r.q).isApprox(flipped, 1e-7));
+  for (int j = 0; j < 6; ++j) {
+    CHECK((*r.q)[j] >= limits[0][j]);
+    CHECK((*r.q)[j] <= limits[1][j]);
+  }
+  // The limits as shipped: the nearest branch, q itself, wins.
+  const Puma560IkResult free = puma560_nearest_solution(pose, current, puma560_joint_limits());
+  REQUIRE(free.q);
+  CHECK((*free.q).isApprox(q, 1e-7));
+}
