@@ -77,7 +77,9 @@ TEMPLATE_TEST_CASE_SIG("undamped flexible joints conserve link, motor and spring
   }
   INFO(integrator_method_name(method) << ": worst energy drift " << worst << " J of " << e0 << " J");
   WARN(integrator_method_name(method) << ": flexible RRR energy drift over 2 s " << worst << " J of " << e0 << " J");
-  CHECK(worst < 1e-6 * e0);
+  // Measured over 2 s of 2.66 J: Adams 2.4e-8 J, BDF 2.7e-8 J, RK4 (10
+  // substeps of 0.1 ms) 4.6e-7 J. Bounds about 4x: 1e-7 J, and 2e-6 J for RK4.
+  CHECK(worst < (method == IntegratorMethod::kRk4 ? 2e-6 : 1e-7));
   CHECK(plant->state().theta != x0.theta);
 }
 

@@ -215,7 +215,8 @@ TEMPLATE_TEST_CASE_SIG("the PUMA plant conserves energy when it falls freely", "
   INFO(integrator_method_name(method) << ": energy drift " << worst << " J of " << e0 << " J");
   WARN(integrator_method_name(method) << ": PUMA energy drift over 1 s " << worst << " J");
   // Measured: Adams 1.4e-7 J, BDF 5.4e-7 J, RK4 (4 substeps of 0.25 ms) 1.3e-13 J.
-  CHECK(worst < (method == IntegratorMethod::kRk4 ? 1e-11 : 1e-6));
+  // Bounds: 1e-6 J for CVODE (7x, 1.9x), 1e-12 J for RK4 (8x).
+  CHECK(worst < (method == IntegratorMethod::kRk4 ? 1e-12 : 1e-6));
   CHECK((plant->state().q - x0.q).norm() > 0.1);  // it did swing
 }
 
@@ -240,7 +241,8 @@ TEMPLATE_TEST_CASE_SIG("the held torque's work is the PUMA's energy gain", "[pla
   WARN(integrator_method_name(method) << ": PUMA work - energy gain over 1 s " << gain - work << " J of " << work);
   CHECK(std::abs(work) > 1.0);  // the torque did real work
   // Measured: Adams 1.4e-7 J, BDF 6.5e-7 J, RK4 5.8e-14 J, of 3.8 J of work.
-  CHECK(std::abs(gain - work) < (method == IntegratorMethod::kRk4 ? 1e-11 : 1e-6));
+  // Bounds: 1e-6 J for CVODE (7x, 1.5x), 5e-13 J for RK4 (8.6x).
+  CHECK(std::abs(gain - work) < (method == IntegratorMethod::kRk4 ? 5e-13 : 1e-6));
 }
 
 TEST_CASE("the three integrators agree on the PUMA to their tolerances", "[plant]") {
