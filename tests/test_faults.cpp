@@ -201,25 +201,55 @@ TEST_CASE("a stop by signal publishes the zero-torque sample too; completion doe
 
 TEST_CASE("the loop itself stops within a period of the stop request, plus its wake latency", "[faults][signal]") {
   // In process: a real-time loop at 200 Hz (5 ms period) is asked to stop at
-  // a known instant; run() returns at the next tick. Bound: one period plus
-  // 20 ms for a stall of this shared machine (its wake latency tail).
+  // a known instant. The loop checks the flag on waking, so the first tick to
+  // wake after the request is the stop: no tick wakes after it and runs on,
+  // and run() returns one period at most after the request, plus that tick's
+  // wake latency (its lateness on the loop's own clock), plus the safe stop's
+  // work. Measured over 40 runs on a 2-core machine at load 4.5-7: 0.92 to
+  // 4.9 ms from the request to the return (p50 2.56 ms); over 150 earlier
+  // runs the stop tick was at most 0.47 ms late, the safe stop and return
+  // took 62-84 us.
+  // Bounds: the period plus the stop tick's lateness plus 5 ms (for a stall
+  // of a loaded machine under the sanitizers: test_faults' tick-latency bound
+  // above); 1 ms of slack between the loop's wall clock (utime) and the test's.
   LoopConfig c = test::default_config();
   c.offline = false;
   c.duration_s = 10.0;
   c.rate_hz = 200.0;
-  ControlLoop loop(c, nullptr);
+  SpscRing<TickSample> ring(1 << 12);  // 10 s at 200 Hz: the ring never fills in 0.3 s
+  ControlLoop loop(c, &ring);
   std::atomic<bool> stop{false};
+  auto wall_us = [] {
+    return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  };
   std::chrono::steady_clock::time_point t_returned;
   std::thread rt([&] {
     loop.run(stop);
     t_returned = std::chrono::steady_clock::now();
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // 60.5 periods: the request lands mid-period (the ticks fall on the whole
+  // periods after start-up), so a tick that woke after it and ran on would be
+  // 2.5 ms past it, beyond the clocks' slack.
+  std::this_thread::sleep_for(std::chrono::microseconds(302500));
+  const std::int64_t request_us = wall_us();
   const auto t_stop = std::chrono::steady_clock::now();
   stop.store(true);
+  const std::int64_t stored_us = wall_us();
   rt.join();
   const double ms = std::chrono::duration<double, std::milli>(t_returned - t_stop).count();
-  WARN("stop request to the loop's return: " << ms << " ms (period 5 ms)");
+  TickSample s, last{}, safe{};
+  while (ring.try_pop(s)) (s.safe_stop ? safe : last) = s;
+  REQUIRE(safe.safe_stop);
+  // The stop tick's deadline: the last running tick's (its wake minus its
+  // latency) plus a period; its lateness: the safe stop's start after it.
+  const double stop_deadline_us = static_cast<double>(last.utime) - last.wake_latency_ns / 1e3 + 5000.0;
+  const double lateness_ms = std::max(0.0, (static_cast<double>(safe.utime) - stop_deadline_us) / 1e3);
+  WARN("stop request to the loop's return: " << ms << " ms (period 5 ms; the stop tick " << lateness_ms
+                                              << " ms late)");
   CHECK(loop.result().reason == StopReason::kSignal);
-  CHECK(ms < 5.0 + 20.0);
+  CHECK(safe.tick == last.tick + 1);
+  CHECK(last.utime <= stored_us + 1000);    // the last running tick woke before the request
+  CHECK(safe.utime >= request_us - 1000);   // the stop came after it
+  CHECK(ms < 5.0 + lateness_ms + 5.0);
 }
