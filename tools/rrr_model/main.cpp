@@ -1,8 +1,8 @@
 // rrr_model: inspect the kinematic and dynamic models from the command line.
 // Prints JSON on stdout; bad arguments give one line on stderr and exit 2.
 //
-//   rrr_model fk       --robot puma560 --q q1,...,q6
-//   rrr_model jacobian --robot puma560 --q q1,...,q6
+//   rrr_model fk       [--robot rrr|puma560] --q (n) [--params FILE]
+//   rrr_model jacobian [--robot rrr|puma560] --q (n) [--params FILE]
 //   rrr_model dynamics --q a,b,c --qd a,b,c --tau a,b,c [--params FILE]
 //   rrr_model dynamics --robot puma560 --q (6) --qd (6) --tau (6) [--no-motor-inertia]
 //   rrr_model simulate [--robot rrr|puma560] --q (n) --qd (n) (--tau (n) | --tau-file FILE) --duration T
@@ -15,7 +15,9 @@
 //
 // Units: rad, rad/s, N m in; m, rad/s^2, J out.
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -66,8 +68,7 @@ rrr::Vector3 vec3(const std::string& text, const std::string& flag) {
   return rrr::Vector3(v[0], v[1], v[2]);
 }
 
-rrr::Puma560Chain::JointVector puma_q(const std::string& robot, const std::string& text) {
-  if (robot != "puma560") throw UsageError("unknown robot '" + robot + "' (known: puma560)");
+rrr::Puma560Chain::JointVector puma_q(const std::string& text) {
   const auto v = rrr::tools::parse_list(text, 6, "--q");
   rrr::Puma560Chain::JointVector q;
   for (int i = 0; i < 6; ++i) q[i] = v[i];
@@ -94,15 +95,48 @@ struct Flags {
   double rtol = -1, atol = -1;
 };
 
+// fk and jacobian: true for the RRR arm (the default), false for the PUMA 560.
+bool rrr_kinematics(const Flags& f) {
+  if (f.robot.empty() || f.robot == "rrr") return true;
+  if (f.robot != "puma560") throw UsageError("unknown robot '" + f.robot + "' (known: rrr, puma560)");
+  if (!f.params.empty()) throw UsageError("--params is for the RRR model; the PUMA 560 has fixed parameters");
+  return false;
+}
+
+// The RRR's tool frame (rrr_arm_model.hpp): at the tip, R = Rz(q2) Rx(q3).
 json command_fk(const Flags& f) {
-  const auto frames = rrr::puma560_chain().forward_kinematics(puma_q(f.robot, f.q));
+  if (rrr_kinematics(f)) {
+    const rrr::RrrParameters p = load_params(f.params);
+    const rrr::Vector3 q = vec3(f.q, "--q");
+    const rrr::TipPose tip = rrr::RrrArmModel(p).tip_pose(q);
+    rrr::Transform T = rrr::Transform::Identity();
+    T.topLeftCorner<3, 3>() = tip.orientation.toRotationMatrix();
+    T.topRightCorner<3, 1>() = tip.position;
+    json origins = json::array({vector_json(rrr::elbow_position(p, q)), vector_json(tip.position)});
+    return {{"T", matrix_json(T)}, {"frames", origins}};
+  }
+  const auto frames = rrr::puma560_chain().forward_kinematics(puma_q(f.q));
   json origins = json::array();
   for (std::size_t i = 1; i < frames.size(); ++i) origins.push_back(vector_json(rrr::translation_of(frames[i])));
   return {{"T", matrix_json(frames.back())}, {"frames", origins}};
 }
 
+// The RRR's geometric Jacobian in its own (absolute) angles: linear rows
+// d tip / dq from tip_jacobian (the arm moves in the x-y plane); angular
+// rows from R = Rz(q2) Rx(q3): w = qd2 z + qd3 Rz(q2) x, q1 turns no frame
+// of the tool.
 json command_jacobian(const Flags& f) {
-  return {{"J", matrix_json(rrr::puma560_chain().geometric_jacobian(puma_q(f.robot, f.q)))}};
+  if (rrr_kinematics(f)) {
+    const rrr::RrrParameters p = load_params(f.params);
+    const rrr::Vector3 q = vec3(f.q, "--q");
+    Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
+    J.topRows<2>() = rrr::tip_jacobian(p, q);
+    J(5, 1) = 1.0;
+    J(3, 2) = std::cos(q[1]);
+    J(4, 2) = std::sin(q[1]);
+    return {{"J", matrix_json(J)}};
+  }
+  return {{"J", matrix_json(rrr::puma560_chain().geometric_jacobian(puma_q(f.q)))}};
 }
 
 rrr::Puma560Model::JointVector vec6(const std::string& text, const std::string& flag) {
@@ -301,6 +335,25 @@ const CLI::Validator kFinite(
     },
     "FINITE");
 
+// A whole number >= 1, named so (CLI11's PositiveNumber prints its range
+// up to DBL_MAX, 309 digits).
+const CLI::Validator kAtLeastOne(
+    [](std::string& text) {
+      const char* begin = text.c_str();
+      char* end = nullptr;
+      errno = 0;
+      const long v = std::strtol(begin, &end, 10);
+      if (text.empty() || end != begin + text.size() || errno == ERANGE || v < 1) {
+        return "must be a whole number >= 1 (got '" + text + "')";
+      }
+      return std::string();
+    },
+    "N >= 1");
+
+const char* const kParamsHelp =
+    "path to a JSON file of RRR parameters, an object with any of m1..m3 (kg), L1..L3 (m), I1..I3 (kg m^2), g "
+    "(m/s^2), b1..b3 (N m s/rad); the others keep their defaults";
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -308,11 +361,16 @@ int main(int argc, char** argv) {
                "Units: rad, rad/s, N m in; m, rad/s^2, J out."};
   app.require_subcommand(1);
   Flags f;
-  auto* fk = app.add_subcommand("fk", "PUMA 560 forward kinematics -> {\"T\": 4x4, \"frames\": origins of frames 1..6}");
-  auto* jac = app.add_subcommand("jacobian", "PUMA 560 geometric Jacobian -> {\"J\": 6x6, linear rows then angular}");
+  auto* fk = app.add_subcommand("fk",
+                                "forward kinematics -> {\"T\": 4x4 tool pose, m, \"frames\": origins, m (RRR: elbow, "
+                                "tip; PUMA 560: frames 1..6)}");
+  auto* jac = app.add_subcommand("jacobian",
+                                 "geometric Jacobian of the tool frame -> {\"J\": 6xn, linear rows (m/rad) then "
+                                 "angular}");
   for (auto* c : {fk, jac}) {
-    c->add_option("--robot", f.robot, "robot (puma560)")->required();
-    c->add_option("--q", f.q, "joint angles q1,...,q6, rad")->required();
+    c->add_option("--robot", f.robot, "rrr (default) or puma560 (then --q takes 6 values)");
+    c->add_option("--q", f.q, "joint angles, rad, one per joint (RRR: q2 absolute)")->required();
+    c->add_option("--params", f.params, kParamsHelp);
   }
   auto* dyn = app.add_subcommand("dynamics",
                                  "dynamics at one state: RRR (default) -> {M, V, K, F, qdd, kinetic, potential}; "
@@ -327,7 +385,7 @@ int main(int argc, char** argv) {
   for (auto* c : {dyn, sim}) {
     c->add_option("--q", f.q, "joint angles, rad, one per joint (RRR: q2 absolute)")->required();
     c->add_option("--qd", f.qd, "joint rates, rad/s, one per joint")->required();
-    c->add_option("--params", f.params, "JSON object of RRR parameters (m1..m3 kg, L1..L3 m, I1..I3 kg m^2, g, b1..b3)");
+    c->add_option("--params", f.params, kParamsHelp);
   }
   dyn->add_option("--tau", f.tau, "joint torques, N m")->required();
   auto* torque = sim->add_option_group("torque", "exactly one of --tau or --tau-file");
@@ -337,7 +395,7 @@ int main(int argc, char** argv) {
   sim->add_option("--duration", f.duration, "simulated time, s (a whole multiple of --dt)")->required()->check(kFinite);
   sim->add_option("--dt", f.dt, "tick, s")->capture_default_str()->check(kFinite);
   sim->add_option("--integrator", f.integrator, "cvode-adams | cvode-bdf | rk4")->capture_default_str();
-  sim->add_option("--every", f.every, "print every Nth sample as a list (N >= 1)")->check(CLI::PositiveNumber);
+  sim->add_option("--every", f.every, "print every Nth sample as a list (N >= 1)")->check(kAtLeastOne);
   sim->add_option("--rtol", f.rtol, "CVODE relative tolerance")->check(kFinite);
   sim->add_option("--atol", f.atol, "CVODE absolute tolerance")->check(kFinite);
   sim->add_flag("--flexible", f.flexible,
