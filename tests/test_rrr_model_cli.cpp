@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <Eigen/Core>
 
 #include "run_command.hpp"
 #include "two_mass.hpp"
@@ -161,6 +162,94 @@ TEST_CASE("rrr_model dynamics agrees with the seed's Equations 1-3 solved by Cra
     CHECK(j["qdd"][1].get<double>() == Approx(qdd2).epsilon(1e-12).margin(1e-12));
     CHECK(j["qdd"][2].get<double>() == Approx(qdd3).epsilon(1e-12).margin(1e-12));
   }
+}
+
+// --- fk and jacobian for the RRR arm; the command line's rough edges ---------
+
+TEST_CASE("rrr_model fk of the RRR arm is the planar two-link chain with the tool rolled about the forearm", "[cli]") {
+  // By hand, L2 = 0.5, L3 = 0.25 m (a params file), q = (30, 90, 90) deg:
+  // elbow = 0.5 (cos 30, sin 30) = (0.4330127018922193, 0.25); tip = elbow +
+  // 0.25 (cos 90, sin 90) = (0.4330127018922193, 0.5); the tool frame
+  // R = Rz(90) Rx(90) = [0 0 1; 1 0 0; 0 1 0] (x along the forearm, +y0).
+  {
+    std::ofstream f("links.json");
+    f << R"({ "L2": 0.5, "L3": 0.25 })";
+  }
+  const Run r = run_model("fk --params links.json --q 0.5235987755982988,1.5707963267948966,1.5707963267948966");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  const double T[4][4] = {{0, 0, 1, 0.4330127018922193}, {1, 0, 0, 0.5}, {0, 1, 0, 0}, {0, 0, 0, 1}};
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) CHECK(j["T"][row][col].get<double>() == Approx(T[row][col]).margin(1e-15));
+  REQUIRE(j["frames"].size() == 2);
+  CHECK(j["frames"][0][0].get<double>() == Approx(0.4330127018922193).margin(1e-15));
+  CHECK(j["frames"][0][1].get<double>() == Approx(0.25).margin(1e-15));
+  CHECK(j["frames"][1][1].get<double>() == Approx(0.5).margin(1e-15));
+  // The shipped lengths (0.4 + 0.35 m), arm stretched out along x0: the tip at 0.75 m, R = I.
+  const json z = json::parse(run_model("fk --robot rrr --q 0,0,0").out);
+  CHECK(z["T"][0][3].get<double>() == Approx(0.75).margin(1e-15));
+  CHECK(z["T"][1][3].get<double>() == Approx(0.0).margin(1e-15));
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) CHECK(z["T"][row][col].get<double>() == (row == col ? 1.0 : 0.0));
+}
+
+TEST_CASE("rrr_model jacobian of the RRR arm matches central differences of its fk", "[cli]") {
+  // Linear rows: d tip / dq; angular rows from dR R^T = [w]x. Differences of
+  // rrr_model fk's own output at q +- h e_i, h = 1e-6: error about h^2 and
+  // 1e-16 / h, so 1e-8.
+  const double q[3] = {0.3, -0.7, 1.1}, h = 1e-6;
+  auto fk = [](const double* x) {
+    std::ostringstream args;
+    args.precision(17);
+    args << "fk --q " << x[0] << "," << x[1] << "," << x[2];
+    const Run r = run_model(args.str());
+    REQUIRE(r.exit_code == 0);
+    const json j = json::parse(r.out);
+    Eigen::Matrix4d T;
+    for (int row = 0; row < 4; ++row)
+      for (int col = 0; col < 4; ++col) T(row, col) = j["T"][row][col].get<double>();
+    return T;
+  };
+  const Run r = run_model("jacobian --q 0.3,-0.7,1.1");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j["J"].size() == 6);
+  REQUIRE(j["J"][0].size() == 3);
+  const Eigen::Matrix3d R = fk(q).topLeftCorner<3, 3>();
+  for (int i = 0; i < 3; ++i) {
+    double qp[3] = {q[0], q[1], q[2]}, qm[3] = {q[0], q[1], q[2]};
+    qp[i] += h;
+    qm[i] -= h;
+    const Eigen::Matrix4d Tp = fk(qp), Tm = fk(qm);
+    const Eigen::Vector3d dp = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * h);
+    const Eigen::Matrix3d W = (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * h) * R.transpose();
+    const Eigen::Vector3d w(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
+    for (int row = 0; row < 3; ++row) {
+      INFO("column " << i << ", row " << row);
+      CHECK(j["J"][row][i].get<double>() == Approx(dp[row]).margin(1e-8));
+      CHECK(j["J"][3 + row][i].get<double>() == Approx(w[row] / 2).margin(1e-8));
+    }
+  }
+}
+
+TEST_CASE("rrr_model names the rule a bad --every breaks and says --params takes a path", "[cli]") {
+  const std::string base = "simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 0.01 --every ";
+  for (const char* every : {"0", "-3", "1.5", "x"}) {
+    INFO("--every " << every);
+    check_usage_error(base + every, "--every: must be a whole number >= 1");
+    CHECK(run_model(base + every).err.size() < 120);  // no 309-digit range
+  }
+  for (const char* command : {"dynamics", "simulate", "fk", "jacobian"}) {
+    const Run help = run_model(std::string(command) + " --help");
+    INFO(command << " --help:\n" << help.out);
+    CHECK(help.exit_code == 0);
+    CHECK(help.out.find("path to a JSON file of RRR parameters") != std::string::npos);
+  }
+  check_usage_error("fk --robot kuka --q 0,0,0", "unknown robot 'kuka' (known: rrr, puma560)");
+  check_usage_error("fk --q 0,0", "--q expects 3");
+  check_usage_error("jacobian --robot puma560 --q 0,0,0,0,0,0 --params x.json", "--params is for the RRR");
 }
 
 TEST_CASE("rrr_model simulate follows the exact quadratic of the decoupled q3", "[cli][simulate]") {
