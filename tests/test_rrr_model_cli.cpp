@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <Eigen/Core>
 
 #include "run_command.hpp"
 #include "two_mass.hpp"
@@ -112,6 +113,143 @@ TEST_CASE("rrr_model rejects bad arguments with one line and exit code 2", "[cli
   }
   check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --params rrr_model_cli_unknown_params.json",
                     "mass2: unknown key");
+}
+
+TEST_CASE("rrr_model dynamics agrees with the seed's Equations 1-3 solved by Cramer's rule", "[cli]") {
+  // The seed's scalar equations of motion (Lagrange-Euler, its Equations 1-3,
+  // with g in the second row of K: the seed's erratum), written out here with
+  // parameters typed in, and solved for qdd1, qdd2 by Cramer's rule on the
+  // 2x2 block, qdd3 = tau3 / I3: not the code's formula nor its solve.
+  const double m2 = 1.3, m3 = 0.7, L2 = 0.45, L3 = 0.3, I1 = 0.03, I2 = 0.012, I3 = 0.004, g = 9.7;
+  {
+    std::ofstream f("seed_params.json");
+    f << R"({ "m2": 1.3, "m3": 0.7, "L2": 0.45, "L3": 0.3, "I1": 0.03, "I2": 0.012, "I3": 0.004, "g": 9.7 })";
+  }
+  struct Case {
+    double q1, q2, q3, qd1, qd2, qd3, tau1, tau2, tau3;
+  };
+  for (const Case& c : {Case{0.1, 0.2, 0.3, 1, 2, 3, 0.5, -0.2, 0.1}, Case{-0.7, 1.9, 0, -2.5, 0.4, 0, 3, 1.5, -0.02},
+                       Case{2.0, -1.0, 1.0, 0, 0, 0, 0, 0, 0}}) {
+    std::ostringstream args;
+    args << "dynamics --params seed_params.json --q " << c.q1 << "," << c.q2 << "," << c.q3 << " --qd " << c.qd1 << ","
+         << c.qd2 << "," << c.qd3 << " --tau " << c.tau1 << "," << c.tau2 << "," << c.tau3;
+    const Run r = run_model(args.str());
+    INFO(args.str() << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const json j = json::parse(r.out);
+    // Equation 1: tau1 = a11 qdd1 + a12 qdd2 + v1 + k1; Equation 2: tau2 = a12 qdd1 + a22 qdd2 + v2 + k2.
+    const double a11 = I1 + 0.25 * L2 * L2 * m2 + L2 * L2 * m3;
+    const double a12 = 0.5 * L2 * L3 * m3 * std::cos(c.q1 - c.q2);
+    const double a22 = I2 + 0.25 * L3 * L3 * m3;
+    const double v1 = 0.5 * L2 * L3 * m3 * std::sin(c.q1 - c.q2) * c.qd2 * c.qd2;
+    const double v2 = -0.5 * L2 * L3 * m3 * std::sin(c.q1 - c.q2) * c.qd1 * c.qd1;
+    const double k1 = 0.5 * L2 * g * m2 * std::cos(c.q1) + L2 * g * m3 * std::cos(c.q1);
+    const double k2 = 0.5 * L3 * g * m3 * std::cos(c.q2);
+    const double r1 = c.tau1 - v1 - k1, r2 = c.tau2 - v2 - k2;
+    const double det = a11 * a22 - a12 * a12;
+    const double qdd1 = (r1 * a22 - a12 * r2) / det, qdd2 = (a11 * r2 - a12 * r1) / det, qdd3 = c.tau3 / I3;
+    const double expected_M[3][3] = {{a11, a12, 0}, {a12, a22, 0}, {0, 0, I3}};
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col)
+        CHECK(j["M"][row][col].get<double>() == Approx(expected_M[row][col]).epsilon(1e-12).margin(1e-15));
+    CHECK(j["V"][0].get<double>() == Approx(v1).epsilon(1e-12).margin(1e-15));
+    CHECK(j["V"][1].get<double>() == Approx(v2).epsilon(1e-12).margin(1e-15));
+    CHECK(j["V"][2].get<double>() == 0.0);
+    CHECK(j["K"][0].get<double>() == Approx(k1).epsilon(1e-12).margin(1e-15));
+    CHECK(j["K"][1].get<double>() == Approx(k2).epsilon(1e-12).margin(1e-15));
+    CHECK(j["K"][2].get<double>() == 0.0);
+    CHECK(j["qdd"][0].get<double>() == Approx(qdd1).epsilon(1e-12).margin(1e-12));
+    CHECK(j["qdd"][1].get<double>() == Approx(qdd2).epsilon(1e-12).margin(1e-12));
+    CHECK(j["qdd"][2].get<double>() == Approx(qdd3).epsilon(1e-12).margin(1e-12));
+  }
+}
+
+// --- fk and jacobian for the RRR arm; the command line's rough edges ---------
+
+TEST_CASE("rrr_model fk of the RRR arm is the planar two-link chain with the tool rolled about the forearm", "[cli]") {
+  // By hand, L2 = 0.5, L3 = 0.25 m (a params file), q = (30, 90, 90) deg:
+  // elbow = 0.5 (cos 30, sin 30) = (0.4330127018922193, 0.25); tip = elbow +
+  // 0.25 (cos 90, sin 90) = (0.4330127018922193, 0.5); the tool frame
+  // R = Rz(90) Rx(90) = [0 0 1; 1 0 0; 0 1 0] (x along the forearm, +y0).
+  {
+    std::ofstream f("links.json");
+    f << R"({ "L2": 0.5, "L3": 0.25 })";
+  }
+  const Run r = run_model("fk --params links.json --q 0.5235987755982988,1.5707963267948966,1.5707963267948966");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  const double T[4][4] = {{0, 0, 1, 0.4330127018922193}, {1, 0, 0, 0.5}, {0, 1, 0, 0}, {0, 0, 0, 1}};
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) CHECK(j["T"][row][col].get<double>() == Approx(T[row][col]).margin(1e-15));
+  REQUIRE(j["frames"].size() == 2);
+  CHECK(j["frames"][0][0].get<double>() == Approx(0.4330127018922193).margin(1e-15));
+  CHECK(j["frames"][0][1].get<double>() == Approx(0.25).margin(1e-15));
+  CHECK(j["frames"][1][1].get<double>() == Approx(0.5).margin(1e-15));
+  // The shipped lengths (0.4 + 0.35 m), arm stretched out along x0: the tip at 0.75 m, R = I.
+  const json z = json::parse(run_model("fk --robot rrr --q 0,0,0").out);
+  CHECK(z["T"][0][3].get<double>() == Approx(0.75).margin(1e-15));
+  CHECK(z["T"][1][3].get<double>() == Approx(0.0).margin(1e-15));
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) CHECK(z["T"][row][col].get<double>() == (row == col ? 1.0 : 0.0));
+}
+
+TEST_CASE("rrr_model jacobian of the RRR arm matches central differences of its fk", "[cli]") {
+  // Linear rows: d tip / dq; angular rows from dR R^T = [w]x. Differences of
+  // rrr_model fk's own output at q +- h e_i, h = 1e-6: error about h^2 and
+  // 1e-16 / h, so 1e-8.
+  const double q[3] = {0.3, -0.7, 1.1}, h = 1e-6;
+  auto fk = [](const double* x) {
+    std::ostringstream args;
+    args.precision(17);
+    args << "fk --q " << x[0] << "," << x[1] << "," << x[2];
+    const Run r = run_model(args.str());
+    REQUIRE(r.exit_code == 0);
+    const json j = json::parse(r.out);
+    Eigen::Matrix4d T;
+    for (int row = 0; row < 4; ++row)
+      for (int col = 0; col < 4; ++col) T(row, col) = j["T"][row][col].get<double>();
+    return T;
+  };
+  const Run r = run_model("jacobian --q 0.3,-0.7,1.1");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j["J"].size() == 6);
+  REQUIRE(j["J"][0].size() == 3);
+  const Eigen::Matrix3d R = fk(q).topLeftCorner<3, 3>();
+  for (int i = 0; i < 3; ++i) {
+    double qp[3] = {q[0], q[1], q[2]}, qm[3] = {q[0], q[1], q[2]};
+    qp[i] += h;
+    qm[i] -= h;
+    const Eigen::Matrix4d Tp = fk(qp), Tm = fk(qm);
+    const Eigen::Vector3d dp = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * h);
+    const Eigen::Matrix3d W = (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * h) * R.transpose();
+    const Eigen::Vector3d w(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
+    for (int row = 0; row < 3; ++row) {
+      INFO("column " << i << ", row " << row);
+      CHECK(j["J"][row][i].get<double>() == Approx(dp[row]).margin(1e-8));
+      CHECK(j["J"][3 + row][i].get<double>() == Approx(w[row] / 2).margin(1e-8));
+    }
+  }
+}
+
+TEST_CASE("rrr_model names the rule a bad --every breaks and says --params takes a path", "[cli]") {
+  const std::string base = "simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 0.01 --every ";
+  for (const char* every : {"0", "-3", "1.5", "x"}) {
+    INFO("--every " << every);
+    check_usage_error(base + every, "--every: must be a whole number >= 1");
+    CHECK(run_model(base + every).err.size() < 120);  // no 309-digit range
+  }
+  for (const char* command : {"dynamics", "simulate", "fk", "jacobian"}) {
+    const Run help = run_model(std::string(command) + " --help");
+    INFO(command << " --help:\n" << help.out);
+    CHECK(help.exit_code == 0);
+    CHECK(help.out.find("path to a JSON file of RRR parameters") != std::string::npos);
+  }
+  check_usage_error("fk --robot kuka --q 0,0,0", "unknown robot 'kuka' (known: rrr, puma560)");
+  check_usage_error("fk --q 0,0", "--q expects 3");
+  check_usage_error("jacobian --robot puma560 --q 0,0,0,0,0,0 --params x.json", "--params is for the RRR");
 }
 
 TEST_CASE("rrr_model simulate follows the exact quadratic of the decoupled q3", "[cli][simulate]") {
