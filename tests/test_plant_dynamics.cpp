@@ -87,7 +87,8 @@ TEST_CASE("a rigid arm with a stuck joint has no analytic Jacobian, and its diff
   o.friction.coulomb_positive = o.friction.coulomb_negative = joints({100.0, 0.1, 0.1});
   PlantDynamics dyn(RrrArmModel{RrrParameters{}}, o);
   double y[6] = {0.2, 0.3, 0.0, 0.0, 1.0, 0.5};  // joint 1 at rest: it sticks
-  dyn.update_modes(y, nullptr);
+  StepStats stats;
+  dyn.update_modes(y, nullptr, 0.0, stats);
   REQUIRE(dyn.mode(0) == 0);
   double J[36], f0[6];
   CHECK_FALSE(dyn.analytic_jacobian(y, J, 6));

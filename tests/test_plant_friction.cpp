@@ -2,6 +2,8 @@
 // stick-slip, against closed-form answers for one joint and statics for the arm.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cvode/cvode.h>
+#include <vector>
 
 #include "core/plant.hpp"
 #include "core/puma560_arm.hpp"
@@ -204,4 +206,122 @@ TEST_CASE("bad friction options are refused naming the field", "[friction]") {
                     Catch::Contains("friction.viscous: 2 entries for 1 joints"));
   CHECK(parse_friction_model("stick_slip") == FrictionModel::kStickSlip);
   CHECK_FALSE(parse_friction_model("stickslip"));
+}
+
+namespace {
+
+// One flexible joint: a heavy link (a flywheel turning at v0) pulls a light
+// motor with stick-slip friction through a stiff spring, the classic
+// spring-driven stick-slip oscillator. Stuck, the spring's torque on the
+// motor K (q - theta) grows at K v0 until it passes the breakaway s c; the
+// motor then slips, rings at sqrt(K / B) and sticks again: a stick and a
+// breakaway every 2 (s - 1) c / (K v0) + ~pi sqrt(B / K) s, here ~33 us
+// (K = 1e6 N m/rad, B = 1e-6 kg m^2, c = 0.3 N m, s = 1.5, v0 = 0.01 rad/s),
+// so ~60 events per 1 ms tick, each a restart of CVODE.
+struct Chatter {
+  PlantOptions options;
+  PlantState x0{1};
+  Chatter() {
+    options.friction.model = FrictionModel::kStickSlip;
+    options.friction.coulomb_positive = options.friction.coulomb_negative = joints({kC});
+    options.friction.static_ratio = 1.5;
+    options.flexible = true;
+    options.joints.stiffness = joints({1e6});
+    options.joints.damping = joints({0.0});
+    options.joints.motor_inertia = joints({1e-6});
+    x0.qd = joints({0.01});
+    x0.thetad = joints({0.0});
+  }
+};
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("a sinusoid above breakaway gives two breakaways and two sticks per period, on every integrator",
+                       "[friction]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // tau = A sin(w t), held over each 1 ms tick from its start. With a large
+  // viscous b the joint follows quasi-statically (T = J / b = 0.1 s): it
+  // breaks away where |tau| first exceeds s c = 0.45 N m, slides, and comes
+  // to rest as |tau| falls back towards c = 0.3 N m < s c, so it sticks:
+  // per period one breakaway and one stick in each direction.
+  const double A = 0.6, w = 2 * M_PI * 1.0, b = 5.0;
+  PlantOptions o = stick_slip(1.5);
+  o.friction.viscous = joints({b});
+  auto plant = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), o);
+  long sticks = 0, breakaways = 0;
+  std::vector<FrictionEvent> log;
+  const int periods = 3, ticks = periods * 1000;
+  for (int k = 1; k <= ticks; ++k) {
+    const double tau = A * std::sin(w * (k - 1) * 1e-3);
+    const StepResult r = plant->step_to(JointVector::Constant(1, tau), k * 1e-3);
+    REQUIRE(r.ok);
+    sticks += r.stats.sticks;
+    breakaways += r.stats.breakaways;
+    CHECK(r.stats.events == r.stats.sticks + r.stats.breakaways);
+    REQUIRE(r.stats.logged == r.stats.events);  // at most one per tick here
+    for (int e = 0; e < r.stats.logged; ++e) log.push_back(r.stats.event_log[e]);
+  }
+  INFO(integrator_method_name(method));
+  CHECK(breakaways == 2 * periods);
+  CHECK(sticks == 2 * periods);
+  // The breakaways fall on tick boundaries: the first t_k with |A sin(w t_k)|
+  // > s c in each half period, t = (asin(s c / A) + j pi) / w rounded up to the ms.
+  REQUIRE(log.size() == 4u * periods);
+  const double t_first = std::asin(0.45 / A) / w;  // 0.1350 s
+  for (int j = 0; j < 2 * periods; ++j) {
+    const FrictionEvent& br = log[2 * j];
+    const FrictionEvent& st = log[2 * j + 1];
+    CHECK(br.kind == FrictionEvent::kBreakaway);
+    CHECK(br.direction == (j % 2 == 0 ? 1 : -1));
+    CHECK(br.t == Approx(std::ceil((t_first + j * 0.5) * 1e3) * 1e-3).margin(1e-12));
+    CHECK(st.kind == FrictionEvent::kStick);
+    CHECK(st.direction == br.direction);
+    // It sticks before the next breakaway, where |tau| < s c holds it.
+    CHECK(st.t > br.t);
+    CHECK(st.t < (t_first + (j + 1) * 0.5));
+    CHECK(std::abs(A * std::sin(w * st.t)) < 0.45);
+  }
+  CHECK(plant->friction_mode(0) == 0);
+}
+
+TEST_CASE("the step budget bounds a tick's total work across restarts at events", "[friction]") {
+  const Chatter c;
+  IntegratorSettings s = settings_for(IntegratorMethod::kCvodeAdams);
+  s.max_steps_per_tick = 500;
+  auto plant = make_plant(OneJointArm(100.0), s, 0.0, c.x0, c.options);
+  // The chatter needs more than 500 steps in its first 1 ms tick (measured:
+  // see the WARN); each restart's CVode() call alone needs fewer.
+  const StepResult r = plant->step_to(JointVector::Zero(1), 1e-3);
+  WARN("chatter tick: ok " << r.ok << ", " << plant_flag_name(s.method, r.flag) << ", " << r.stats.steps
+                           << " steps, " << r.stats.events << " events, " << r.stats.restarts << " restarts");
+  CHECK_FALSE(r.ok);
+  CHECK(r.flag == CV_TOO_MUCH_WORK);
+  CHECK(r.stats.steps <= 500);
+  CHECK(r.stats.restarts > 1);  // it did restart within the tick
+  CHECK(plant->time() == 0.0);  // the state stays at the last good sample
+  CHECK(plant->state().q[0] == 0.0);
+  // With a larger budget the same tick completes and counts its events.
+  s.max_steps_per_tick = 1000000;
+  auto roomy = make_plant(OneJointArm(100.0), s, 0.0, c.x0, c.options);
+  const StepResult ok = roomy->step_to(JointVector::Zero(1), 1e-3);
+  WARN("roomy: " << ok.stats.steps << " steps, " << ok.stats.events << " events");
+  CHECK(ok.ok);
+  CHECK(ok.stats.steps > 500);
+  CHECK(ok.stats.events > 10);
+}
+
+TEST_CASE("more than 1000 friction restarts in one tick end it with TOO_MANY_FRICTION_EVENTS", "[friction]") {
+  const Chatter c;
+  IntegratorSettings s = settings_for(IntegratorMethod::kCvodeAdams);
+  s.max_steps_per_tick = 100000000;  // the event cap, not the step budget, must end it
+  auto plant = make_plant(OneJointArm(100.0), s, 0.0, c.x0, c.options);
+  // ~33 us per stick-slip cycle: a 0.1 s "tick" holds ~3000 of them.
+  const StepResult r = plant->step_to(JointVector::Zero(1), 0.1);
+  WARN("long tick: " << r.stats.restarts << " restarts, " << r.stats.steps << " steps, reached " << r.stats.reached);
+  CHECK_FALSE(r.ok);
+  CHECK(r.flag == kTooManyFrictionEvents);
+  CHECK(plant_flag_name(s.method, r.flag) == "TOO_MANY_FRICTION_EVENTS");
+  CHECK(r.stats.restarts == kMaxFrictionRestartsPerTick + 1);
+  CHECK(r.stats.reached < 0.1);
+  CHECK(plant->time() == 0.0);
 }

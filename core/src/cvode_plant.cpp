@@ -123,65 +123,77 @@ StepResult CvodePlant::step_to(const JointVector& tau, double t_next) noexcept {
   StepResult r;
   dyn_.set_torque(tau);
   load_state_into_y();
-  // A new torque can start or stop a stuck joint at the tick boundary.
-  const bool modes_changed = dyn_.update_modes(y_storage_.data(), nullptr) > 0;
-  long steps0 = 0, rhs0 = 0;
-  CVodeGetNumSteps(cvode_, &steps0);
-  CVodeGetNumRhsEvals(cvode_, &rhs0);
+  // A new torque can start or stop a stuck joint at the tick boundary; those
+  // events are counted like the ones inside the tick.
+  const bool modes_changed = dyn_.update_modes(y_storage_.data(), nullptr, t_, r.stats) > 0;
+  // Every flag is checked: the first failing call ends the tick (CVODE's flag).
+  int flag = 0;
+  auto ok = [&](int f) {
+    if (f < 0 && flag >= 0) flag = f;
+    return f >= 0;
+  };
+  long steps0 = 0, rhs0 = 0, jac0 = 0;
+  ok(CVodeGetNumSteps(cvode_, &steps0));
+  ok(CVodeGetNumRhsEvals(cvode_, &rhs0));
+  if (A_) ok(CVodeGetNumJacEvals(cvode_, &jac0));
   // CVodeReInit zeroes CVODE's counters, so the counts are summed per segment.
-  long jac0 = 0;
-  if (A_) CVodeGetNumJacEvals(cvode_, &jac0);
   long steps = 0, rhs = 0, jac = 0;
   auto add_counts = [&] {
     long s1 = 0, f1 = 0, j1 = 0;
-    CVodeGetNumSteps(cvode_, &s1);
-    CVodeGetNumRhsEvals(cvode_, &f1);
-    if (A_) CVodeGetNumJacEvals(cvode_, &j1);
+    ok(CVodeGetNumSteps(cvode_, &s1));
+    ok(CVodeGetNumRhsEvals(cvode_, &f1));
+    if (A_) ok(CVodeGetNumJacEvals(cvode_, &j1));
     steps += s1 - steps0;
     rhs += f1 - rhs0;
     jac += j1 - jac0;
   };
   if (restart_pending_ || s_.reinit_each_tick || modes_changed) {
-    r.flag = restart(t_);
-    if (r.flag < 0) {
-      r.ok = false;
-      return r;
+    if (ok(restart(t_))) {
+      restart_pending_ = false;
+      steps0 = rhs0 = jac0 = 0;
     }
-    restart_pending_ = false;
-    steps0 = rhs0 = jac0 = 0;
   }
   sunrealtype t_ret = t_;
-  while (true) {
+  int last = 0;  // CVODE's last return (CV_TSTOP_RETURN on success)
+  while (flag >= 0) {
+    // The step budget bounds the whole tick: each CVode() call after a
+    // restart may take only what the earlier segments left. (CVODE counts
+    // mxstep per call; 0 would mean its default of 500, so none left is a
+    // failure of ours, with CVODE's flag for it.)
+    const long left = s_.max_steps_per_tick - steps;
+    if (left < 1) {
+      flag = CV_TOO_MUCH_WORK;
+      break;
+    }
+    if (!ok(CVodeSetMaxNumSteps(cvode_, left))) break;
     // Disabled after each return at the stop time: set it again every call,
     // so CVODE never steps past the sample time with the old torque.
-    CVodeSetStopTime(cvode_, t_next);
-    r.flag = CVode(cvode_, t_next, y_, &t_ret, CV_NORMAL);
+    if (!ok(CVodeSetStopTime(cvode_, t_next))) break;
+    const int f = CVode(cvode_, t_next, y_, &t_ret, CV_NORMAL);
+    last = f;
     add_counts();
-    if (r.flag != CV_ROOT_RETURN) break;
+    if (!ok(f) || f != CV_ROOT_RETURN) break;
     // A friction event inside the tick: change the modes there and restart
     // from the event, since the right-hand side is discontinuous across it.
-    if (++r.stats.events > 1000) {
-      r.flag = kTooManyFrictionEvents;
+    if (++r.stats.restarts > kMaxFrictionRestartsPerTick) {
+      flag = kTooManyFrictionEvents;
       break;
     }
-    CVodeGetRootInfo(cvode_, roots_found_.data());
-    dyn_.update_modes(y_storage_.data(), roots_found_.data());
-    const int f = restart(t_ret);
-    if (f < 0) {
-      r.flag = f;
-      break;
-    }
+    if (!ok(CVodeGetRootInfo(cvode_, roots_found_.data()))) break;
+    dyn_.update_modes(y_storage_.data(), roots_found_.data(), t_ret, r.stats);
+    if (!ok(restart(t_ret))) break;
     steps0 = rhs0 = jac0 = 0;
     if (t_ret >= t_next) break;
   }
+  r.flag = flag < 0 ? flag : last;
   r.stats.steps = steps;
   r.stats.rhs_evals = rhs;
   r.stats.jacobian_evals = jac;
   sunrealtype h_last = 0;
-  CVodeGetLastStep(cvode_, &h_last);
+  CVodeGetLastStep(cvode_, &h_last);  // statistics only: 0 if it fails
   r.stats.last_step = h_last;
   r.stats.reached = t_ret;
-  if (r.flag < 0) {
+  if (flag < 0) {
     // The state stays at the last good sample; the caller goes to its safe stop.
     r.ok = false;
     restart_pending_ = true;

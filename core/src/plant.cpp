@@ -104,6 +104,7 @@ std::unique_ptr<Plant> make_plant(const RrrParameters& params, const IntegratorS
 
 std::string plant_flag_name(IntegratorMethod method, int flag) {
   if (flag == kTooManyFrictionEvents) return "TOO_MANY_FRICTION_EVENTS";
+  if (flag == kNonFiniteState) return "NON_FINITE_STATE";
   if (method == IntegratorMethod::kRk4) return flag == 0 ? "OK" : "RK4_FAILURE";
   char* name = CVodeGetReturnFlagName(flag);
   std::string out = name ? name : "UNKNOWN";

@@ -226,6 +226,10 @@ void PlantDynamics::root_functions(const double* y, double* g) const noexcept {
   JointVector hold;
   bool have_hold = false;
   for (int i = 0; i < n_; ++i) {
+    if (never_sticks(i)) {
+      g[i] = 1.0;
+      continue;
+    }
     if (mode_[i] != 0) {
       g[i] = y[velocity_index(i)];
       continue;
@@ -234,8 +238,7 @@ void PlantDynamics::root_functions(const double* y, double* g) const noexcept {
       holding_torques(y, hold);
       have_hold = true;
     }
-    const int dir = hold[i] >= 0 ? 1 : -1;
-    g[i] = friction_.breakaway(i, dir) - std::abs(hold[i]);
+    g[i] = stick_margin(i, hold[i]);
   }
 }
 
@@ -245,35 +248,75 @@ void PlantDynamics::root_directions(int* dir) const noexcept {
   for (int i = 0; i < n_; ++i) dir[i] = mode_[i] == 0 ? -1 : -mode_[i];
 }
 
-int PlantDynamics::update_modes(double* y, const int* came_to_rest) noexcept {
+void PlantDynamics::log_event(StepStats& stats, double t, int joint, FrictionEvent::Kind kind,
+                              int direction) const noexcept {
+  if (kind == FrictionEvent::kStick) {
+    ++stats.sticks;
+  } else {
+    ++stats.breakaways;
+  }
+  ++stats.events;
+  if (stats.logged < StepStats::kEventLog) stats.event_log[stats.logged++] = FrictionEvent{t, joint, kind, direction};
+}
+
+int PlantDynamics::update_modes(double* y, const int* came_to_rest, double t, StepStats& stats) noexcept {
   if (!stick_slip()) return 0;
   const std::array<int, kMaxJoints> before = mode_;
   for (int i = 0; i < n_; ++i) {
     double& v = y[velocity_index(i)];
-    if ((came_to_rest && came_to_rest[i] && mode_[i] != 0) || v == 0.0 || mode_[i] == 0) {
+    if (never_sticks(i)) {
+      mode_[i] = v < 0 ? -1 : 1;
+      continue;
+    }
+    const bool rest_found = came_to_rest && came_to_rest[i] && mode_[i] != 0;
+    if (rest_found || v == 0.0 || mode_[i] == 0) {
       v = 0.0;
       mode_[i] = 0;
     } else {
       mode_[i] = sign_of(v);
     }
+    // A slipping joint that came to rest, or whose velocity passed through
+    // zero between two looks (RK4's step boundary), stuck there.
+    if (before[i] != 0 && mode_[i] != before[i]) log_event(stats, t, i, FrictionEvent::kStick, before[i]);
+    if (before[i] != 0 && mode_[i] == -before[i]) log_event(stats, t, i, FrictionEvent::kBreakaway, mode_[i]);
   }
   // Release, one at a time, the stuck joint that most exceeds its breakaway
-  // level (releasing one changes the others' holding torques).
-  JointVector hold;
+  // level (releasing one changes the others' holding torques). A joint
+  // exactly at its level (a zero level with no holding torque, say) is
+  // released if a short look ahead, y + delta y', takes the holding torque past it.
+  JointVector hold, hold_ahead;
+  bool have_ahead = false;
   for (int round = 0; round < n_; ++round) {
     holding_torques(y, hold);
     int worst = -1;
     double worst_excess = 0.0;
+    int worst_dir = 0;
     for (int i = 0; i < n_; ++i) {
       if (mode_[i] != 0) continue;
-      const double excess = std::abs(hold[i]) - friction_.breakaway(i, hold[i] >= 0 ? 1 : -1);
+      double excess = -stick_margin(i, hold[i]);
+      double h = hold[i];
+      if (excess == 0.0) {
+        if (!have_ahead) {
+          StateVector ydot(size()), ya(size());
+          derivative(y, ydot.data());
+          constexpr double kLookAhead = 1e-9;  // s; the sign of dh/dt is all that counts
+          ya = Eigen::Map<const StateVector>(y, size()) + kLookAhead * ydot;
+          holding_torques(ya.data(), hold_ahead);
+          have_ahead = true;
+        }
+        h = hold_ahead[i];
+        excess = -stick_margin(i, h);
+      }
       if (excess > worst_excess) {
         worst_excess = excess;
         worst = i;
+        worst_dir = h > 0 ? 1 : -1;
       }
     }
     if (worst < 0) break;
-    mode_[worst] = hold[worst] > 0 ? 1 : -1;
+    mode_[worst] = worst_dir;
+    have_ahead = false;
+    log_event(stats, t, worst, FrictionEvent::kBreakaway, worst_dir);
   }
   int changed = 0;
   for (int i = 0; i < n_; ++i) changed += mode_[i] != before[i];

@@ -16,6 +16,7 @@
 // modes change only at events, which the integrator locates with
 // root_functions() and hands to update_modes(); the right-hand side is
 // smooth between them. Allocation-free after construction.
+#include <algorithm>
 #include <array>
 
 #include "core/plant.hpp"
@@ -67,24 +68,34 @@ class PlantDynamics {
   int velocity_index(int i) const noexcept { return (flexible_ ? 3 * n_ : n_) + i; }
   int mode(int i) const noexcept { return mode_[i]; }
   /// g_i(y), one per joint: v_i while slipping (a zero is the joint coming to
-  /// rest), breakaway - |holding torque| while stuck (a zero is breakaway).
+  /// rest); while stuck the margin of the holding torque h to the nearer
+  /// edge of [-s c-, s c+], min(s c+ - h, s c- + h) (a zero is breakaway);
+  /// 1 for a joint that never sticks.
   void root_functions(const double* y, double* g) const noexcept;
   /// The direction each root is looked for in (CVodeSetRootDirection).
   void root_directions(int* dir) const noexcept;
-  /// Sets the modes at a restart (tick start or event) from y: a joint whose
-  /// velocity root was found (`came_to_rest[i]`, may be null) or whose
-  /// velocity is exactly zero is tried as stuck (its velocity set to zero in
-  /// y); a stuck joint whose holding torque exceeds its breakaway level
-  /// slips in the direction of that torque. Returns the number of joints
-  /// whose mode changed.
-  int update_modes(double* y, const int* came_to_rest) noexcept;
+  /// Sets the modes at a restart (tick start or event, time t) from y: a
+  /// joint whose velocity root was found (`came_to_rest[i]`, may be null) or
+  /// whose velocity is exactly zero is tried as stuck (its velocity set to
+  /// zero in y); a stuck joint whose holding torque exceeds its breakaway
+  /// level slips in the direction of that torque, and one exactly at the
+  /// level breaks away if the holding torque is moving past it. Adds each
+  /// stick and breakaway to `stats` (counts, and the log). Returns the number
+  /// of joints whose mode changed.
+  int update_modes(double* y, const int* came_to_rest, double t, StepStats& stats) noexcept;
   /// Modes from the velocities alone, at a (re)start from a given state:
   /// slipping in the direction of v, stuck where v = 0.
   void start_modes(const double* y) noexcept {
     for (int i = 0; i < n_; ++i) {
       const double v = y[velocity_index(i)];
-      mode_[i] = v > 0 ? 1 : (v < 0 ? -1 : 0);
+      mode_[i] = v > 0 ? 1 : (v < 0 ? -1 : (never_sticks(i) ? 1 : 0));
     }
+  }
+  /// A joint without Coulomb friction either way never sticks: its friction
+  /// b v is smooth, and a stuck joint with a zero breakaway level would have
+  /// no root to leave by. It is always "slipping" (mode +1 or -1 by the sign of v).
+  bool never_sticks(int i) const noexcept {
+    return friction_.coulomb_positive[i] == 0.0 && friction_.coulomb_negative[i] == 0.0;
   }
 
  private:
@@ -97,6 +108,11 @@ class PlantDynamics {
   // f(v) on joint i with the current mode (0 when stuck: the constraint holds it).
   double friction_torque(int i, double v) const noexcept;
   bool any_stuck() const noexcept;
+  // Margin of a stuck joint's holding torque h to its stick interval [-s c-, s c+].
+  double stick_margin(int i, double h) const noexcept {
+    return std::min(friction_.breakaway(i, 1) - h, friction_.breakaway(i, -1) + h);
+  }
+  void log_event(StepStats& stats, double t, int joint, FrictionEvent::Kind kind, int direction) const noexcept;
 
   std::unique_ptr<ArmModel> model_;
   int n_;

@@ -29,19 +29,24 @@ class Rk4Plant final : public Plant {
     const double h = (t_next - t_) / substeps_;
     const int m = dyn_.size(), n = dyn_.dof();
     dyn_.set_torque(tau);
-    dyn_.update_modes(y_.data(), nullptr);
+    // Events at the tick boundary (a new torque) count like those inside it.
+    dyn_.update_modes(y_.data(), nullptr, t_, r.stats);
     StateVector k1(m), k2(m), k3(m), k4(m), yt(m);
     std::array<int, kMaxJoints> came_to_rest{};
     double t = t_;
-    for (int s = 0; s < substeps_; ++s) {
-      dyn_.derivative(y_.data(), k1.data());
+    bool finite = true;
+    for (int s = 0; s < substeps_ && finite; ++s) {
+      finite = dyn_.derivative(y_.data(), k1.data());
       yt = y_ + 0.5 * h * k1;
-      dyn_.derivative(yt.data(), k2.data());
+      finite = dyn_.derivative(yt.data(), k2.data()) && finite;
       yt = y_ + 0.5 * h * k2;
-      dyn_.derivative(yt.data(), k3.data());
+      finite = dyn_.derivative(yt.data(), k3.data()) && finite;
       yt = y_ + h * k3;
-      dyn_.derivative(yt.data(), k4.data());
+      finite = dyn_.derivative(yt.data(), k4.data()) && finite;
       yt = y_ + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      finite = finite && yt.allFinite();
+      if (!finite) break;
+      t += h;
       if (dyn_.stick_slip()) {
         // Events only at step boundaries: a slipping joint whose velocity
         // changed sign over the step is taken to be at rest now.
@@ -51,18 +56,25 @@ class Rk4Plant final : public Plant {
           came_to_rest[i] = mode != 0 && yt[dyn_.velocity_index(i)] * mode <= 0.0;
           any = any || came_to_rest[i];
         }
-        const int changed = dyn_.update_modes(yt.data(), any ? came_to_rest.data() : nullptr);
-        r.stats.events += changed;
+        dyn_.update_modes(yt.data(), any ? came_to_rest.data() : nullptr, t, r.stats);
       }
       y_ = yt;
-      t += h;
     }
-    t_ = t_next;
-    dyn_.unpack(y_.data(), x_);
     r.stats.steps = substeps_;
     r.stats.rhs_evals = 4L * substeps_;
     r.stats.last_step = h;
-    r.stats.reached = t;  // a non-finite state is the caller's to detect (it stops the loop)
+    r.stats.reached = t;
+    if (!finite) {
+      // A non-finite state or derivative: reported, and the state stays at
+      // the last good sample (as CVODE's failures leave it).
+      r.ok = false;
+      r.flag = kNonFiniteState;
+      dyn_.pack(x_, y_.data());
+      dyn_.start_modes(y_.data());
+      return r;
+    }
+    t_ = t_next;
+    dyn_.unpack(y_.data(), x_);
     return r;
   }
 

@@ -54,7 +54,9 @@ struct IntegratorSettings {
   IntegratorMethod method = IntegratorMethod::kCvodeAdams;
   double rtol = 1e-11;                ///< CVODE relative tolerance
   double atol = 1e-13;                ///< CVODE absolute tolerance (rad, rad/s)
-  long max_steps_per_tick = 500;      ///< CVODE internal steps allowed per control period
+  /// CVODE internal steps allowed per control period, in total over the
+  /// restarts at friction events inside it (more ends the tick in CV_TOO_MUCH_WORK)
+  long max_steps_per_tick = 500;
   bool reinit_each_tick = true;       ///< CVodeReInit at every torque jump (drops the history)
   double initial_step = 0.0;          ///< first internal step after a (re)start, s; 0 = CVODE's estimate
   int max_order = 0;                  ///< CVODE maximum order; 0 = method default (Adams 12, BDF 5)
@@ -71,12 +73,32 @@ const char* integrator_method_name(IntegratorMethod m) noexcept;
 /// order within the method's range, initial step >= 0). Message names the field.
 std::optional<std::string> validate(const IntegratorSettings& s);
 
+/// One friction event of stick-slip friction (for the record of a tick).
+struct FrictionEvent {
+  enum Kind { kStick, kBreakaway };
+  double t = 0.0;     ///< time of the event, s
+  int joint = 0;      ///< joint index (for flexible joints: its motor)
+  Kind kind = kStick;
+  int direction = 0;  ///< stick: the direction it was slipping in; breakaway: the new one (+1 / -1)
+};
+
 /// Cost of one step_to() call.
 struct StepStats {
   long steps = 0;          ///< internal integrator steps taken this tick
   long rhs_evals = 0;      ///< right-hand-side (forward dynamics) evaluations this tick
   double last_step = 0.0;  ///< size of the last internal step, s
-  long events = 0;         ///< friction events this tick (stick, breakaway), each a restart of the integrator
+  /// Stick-slip friction events this tick, at its start (a new torque) or
+  /// inside it, counted the same way by every integrator: a stick is a
+  /// slipping joint coming to rest, a breakaway a stuck joint starting to
+  /// slip. A reversal through v = 0 above breakaway is one of each.
+  long sticks = 0;
+  long breakaways = 0;
+  long events = 0;         ///< sticks + breakaways
+  long restarts = 0;       ///< CVODE: restarts at friction events inside the tick (root returns)
+  /// The first kEventLog events of the tick in time order (all of them are counted above).
+  static constexpr int kEventLog = 4;
+  FrictionEvent event_log[kEventLog];
+  int logged = 0;          ///< entries of event_log filled
   long jacobian_evals = 0; ///< CVODE BDF: Jacobian evaluations this tick (each 2n or 4n RHS calls if by differences)
   /// The time the integrator itself reports reaching, s (CVODE's tret; for
   /// RK4 the start time plus its substeps). Equal to t_next on success.
@@ -101,8 +123,12 @@ struct PlantOptions {
 std::optional<std::string> validate(const PlantOptions& o, int n);
 
 /// Flag of a step that met more friction events in one tick than it allows
-/// (1000; a Zeno-like chatter of stick and slip).
+/// (1000 restarts of CVODE at events; a Zeno-like chatter of stick and slip).
 inline constexpr int kTooManyFrictionEvents = -1000;
+inline constexpr long kMaxFrictionRestartsPerTick = 1000;
+/// Flag of an RK4 step whose state or derivative is not finite (the state
+/// stays at the last good sample).
+inline constexpr int kNonFiniteState = -1001;
 
 class Plant {
  public:
