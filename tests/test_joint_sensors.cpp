@@ -34,8 +34,9 @@ TEST_CASE("a motor encoder reads whole counts of 2 pi / (N |G|) at the joint", "
   // 0.5 rad is 7957.747 counts: the encoder reads 7957.
   CHECK(ss.resolution(0) == Approx(6.28318530718e-5).epsilon(1e-10));
   CHECK(s.measure(state(0.5, 0)).q[0] == Approx(7957 * 6.28318530718e-5).epsilon(1e-10));
-  // -0.5 rad is -7957.747 counts: -7958 passed.
-  CHECK(s.measure(state(-0.5, 0)).q[0] == Approx(-7958 * 6.28318530718e-5).epsilon(1e-10));
+  // -0.5 rad is -7957.747 counts: coming down from 0.5 rad the last edge
+  // passed is -7957.
+  CHECK(s.measure(state(-0.5, 0)).q[0] == Approx(-7957 * 6.28318530718e-5).epsilon(1e-10));
   // 0.50001 rad is 7957.906 counts: still 7957.
   CHECK(s.measure(state(0.50001, 0)).q[0] == s.measure(state(0.5, 0)).q[0]);
 }
@@ -96,4 +97,28 @@ TEST_CASE("bad sensor settings are refused naming the field", "[sensors]") {
   ss.counts_per_rev = -1;
   CHECK(validate(ss, 3).value_or("").find("counts_per_rev") != std::string::npos);
   CHECK_FALSE(validate(SensorSettings{}, 3));
+}
+
+TEST_CASE("an encoder reports the last edge it crossed, so its reading depends on the direction of travel",
+          "[sensors]") {
+  SensorSettings ss;
+  ss.counts_per_rev = 1000;  // G = 1: 2 pi / 1000 = 6.283185e-3 rad per count
+  const double d = 2 * M_PI / 1000;
+  JointSensors s(ss, 1, 1e-3);
+  // Typed-in angles in counts and the edge an encoder reports for each.
+  // Up from 0.2 to 3.7 counts: edges 1, 2, 3 crossed, reads 3.
+  CHECK(s.measure(state(0.2 * d, 0)).q[0] == 0.0);
+  CHECK(s.measure(state(3.7 * d, 0)).q[0] == Approx(3 * d).epsilon(1e-12));
+  // Back down to 3.1: no edge crossed, still 3; to 2.5: edge 3 crossed
+  // going down, so the last edge passed is 3 (floor would say 2).
+  CHECK(s.measure(state(3.1 * d, 0)).q[0] == Approx(3 * d).epsilon(1e-12));
+  CHECK(s.measure(state(2.5 * d, 0)).q[0] == Approx(3 * d).epsilon(1e-12));
+  // On down to 1.9: edge 2 crossed, reads 2; then -0.3: edges 1 and 0, reads 0;
+  // -1.2: edge -1, reads -1 (floor: -2).
+  CHECK(s.measure(state(1.9 * d, 0)).q[0] == Approx(2 * d).epsilon(1e-12));
+  CHECK(s.measure(state(-0.3 * d, 0)).q[0] == 0.0);
+  CHECK(s.measure(state(-1.2 * d, 0)).q[0] == Approx(-1 * d).epsilon(1e-12));
+  // Up again to -0.6: nothing crossed; to 0.4: edge 0 crossed, reads 0.
+  CHECK(s.measure(state(-0.6 * d, 0)).q[0] == Approx(-1 * d).epsilon(1e-12));
+  CHECK(s.measure(state(0.4 * d, 0)).q[0] == 0.0);
 }

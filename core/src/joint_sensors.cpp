@@ -60,11 +60,25 @@ double JointSensors::gaussian() noexcept {
   return r * std::cos(2.0 * M_PI * u2);
 }
 
-double JointSensors::read_angle(int i, double angle) noexcept {
+double JointSensors::read_angle(int i, Edge& e, double angle) noexcept {
   double a = angle;
   if (s_.noise_std > 0) a += s_.noise_std * gaussian();
   const double delta = s_.resolution(i);
-  return delta > 0 ? delta * std::floor(a / delta) : a;
+  if (!(delta > 0)) return a;
+  // An incremental encoder reports the last edge it crossed, k Delta: moving
+  // up it last crossed floor(a / Delta), moving down ceil(a / Delta); between
+  // k - 1 and k + 1 edges nothing was crossed and the count stays. The first
+  // reading (the count at power-up) is floor(a / Delta).
+  const double x = a / delta;
+  if (!e.primed) {
+    e.count = std::floor(x);
+    e.primed = true;
+  } else if (x >= e.count + 1.0) {
+    e.count = std::floor(x);
+  } else if (x <= e.count - 1.0) {
+    e.count = std::ceil(x);
+  }
+  return delta * e.count;
 }
 
 double JointSensors::estimate(Estimator& e, double reading, double true_rate) noexcept {
@@ -83,10 +97,10 @@ PlantState JointSensors::measure(const PlantState& x) noexcept {
   PlantState m = x;
   const bool flexible = x.theta.size() == n_;
   for (int i = 0; i < n_; ++i) {
-    m.q[i] = read_angle(i, x.q[i]);
+    m.q[i] = read_angle(i, link_edge_[i], x.q[i]);
     m.qd[i] = estimate(link_[i], m.q[i], x.qd[i]);
     if (flexible) {
-      m.theta[i] = read_angle(i, x.theta[i]);
+      m.theta[i] = read_angle(i, motor_edge_[i], x.theta[i]);
       m.thetad[i] = estimate(motor_[i], m.theta[i], x.thetad[i]);
     }
   }

@@ -3,7 +3,9 @@
 /// What the controller sees of the plant: joint encoders and a velocity
 /// estimate, never the true state.
 ///
-///   position:  q_m = Delta floor((q + n) / Delta),  Delta = 2 pi / (N |G|)
+///   position:  q_m = Delta k, k the last encoder edge that q + n crossed:
+///              k = floor((q + n) / Delta) moving up, ceil(...) moving down,
+///              unchanged within one count of k,  Delta = 2 pi / (N |G|)
 ///              N encoder counts per motor revolution, G the gear ratio (the
 ///              encoder sits on the motor, so the joint sees N |G| counts per
 ///              turn); n ~ Gaussian(0, sigma^2) from a seeded generator.
@@ -14,8 +16,9 @@
 ///
 /// For flexible joints the motor angle theta and the link angle q are both
 /// measured this way (motor encoder and link-side encoder of the same
-/// resolution). Floor, not round: an incremental encoder reports whole counts
-/// passed, so the reading lags by up to one count.
+/// resolution). Not round, and not floor alone: an incremental encoder
+/// reports the last edge it passed, so the reading lags the motion by up to
+/// one count in either direction, and depends on the direction of travel.
 ///
 /// Deterministic for a given seed (std::mt19937_64 and the Box-Muller
 /// transform written out here, not std::normal_distribution, whose algorithm
@@ -70,7 +73,12 @@ class JointSensors {
   const SensorSettings& settings() const noexcept { return s_; }
 
  private:
-  double read_angle(int i, double angle) noexcept;
+  // The last edge an encoder crossed, in counts (whole numbers).
+  struct Edge {
+    double count = 0.0;
+    bool primed = false;
+  };
+  double read_angle(int i, Edge& e, double angle) noexcept;
   double gaussian() noexcept;
   // One velocity estimator per measured angle: previous reading and estimate.
   struct Estimator {
@@ -87,6 +95,7 @@ class JointSensors {
   bool has_spare_ = false;
   double spare_ = 0.0;
   Estimator link_[kMaxJoints], motor_[kMaxJoints];
+  Edge link_edge_[kMaxJoints], motor_edge_[kMaxJoints];
 };
 
 }  // namespace rrr
