@@ -175,13 +175,18 @@ TEST_CASE("the RRR arm at rest holds while gravity is within the elbow's breakaw
   CHECK(falls->friction_mode(0) == 0);
 }
 
-TEST_CASE("the PUMA 560 friction is the Toolbox's motor-side table reflected through the gears", "[friction]") {
+TEST_CASE("the PUMA 560 friction is the Toolbox's motor-side table reflected through the gears, swapped where G < 0", "[friction]") {
   const JointFriction f = puma560_friction();
-  // |G| Tc+ and G^2 B from Corke and Armstrong-Helouvry (1994), typed in:
-  // joint 1: 62.6111 x 0.395, 62.6111 x 0.435, 62.6111^2 x 1.48e-3.
-  CHECK(f.coulomb_positive[0] == Approx(24.7314).epsilon(1e-5));
-  CHECK(f.coulomb_negative[0] == Approx(27.2358).epsilon(1e-5));
+  // |G| Tc and G^2 B from Corke and Armstrong-Helouvry (1994), typed in.
+  // Joint 1 has G = -62.6111: moving positive, its motor turns negative and
+  // meets Tc- = -0.435, so c+ = 62.6111 x 0.435 and c- = 62.6111 x 0.395.
+  CHECK(f.coulomb_positive[0] == Approx(27.2358).epsilon(1e-5));
+  CHECK(f.coulomb_negative[0] == Approx(24.7314).epsilon(1e-5));
   CHECK(f.viscous[0] == Approx(5.80180).epsilon(1e-5));
+  // Joint 3, G = -53.7063: c+ = 53.7063 x 0.105, c- = 53.7063 x 0.132.
+  CHECK(f.coulomb_positive[2] == Approx(5.63916).epsilon(1e-5));
+  CHECK(f.coulomb_negative[2] == Approx(7.08923).epsilon(1e-5));
+  CHECK(f.viscous[2] == Approx(3.98042).epsilon(1e-5));
   // joint 2: 107.815 x 0.126, x 0.071, 107.815^2 x 0.817e-3.
   CHECK(f.coulomb_positive[1] == Approx(13.5847).epsilon(1e-5));
   CHECK(f.coulomb_negative[1] == Approx(7.65487).epsilon(1e-5));

@@ -201,7 +201,7 @@ TEST_CASE("the realism keys are read with their defaults, and refused by name wh
                                     "flexible": {"stiffness": [1e5, 2e5, 1e5, 1e4, 1e4, 1e4]}},
                                     "sensing": {"counts_per_rev": 1000},
                                     "integrator": {"method": "cvode-bdf", "jacobian": "difference-quotient"}})");
-  CHECK(puma.plant_options.friction.coulomb_positive[0] == Approx(24.7314).epsilon(1e-5));
+  CHECK(puma.plant_options.friction.coulomb_positive[0] == Approx(27.2358).epsilon(1e-5));  // joint 1 (G < 0): the motor's |Tc-|
   CHECK(puma.plant_options.friction.coulomb_negative[1] == Approx(7.65487).epsilon(1e-5));
   CHECK(puma.plant_options.joints.motor_inertia[1] == Approx(4.75423).epsilon(1e-4));
   CHECK(puma.plant_options.joints.damping == JointVector::Zero(6));

@@ -104,10 +104,14 @@ JointFriction puma560_friction(FrictionModel model) {
   for (int i = 0; i < 6; ++i) {
     // Motor torque tau_m gives joint torque G tau_m; motor rate is G qd. So
     // viscous B (G qd) reflects to G^2 B, a Coulomb level Tc to |G| Tc.
+    // The motor turns at G qd: where G < 0 (joints 1 and 3) the joint's
+    // positive direction is the motor's negative one, so the joint's c+ is
+    // the motor's |Tc-| and its c- the motor's Tc+.
     const double G = puma.bodies[i].G;
+    const double motor_pos = std::abs(G) * Tc_pos[i], motor_neg = std::abs(G) * std::abs(Tc_neg[i]);
     f.viscous[i] = G * G * B[i];
-    f.coulomb_positive[i] = std::abs(G) * Tc_pos[i];
-    f.coulomb_negative[i] = std::abs(G) * std::abs(Tc_neg[i]);
+    f.coulomb_positive[i] = G > 0 ? motor_pos : motor_neg;
+    f.coulomb_negative[i] = G > 0 ? motor_neg : motor_pos;
   }
   return f;
 }

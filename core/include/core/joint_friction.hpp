@@ -22,8 +22,8 @@
 ///                 inside a tick (cvode_plant.cpp); fixed-step RK4 only sees
 ///                 them at its step boundaries.
 ///
-/// Coulomb levels are magnitudes, one per direction of motion (the Robotics
-/// Toolbox's Tc = [Tc+, Tc-] gives c+ = |G| Tc+ and c- = |G| |Tc-|).
+/// Coulomb levels are magnitudes, one per direction of the joint's motion
+/// (for the Robotics Toolbox's motor-side Tc = [Tc+, Tc-]: puma560_friction).
 
 #include <optional>
 #include <string>
@@ -77,18 +77,20 @@ std::optional<std::string> validate(const JointFriction& f, int n);
 /// consensus among model parameters reported for the PUMA 560 robot", ICRA
 /// 1994, as tabulated (motor-referenced) in the Robotics Toolbox's standard-DH
 /// Puma560 (B, Tc = [Tc+, Tc-], G). Reflected to the joint through the gear
-/// ratio: b = G^2 B, c+ = |G| Tc+, c- = |G| |Tc-|. Joint values, rounded:
+/// ratio: b = G^2 B; the motor turns at G qd, so c+ = |G| Tc+ and c- = |G| |Tc-|
+/// where G > 0, and the pair is swapped where G < 0 (joints 1 and 3: the
+/// joint's positive direction is the motor's negative one). Joint values, rounded:
 ///
 ///   joint |  b (N m s/rad) | c+ (N m) | c- (N m)
-///     1   |   5.80         |  24.7    |  27.2
+///     1   |   5.80         |  27.2    |  24.7
 ///     2   |   9.50         |  13.6    |   7.66
-///     3   |   3.98         |   7.09   |   5.64
+///     3   |   3.98         |   5.64   |   7.09
 ///     4   |   0.412        |   0.852  |   1.29
 ///     5   |   0.427        |   0.666  |   1.04
 ///     6   |   0.216        |   0.304  |   0.805
 ///
-/// The direction index follows the Toolbox: c+ applies while the joint moves
-/// in its positive direction. `model` selects smooth or stick-slip.
+/// (The Toolbox indexes Tc by the motor's direction; here c+ applies while
+/// the joint moves in its positive direction.) `model` selects smooth or stick-slip.
 JointFriction puma560_friction(FrictionModel model = FrictionModel::kStickSlip);
 
 }  // namespace rrr
