@@ -128,6 +128,27 @@ TEST_CASE("a CVODE failure is reported with its flag and leaves the last good st
   CHECK(last_good.q != x0.q);  // it had moved: the comparison above is not trivial
 }
 
+TEST_CASE("an RK4 state that is no longer finite is reported and leaves the last good state", "[plant]") {
+  const RrrParameters p;
+  IntegratorSettings s;
+  s.method = IntegratorMethod::kRk4;
+  PlantState x0(3);
+  x0.qd = Vector3(1, -1, 0.5);
+  auto plant = make_plant(p, s, 0.0, x0);
+  REQUIRE(plant->step_to(Vector3::Zero(), 1e-3).ok);
+  const PlantState last_good = plant->state();
+  // A torque of 1e308 N m overflows the state to infinity within the step.
+  const StepResult r = plant->step_to(Vector3(1e308, -1e308, 1e308), 2e-3);
+  CHECK_FALSE(r.ok);
+  CHECK(r.flag == kNonFiniteState);
+  CHECK(plant_flag_name(IntegratorMethod::kRk4, r.flag) == "NON_FINITE_STATE");
+  CHECK(plant->time() == 1e-3);
+  CHECK(plant->state().q == last_good.q);
+  CHECK(plant->state().qd == last_good.qd);
+  // And the next good tick starts from there.
+  CHECK(plant->step_to(Vector3::Zero(), 2e-3).ok);
+}
+
 TEST_CASE("each tick ends where the integrator says, at the sample time, and the state is continuous", "[plant]") {
   for (auto m : {IntegratorMethod::kCvodeAdams, IntegratorMethod::kCvodeBdf, IntegratorMethod::kRk4}) {
     INFO(integrator_method_name(m));

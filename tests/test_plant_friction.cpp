@@ -330,3 +330,41 @@ TEST_CASE("more than 1000 friction restarts in one tick end it with TOO_MANY_FRI
   CHECK(r.stats.reached < 0.1);
   CHECK(plant->time() == 0.0);
 }
+
+TEST_CASE("a motor without Coulomb friction under the stick-slip model is never held by zero breakaway",
+          "[friction]") {
+  // One flexible joint, link J turning at v0, motor B at rest, spring K, no
+  // damping, no torque: the spring's torque on the motor starts at exactly
+  // zero and grows. With c+ = c- = 0 (and b = 0) the motor is free: the
+  // stretch r = theta - q obeys mu r'' + K r = 0, r(0) = 0, r'(0) = -v0, so
+  // r = -(v0 / wn) sin(wn t), wn = sqrt(K / mu), mu = J B / (J + B), and the
+  // centre of inertia moves at J v0 / (J + B): theta = x_c + J r / (J + B).
+  const double J = 1.0, B = 0.01, K = 100.0, v0 = 1.0;
+  PlantOptions o;
+  o.friction.model = FrictionModel::kStickSlip;
+  o.friction.static_ratio = 1.5;
+  o.flexible = true;
+  o.joints.stiffness = joints({K});
+  o.joints.damping = joints({0.0});
+  o.joints.motor_inertia = joints({B});
+  PlantState x0(1);
+  x0.qd = joints({v0});
+  x0.thetad = joints({0.0});
+  for (int M = 0; M <= 2; ++M) {
+    const auto method = static_cast<IntegratorMethod>(M);
+    auto plant = make_plant(OneJointArm(J), settings_for(method, 10), 0.0, x0, o);
+    long events = 0;
+    for (int k = 1; k <= 100; ++k) {
+      const StepResult r = plant->step_to(JointVector::Zero(1), k * 1e-3);
+      REQUIRE(r.ok);
+      events += r.stats.events;
+    }
+    const double t = 0.1, mu = J * B / (J + B), wn = std::sqrt(K / mu);
+    const double r = -(v0 / wn) * std::sin(wn * t), xc = J * v0 / (J + B) * t;
+    INFO(integrator_method_name(method));
+    // Margins: CVODE's 1e-11 tolerance, RK4 x10 substeps' (wn h)^4 error (measured < 1e-9 rad).
+    CHECK(plant->state().theta[0] == Approx(xc + J / (J + B) * r).epsilon(0).margin(1e-8));
+    CHECK(plant->state().q[0] == Approx(xc - B / (J + B) * r).epsilon(0).margin(1e-8));
+    CHECK(events == 0);  // nothing to stick on
+  }
+}
