@@ -263,3 +263,53 @@ TEST_CASE("rrr_model simulate --flexible refuses missing and misplaced parameter
   check_usage_error(base + "--flexible --stiffness 1,2 --motor-inertia 1,1,1", "--stiffness expects 3");
   check_usage_error(base + "--flexible --stiffness 1,0,3 --motor-inertia 1,1,1", "stiffness[1]");
 }
+
+TEST_CASE("simulate with stick-slip friction reports the stop of a sliding joint at t* = T ln(1 + b v0 / c)",
+          "[cli]") {
+  // The RRR's tool roll q3 is decoupled (M33 = I3 = 0.005 kg m^2, no gravity
+  // on it) while joints 1 and 2 are held by a 100 N m Coulomb level. Sliding
+  // from v0 = 1 rad/s under b = 0.002 N m s/rad, c = 0.003 N m: J v' = -b v - c
+  // stops at t* = T ln(1 + b v0 / c) = 1.2770641 s (T = J / b = 2.5 s) and
+  // sticks there, at q3* = T (v0 + c / b) (1 - e^(-t*/T)) - (c / b) t*.
+  const double J = 0.005, b = 0.002, c = 0.003, v0 = 1.0, T = J / b;
+  const double t_stop = T * std::log(1 + b * v0 / c);
+  const double q_stop = T * (v0 + c / b) * (1 - std::exp(-t_stop / T)) - c / b * t_stop;
+  const std::string args =
+      "simulate --q 0.2,0.3,0 --qd 0,0,1 --tau 0,0,0 --duration 2 --friction stick_slip --viscous 0,0,0.002 "
+      "--coulomb 100,100,0.003";
+  for (const std::string integrator : {"cvode-adams", "rk4"}) {
+    INFO(integrator);
+    const Run r = run_model(args + " --integrator " + integrator);
+    REQUIRE(r.exit_code == 0);
+    const json out = json::parse(r.out);
+    const json& fr = out.at("friction");
+    CHECK(fr.at("sticks") == 1);
+    CHECK(fr.at("breakaways") == 0);
+    CHECK(fr.at("unlogged") == 0);
+    REQUIRE(fr.at("events").size() == 1u);
+    const json& e = fr.at("events")[0];
+    CHECK(e.at("joint") == 2);
+    CHECK(e.at("kind") == "stick");
+    CHECK(e.at("direction") == 1);
+    if (integrator == "rk4") {
+      // RK4 sees the stop at the end of the 1 ms tick in which v changed sign.
+      CHECK(e.at("t").get<double>() == Approx(std::ceil(t_stop * 1e3) * 1e-3).margin(1e-12));
+    } else {
+      // Located by root finding: measured 2.4e-9 s from t*, bound 1e-8 s.
+      CHECK(e.at("t").get<double>() == Approx(t_stop).epsilon(0).margin(1e-8));
+      CHECK(out.at("q")[2].get<double>() == Approx(q_stop).epsilon(0).margin(1e-8));
+    }
+    CHECK(out.at("qd")[2] == 0.0);
+    CHECK(out.at("q")[0] == 0.2);  // joints 1 and 2 held
+  }
+  // Friction parameters without a model, and unknown models, are refused by name.
+  const Run bare = run_model("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 1 --viscous 1,1,1");
+  CHECK(bare.exit_code == 2);
+  CHECK(bare.err.find("need --friction") != std::string::npos);
+  const Run unknown = run_model("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 1 --friction sticky");
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.err.find("--friction: unknown 'sticky'") != std::string::npos);
+  const Run bad = run_model("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 1 --friction smooth --coulomb 1,-1,1");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("coulomb_positive[1]") != std::string::npos);
+}

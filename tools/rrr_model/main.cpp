@@ -10,6 +10,8 @@
 //                      [--params FILE | --no-motor-inertia] [--every N] [--rtol R] [--atol A]
 //                      [--flexible --stiffness (n) [--joint-damping (n)] [--motor-inertia (n)]
 //                       [--theta (n)] [--thetad (n)]]
+//                      [--friction none|smooth|stick_slip [--viscous (n)] [--coulomb (n) |
+//                       --coulomb-positive (n) --coulomb-negative (n)] [--static-ratio S] [--smooth-velocity V]]
 //                      (n = 3 for the RRR arm, 6 for the PUMA 560)
 //   rrr_model --help, rrr_model COMMAND --help
 //
@@ -92,6 +94,9 @@ struct Flags {
   double duration = 0, dt = 0.001;
   long every = 0;
   double rtol = -1, atol = -1;
+  // simulate: plant friction (joint_friction.hpp)
+  std::string friction, viscous, coulomb, coulomb_positive, coulomb_negative;
+  double static_ratio = -1, smooth_velocity = -1;
 };
 
 json command_fk(const Flags& f) {
@@ -212,6 +217,39 @@ rrr::PlantOptions plant_options(const Flags& f, int n) {
   return o;
 }
 
+// --friction and its parameters (joint_friction.hpp), on the joints (rigid)
+// or the motors (--flexible); per-joint lists default to zeros.
+void friction_options(const Flags& f, int n, rrr::JointFriction& out) {
+  const bool any = !f.viscous.empty() || !f.coulomb.empty() || !f.coulomb_positive.empty() ||
+                   !f.coulomb_negative.empty() || f.static_ratio >= 0 || f.smooth_velocity >= 0;
+  if (f.friction.empty() || f.friction == "none") {
+    if (any) {
+      throw UsageError("--viscous, --coulomb, --coulomb-positive, --coulomb-negative, --static-ratio and "
+                       "--smooth-velocity need --friction smooth or stick_slip");
+    }
+    return;
+  }
+  const auto model = rrr::parse_friction_model(f.friction);
+  if (!model) throw UsageError("--friction: unknown '" + f.friction + "' (none, smooth, stick_slip)");
+  if (!f.coulomb.empty() && (!f.coulomb_positive.empty() || !f.coulomb_negative.empty())) {
+    throw UsageError("--coulomb sets both directions: not with --coulomb-positive or --coulomb-negative");
+  }
+  rrr::JointFriction fr;
+  fr.model = *model;
+  fr.viscous = f.viscous.empty() ? rrr::JointVector::Zero(n) : joints(f.viscous, n, "--viscous");
+  const rrr::JointVector zero = rrr::JointVector::Zero(n);
+  if (!f.coulomb.empty()) {
+    fr.coulomb_positive = fr.coulomb_negative = joints(f.coulomb, n, "--coulomb");
+  } else {
+    fr.coulomb_positive = f.coulomb_positive.empty() ? zero : joints(f.coulomb_positive, n, "--coulomb-positive");
+    fr.coulomb_negative = f.coulomb_negative.empty() ? zero : joints(f.coulomb_negative, n, "--coulomb-negative");
+  }
+  if (f.static_ratio >= 0) fr.static_ratio = f.static_ratio;
+  if (f.smooth_velocity >= 0) fr.smooth_velocity = f.smooth_velocity;
+  if (auto err = rrr::validate(fr, n)) throw UsageError("--friction: " + *err);
+  out = fr;
+}
+
 // The arm --robot names: the RRR arm (--params) or the PUMA 560 (--no-motor-inertia).
 std::unique_ptr<rrr::ArmModel> arm_model(const Flags& f) {
   if (f.robot.empty() || f.robot == "rrr") {
@@ -232,7 +270,8 @@ std::unique_ptr<rrr::ArmModel> arm_model(const Flags& f) {
 json command_simulate(const Flags& f) {
   const std::unique_ptr<rrr::ArmModel> arm = arm_model(f);
   const int n = arm->dof();
-  const rrr::PlantOptions options = plant_options(f, n);
+  rrr::PlantOptions options = plant_options(f, n);
+  friction_options(f, n, options.friction);
   rrr::PlantState x0(joints(f.q, n, "--q"), joints(f.qd, n, "--qd"));
   // The motors start where the links are unless given.
   if (!f.theta.empty()) x0.theta = joints(f.theta, n, "--theta");
@@ -271,12 +310,26 @@ json command_simulate(const Flags& f) {
 
   json samples = json::array();
   long steps = 0, rhs_evals = 0;
+  // Stick-slip events: counted exactly; their times from each tick's log
+  // (the first StepStats::kEventLog of a tick; "unlogged" counts the rest).
+  long sticks = 0, breakaways = 0, unlogged = 0;
+  json events = json::array();
   if (every) samples.push_back(sample_json(*plant, options, steps, rhs_evals));
   for (long k = 0; k < ticks; ++k) {
     const rrr::JointVector& tau = tau_rows.size() == 1 ? tau_rows[0] : tau_rows[k];
     const rrr::StepResult r = plant->step_to(tau, static_cast<double>(k + 1) * dt);
     steps += r.stats.steps;
     rhs_evals += r.stats.rhs_evals;
+    sticks += r.stats.sticks;
+    breakaways += r.stats.breakaways;
+    unlogged += r.stats.events - r.stats.logged;
+    for (int e = 0; e < r.stats.logged; ++e) {
+      const rrr::FrictionEvent& ev = r.stats.event_log[e];
+      events.push_back({{"t", ev.t},
+                        {"joint", ev.joint},
+                        {"kind", ev.kind == rrr::FrictionEvent::kStick ? "stick" : "breakaway"},
+                        {"direction", ev.direction}});
+    }
     if (!r.ok) {
       throw std::runtime_error("integration failed at t = " + std::to_string(plant->time()) + " s: " +
                                rrr::plant_flag_name(settings.method, r.flag));
@@ -286,7 +339,12 @@ json command_simulate(const Flags& f) {
     }
     if (every && ((k + 1) % every == 0 || k + 1 == ticks)) samples.push_back(sample_json(*plant, options, steps, rhs_evals));
   }
-  return every ? samples : sample_json(*plant, options, steps, rhs_evals);
+  json out = every ? samples : sample_json(*plant, options, steps, rhs_evals);
+  if (options.friction.model == rrr::FrictionModel::kStickSlip) {
+    json& last = every ? out.back() : out;
+    last["friction"] = {{"sticks", sticks}, {"breakaways", breakaways}, {"events", events}, {"unlogged", unlogged}};
+  }
+  return out;
 }
 
 // CLI11's number check, plus finiteness (it accepts "nan" and "inf").
@@ -349,6 +407,18 @@ int main(int argc, char** argv) {
                   "B, kg m^2, one per joint (RRR: required; PUMA 560: default G^2 Jm, taken out of M)");
   sim->add_option("--theta", f.theta, "initial motor angles, rad (default: --q)");
   sim->add_option("--thetad", f.thetad, "initial motor rates, rad/s (default: --qd)");
+  sim->add_option("--friction", f.friction,
+                  "plant friction on the joints (on the motors with --flexible): none (default) | smooth | "
+                  "stick_slip; stick_slip adds \"friction\": {sticks, breakaways, events: [{t s, joint, kind, "
+                  "direction}]} to the (last) sample");
+  sim->add_option("--viscous", f.viscous, "b, N m s/rad, one per joint (default 0)");
+  sim->add_option("--coulomb", f.coulomb, "Coulomb level both ways, N m, one per joint (default 0)");
+  sim->add_option("--coulomb-positive", f.coulomb_positive, "c+, N m, while moving positive, one per joint");
+  sim->add_option("--coulomb-negative", f.coulomb_negative, "c-, N m (a magnitude), while moving negative");
+  sim->add_option("--static-ratio", f.static_ratio, "breakaway level / Coulomb level, in [1, 100] (default 1)")
+      ->check(kFinite);
+  sim->add_option("--smooth-velocity", f.smooth_velocity, "v_eps of the smooth model, rad/s (default 1e-3)")
+      ->check(kFinite);
   // CLI11 says only "A subcommand is required" for these; name the commands.
   const std::string first = argc > 1 ? argv[1] : "";
   bool known = false;
