@@ -2,6 +2,8 @@
 // stick-slip, against closed-form answers for one joint and statics for the arm.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cvode/cvode.h>
+#include <vector>
 
 #include "core/plant.hpp"
 #include "core/puma560_arm.hpp"
@@ -173,13 +175,18 @@ TEST_CASE("the RRR arm at rest holds while gravity is within the elbow's breakaw
   CHECK(falls->friction_mode(0) == 0);
 }
 
-TEST_CASE("the PUMA 560 friction is the Toolbox's motor-side table reflected through the gears", "[friction]") {
+TEST_CASE("the PUMA 560 friction is the Toolbox's motor-side table reflected through the gears, swapped where G < 0", "[friction]") {
   const JointFriction f = puma560_friction();
-  // |G| Tc+ and G^2 B from Corke and Armstrong-Helouvry (1994), typed in:
-  // joint 1: 62.6111 x 0.395, 62.6111 x 0.435, 62.6111^2 x 1.48e-3.
-  CHECK(f.coulomb_positive[0] == Approx(24.7314).epsilon(1e-5));
-  CHECK(f.coulomb_negative[0] == Approx(27.2358).epsilon(1e-5));
+  // |G| Tc and G^2 B from Corke and Armstrong-Helouvry (1994), typed in.
+  // Joint 1 has G = -62.6111: moving positive, its motor turns negative and
+  // meets Tc- = -0.435, so c+ = 62.6111 x 0.435 and c- = 62.6111 x 0.395.
+  CHECK(f.coulomb_positive[0] == Approx(27.2358).epsilon(1e-5));
+  CHECK(f.coulomb_negative[0] == Approx(24.7314).epsilon(1e-5));
   CHECK(f.viscous[0] == Approx(5.80180).epsilon(1e-5));
+  // Joint 3, G = -53.7063: c+ = 53.7063 x 0.105, c- = 53.7063 x 0.132.
+  CHECK(f.coulomb_positive[2] == Approx(5.63916).epsilon(1e-5));
+  CHECK(f.coulomb_negative[2] == Approx(7.08923).epsilon(1e-5));
+  CHECK(f.viscous[2] == Approx(3.98042).epsilon(1e-5));
   // joint 2: 107.815 x 0.126, x 0.071, 107.815^2 x 0.817e-3.
   CHECK(f.coulomb_positive[1] == Approx(13.5847).epsilon(1e-5));
   CHECK(f.coulomb_negative[1] == Approx(7.65487).epsilon(1e-5));
@@ -204,4 +211,160 @@ TEST_CASE("bad friction options are refused naming the field", "[friction]") {
                     Catch::Contains("friction.viscous: 2 entries for 1 joints"));
   CHECK(parse_friction_model("stick_slip") == FrictionModel::kStickSlip);
   CHECK_FALSE(parse_friction_model("stickslip"));
+}
+
+namespace {
+
+// One flexible joint: a heavy link (a flywheel turning at v0) pulls a light
+// motor with stick-slip friction through a stiff spring, the classic
+// spring-driven stick-slip oscillator. Stuck, the spring's torque on the
+// motor K (q - theta) grows at K v0 until it passes the breakaway s c; the
+// motor then slips, rings at sqrt(K / B) and sticks again: a stick and a
+// breakaway every 2 (s - 1) c / (K v0) + ~pi sqrt(B / K) s, here ~33 us
+// (K = 1e6 N m/rad, B = 1e-6 kg m^2, c = 0.3 N m, s = 1.5, v0 = 0.01 rad/s),
+// so ~60 events per 1 ms tick, each a restart of CVODE.
+struct Chatter {
+  PlantOptions options;
+  PlantState x0{1};
+  Chatter() {
+    options.friction.model = FrictionModel::kStickSlip;
+    options.friction.coulomb_positive = options.friction.coulomb_negative = joints({kC});
+    options.friction.static_ratio = 1.5;
+    options.flexible = true;
+    options.joints.stiffness = joints({1e6});
+    options.joints.damping = joints({0.0});
+    options.joints.motor_inertia = joints({1e-6});
+    x0.qd = joints({0.01});
+    x0.thetad = joints({0.0});
+  }
+};
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("a sinusoid above breakaway gives two breakaways and two sticks per period, on every integrator",
+                       "[friction]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // tau = A sin(w t), held over each 1 ms tick from its start. With a large
+  // viscous b the joint follows quasi-statically (T = J / b = 0.1 s): it
+  // breaks away where |tau| first exceeds s c = 0.45 N m, slides, and comes
+  // to rest as |tau| falls back towards c = 0.3 N m < s c, so it sticks:
+  // per period one breakaway and one stick in each direction.
+  const double A = 0.6, w = 2 * M_PI * 1.0, b = 5.0;
+  PlantOptions o = stick_slip(1.5);
+  o.friction.viscous = joints({b});
+  auto plant = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), o);
+  long sticks = 0, breakaways = 0;
+  std::vector<FrictionEvent> log;
+  const int periods = 3, ticks = periods * 1000;
+  for (int k = 1; k <= ticks; ++k) {
+    const double tau = A * std::sin(w * (k - 1) * 1e-3);
+    const StepResult r = plant->step_to(JointVector::Constant(1, tau), k * 1e-3);
+    REQUIRE(r.ok);
+    sticks += r.stats.sticks;
+    breakaways += r.stats.breakaways;
+    CHECK(r.stats.events == r.stats.sticks + r.stats.breakaways);
+    REQUIRE(r.stats.logged == r.stats.events);  // at most one per tick here
+    for (int e = 0; e < r.stats.logged; ++e) log.push_back(r.stats.event_log[e]);
+  }
+  INFO(integrator_method_name(method));
+  CHECK(breakaways == 2 * periods);
+  CHECK(sticks == 2 * periods);
+  // The breakaways fall on tick boundaries: the first t_k with |A sin(w t_k)|
+  // > s c in each half period, t = (asin(s c / A) + j pi) / w rounded up to the ms.
+  REQUIRE(log.size() == 4u * periods);
+  const double t_first = std::asin(0.45 / A) / w;  // 0.1350 s
+  for (int j = 0; j < 2 * periods; ++j) {
+    const FrictionEvent& br = log[2 * j];
+    const FrictionEvent& st = log[2 * j + 1];
+    CHECK(br.kind == FrictionEvent::kBreakaway);
+    CHECK(br.direction == (j % 2 == 0 ? 1 : -1));
+    CHECK(br.t == Approx(std::ceil((t_first + j * 0.5) * 1e3) * 1e-3).margin(1e-12));
+    CHECK(st.kind == FrictionEvent::kStick);
+    CHECK(st.direction == br.direction);
+    // It sticks before the next breakaway, where |tau| < s c holds it.
+    CHECK(st.t > br.t);
+    CHECK(st.t < (t_first + (j + 1) * 0.5));
+    CHECK(std::abs(A * std::sin(w * st.t)) < 0.45);
+  }
+  CHECK(plant->friction_mode(0) == 0);
+}
+
+TEST_CASE("the step budget bounds a tick's total work across restarts at events", "[friction]") {
+  const Chatter c;
+  IntegratorSettings s = settings_for(IntegratorMethod::kCvodeAdams);
+  s.max_steps_per_tick = 500;
+  auto plant = make_plant(OneJointArm(100.0), s, 0.0, c.x0, c.options);
+  // The chatter needs more than 500 steps in its first 1 ms tick (measured:
+  // see the WARN); each restart's CVode() call alone needs fewer.
+  const StepResult r = plant->step_to(JointVector::Zero(1), 1e-3);
+  WARN("chatter tick: ok " << r.ok << ", " << plant_flag_name(s.method, r.flag) << ", " << r.stats.steps
+                           << " steps, " << r.stats.events << " events, " << r.stats.restarts << " restarts");
+  CHECK_FALSE(r.ok);
+  CHECK(r.flag == CV_TOO_MUCH_WORK);
+  CHECK(r.stats.steps <= 500);
+  CHECK(r.stats.restarts > 1);  // it did restart within the tick
+  CHECK(plant->time() == 0.0);  // the state stays at the last good sample
+  CHECK(plant->state().q[0] == 0.0);
+  // With a larger budget the same tick completes and counts its events.
+  s.max_steps_per_tick = 1000000;
+  auto roomy = make_plant(OneJointArm(100.0), s, 0.0, c.x0, c.options);
+  const StepResult ok = roomy->step_to(JointVector::Zero(1), 1e-3);
+  WARN("roomy: " << ok.stats.steps << " steps, " << ok.stats.events << " events");
+  CHECK(ok.ok);
+  CHECK(ok.stats.steps > 500);
+  CHECK(ok.stats.events > 10);
+}
+
+TEST_CASE("more than 1000 friction restarts in one tick end it with TOO_MANY_FRICTION_EVENTS", "[friction]") {
+  const Chatter c;
+  IntegratorSettings s = settings_for(IntegratorMethod::kCvodeAdams);
+  s.max_steps_per_tick = 100000000;  // the event cap, not the step budget, must end it
+  auto plant = make_plant(OneJointArm(100.0), s, 0.0, c.x0, c.options);
+  // ~33 us per stick-slip cycle: a 0.1 s "tick" holds ~3000 of them.
+  const StepResult r = plant->step_to(JointVector::Zero(1), 0.1);
+  WARN("long tick: " << r.stats.restarts << " restarts, " << r.stats.steps << " steps, reached " << r.stats.reached);
+  CHECK_FALSE(r.ok);
+  CHECK(r.flag == kTooManyFrictionEvents);
+  CHECK(plant_flag_name(s.method, r.flag) == "TOO_MANY_FRICTION_EVENTS");
+  CHECK(r.stats.restarts == kMaxFrictionRestartsPerTick + 1);
+  CHECK(r.stats.reached < 0.1);
+  CHECK(plant->time() == 0.0);
+}
+
+TEST_CASE("a motor without Coulomb friction under the stick-slip model is never held by zero breakaway",
+          "[friction]") {
+  // One flexible joint, link J turning at v0, motor B at rest, spring K, no
+  // damping, no torque: the spring's torque on the motor starts at exactly
+  // zero and grows. With c+ = c- = 0 (and b = 0) the motor is free: the
+  // stretch r = theta - q obeys mu r'' + K r = 0, r(0) = 0, r'(0) = -v0, so
+  // r = -(v0 / wn) sin(wn t), wn = sqrt(K / mu), mu = J B / (J + B), and the
+  // centre of inertia moves at J v0 / (J + B): theta = x_c + J r / (J + B).
+  const double J = 1.0, B = 0.01, K = 100.0, v0 = 1.0;
+  PlantOptions o;
+  o.friction.model = FrictionModel::kStickSlip;
+  o.friction.static_ratio = 1.5;
+  o.flexible = true;
+  o.joints.stiffness = joints({K});
+  o.joints.damping = joints({0.0});
+  o.joints.motor_inertia = joints({B});
+  PlantState x0(1);
+  x0.qd = joints({v0});
+  x0.thetad = joints({0.0});
+  for (int M = 0; M <= 2; ++M) {
+    const auto method = static_cast<IntegratorMethod>(M);
+    auto plant = make_plant(OneJointArm(J), settings_for(method, 10), 0.0, x0, o);
+    long events = 0;
+    for (int k = 1; k <= 100; ++k) {
+      const StepResult r = plant->step_to(JointVector::Zero(1), k * 1e-3);
+      REQUIRE(r.ok);
+      events += r.stats.events;
+    }
+    const double t = 0.1, mu = J * B / (J + B), wn = std::sqrt(K / mu);
+    const double r = -(v0 / wn) * std::sin(wn * t), xc = J * v0 / (J + B) * t;
+    INFO(integrator_method_name(method));
+    // Margins: CVODE's 1e-11 tolerance, RK4 x10 substeps' (wn h)^4 error (measured < 1e-9 rad).
+    CHECK(plant->state().theta[0] == Approx(xc + J / (J + B) * r).epsilon(0).margin(1e-8));
+    CHECK(plant->state().q[0] == Approx(xc - B / (J + B) * r).epsilon(0).margin(1e-8));
+    CHECK(events == 0);  // nothing to stick on
+  }
 }
