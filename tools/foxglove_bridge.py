@@ -6,24 +6,42 @@ slows the loop) and serves them on a Foxglove WebSocket server
 
 Topics, all JSON with JSON Schemas:
   /joint_state     every arm_state_t (batches expanded), or every Nth with --every
-  /tracking_error  {t, tick, error[] (rad), max_abs_error (rad)}, per published state
+  /tracking_error  {t, tick, error[]: q_des - q_true (the true error, rad),
+                   error_measured[]: q_des - q (what the controller sees, rad),
+                   max_abs_error: max |q_des - q_true| (rad)}, per published state
   /timing          every loop_timing_t (microseconds)
   /status          every status_t
-  /arm             a foxglove.SceneUpdate at --scene-hz (30 by default): the arm
-                   as a line strip through its joints (spheres) by forward
-                   kinematics, frame "base"; the PUMA 560 from the seed's DH
-                   table, the RRR arm in its vertical plane (--l2, --l3, m)
+  /arm             a foxglove.SceneUpdate at --scene-hz (30 by default), frame
+                   "base", by forward kinematics (the PUMA 560 from the seed's
+                   DH table, the RRR arm in its vertical plane, --l2, --l3, m):
+                   entity "arm", the true arm (q_true; its last point is the
+                   tool, the message's tip_position), a thick line strip
+                   through its joints (spheres); entity "arm_measured", the arm
+                   at the measured q, a thin blue line, while q differs from
+                   q_true (deleted while they are equal)
 
   foxglove_bridge.py [--lcm-url URL] [--host 127.0.0.1] [--port 8765]
                      [--every N] [--scene-hz 30] [--duration S] [--l2 0.4 --l3 0.35]
+                     [--backlog 30000]
 
 Without --lcm-url it uses LCM_DEFAULT_URL (and refuses to start without one,
 so it never joins the default multicast group on its own). With --duration it
-stops by itself and prints what it received and served.
+stops by itself; SIGINT or SIGTERM stop it too. On exit it prints what it
+received and served, and its loss counted against the sender's: the states
+received of the final status's telemetry_published (received + lost ==
+published).
+
+Nothing is dropped silently inside the bridge: its LCM subscriptions queue up
+to 100,000 messages (LCM's default of 30 drops the moment the bridge stalls
+15 ms at 2,000 messages/s), and the server keeps up to --backlog messages per
+client (foxglove-sdk drops a client's oldest data message beyond it; the
+default of 30,000 is 10 s of a 1 kHz run's three plot topics).
 """
 import argparse
 import math
 import os
+import select
+import signal
 import sys
 import time
 
@@ -33,8 +51,11 @@ from rrr_tools.lcm_json import field_comments, json_schema, to_plain
 ERROR_SCHEMA = {"type": "object", "title": "rrr.tracking_error", "properties": {
     "t": {"type": "number", "description": "sample time, s"},
     "tick": {"type": "integer"},
-    "error": {"type": "array", "items": {"type": ["number", "null"]}, "description": "q_des - q per joint, rad"},
-    "max_abs_error": {"type": ["number", "null"], "description": "largest |q_des - q| over the joints, rad"}}}
+    "error": {"type": "array", "items": {"type": ["number", "null"]},
+              "description": "true tracking error q_des - q_true per joint, rad"},
+    "error_measured": {"type": "array", "items": {"type": ["number", "null"]},
+                       "description": "measured tracking error q_des - q per joint (what the controller sees), rad"},
+    "max_abs_error": {"type": ["number", "null"], "description": "largest |q_des - q_true| over the joints, rad"}}}
 # The part of foxglove.SceneUpdate this bridge writes (Foxglove's 3-D panel
 # knows the schema by its name; JSON encoding).
 _XYZ = {"type": "object", "properties": {k: {"type": "number"} for k in "xyz"}}
@@ -60,17 +81,34 @@ def arm_points(q, l2, l3):
 
 
 def scene_update(state, l2, l3):
-    pts = [{"x": p[0], "y": p[1], "z": p[2]} for p in arm_points(state.q, l2, l3)]
+    """The true arm (entity "arm", from q_true: its tool is the message's
+    tip_position) and, while the measured q differs from it, the arm the
+    controller sees (entity "arm_measured", from q); else a deletion of it."""
     stamp = {"sec": int(state.utime // 1_000_000), "nsec": int(state.utime % 1_000_000) * 1000}
     ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
-    return {"deletions": [], "entities": [{
-        "timestamp": stamp, "frame_id": "base", "id": "arm", "lifetime": {"sec": 0, "nsec": 0},
-        "frame_locked": False, "metadata": [{"key": "tick", "value": str(state.tick)}],
-        "lines": [{"type": 0, "pose": ident, "thickness": 0.03, "scale_invariant": False, "points": pts,
-                   "color": {"r": 1.0, "g": 0.5, "b": 0.05, "a": 1.0}, "colors": [], "indices": []}],
-        "spheres": [{"pose": {"position": p, "orientation": ident["orientation"]},
-                     "size": {"x": 0.05, "y": 0.05, "z": 0.05}, "color": {"r": 0.2, "g": 0.4, "b": 0.8, "a": 1.0}}
-                    for p in pts]}]}
+
+    def entity(ident_name, q, what, thickness, line_rgba, sphere_rgba, sphere_size):
+        pts = [{"x": p[0], "y": p[1], "z": p[2]} for p in arm_points(q, l2, l3)]
+        rgba = dict(zip("rgba", line_rgba, strict=True))
+        return {
+            "timestamp": stamp, "frame_id": "base", "id": ident_name, "lifetime": {"sec": 0, "nsec": 0},
+            "frame_locked": False,
+            "metadata": [{"key": "tick", "value": str(state.tick)}, {"key": "joint_angles", "value": what}],
+            "lines": [{"type": 0, "pose": ident, "thickness": thickness, "scale_invariant": False, "points": pts,
+                       "color": rgba, "colors": [], "indices": []}],
+            "spheres": [{"pose": {"position": p, "orientation": ident["orientation"]},
+                         "size": {"x": sphere_size, "y": sphere_size, "z": sphere_size},
+                         "color": dict(zip("rgba", sphere_rgba, strict=True))} for p in pts]}
+
+    entities = [entity("arm", state.q_true, "q_true (the plant's true angles)", 0.03,
+                       (1.0, 0.5, 0.05, 1.0), (0.2, 0.4, 0.8, 1.0), 0.05)]
+    deletions = []
+    if list(state.q) != list(state.q_true):
+        entities.append(entity("arm_measured", state.q, "q (measured: what the controller sees)", 0.01,
+                               (0.1, 0.6, 1.0, 0.8), (0.1, 0.6, 1.0, 0.8), 0.025))
+    else:
+        deletions.append({"timestamp": stamp, "type": 0, "id": "arm_measured"})  # 0: MATCHING_ID
+    return {"deletions": deletions, "entities": entities}
 
 
 def main():
@@ -88,9 +126,11 @@ def main():
     ap.add_argument("--timing-channel", default="RRR_TIMING")
     ap.add_argument("--status-channel", default="RRR_STATUS")
     ap.add_argument("--types-path", default=None)
+    ap.add_argument("--backlog", type=int, default=30000,
+                    help="messages the server keeps per client before it drops the oldest (foxglove-sdk)")
     a = ap.parse_args()
-    if a.every < 1 or not a.scene_hz > 0 or not 0 < a.port < 65536:
-        ap.error("--every must be >= 1, --scene-hz > 0, --port 1..65535")
+    if a.every < 1 or not a.scene_hz > 0 or not 0 < a.port < 65536 or a.backlog < 1:
+        ap.error("--every must be >= 1, --scene-hz > 0, --port 1..65535, --backlog >= 1")
     url = a.lcm_url or os.environ.get("LCM_DEFAULT_URL")
     if not url:
         sys.exit("error: no LCM URL: pass --lcm-url or set LCM_DEFAULT_URL (use tools/netns_run.sh on a shared host)")
@@ -99,7 +139,7 @@ def main():
     import lcm
 
     comments = field_comments()
-    server = foxglove.start_server(host=a.host, port=a.port, name="rrr_control")
+    server = foxglove.start_server(host=a.host, port=a.port, name="rrr_control", message_backlog_size=a.backlog)
     chans = {
         "joint_state": foxglove.Channel("/joint_state", message_encoding="json",
                                         schema=json_schema(rrr_msgs.arm_state_t, comments)),
@@ -113,15 +153,19 @@ def main():
     served = dict.fromkeys(chans, 0)
     received = {"states": 0, "timing": 0, "status": 0, "undecodable": 0}
     last_scene = [0.0]
+    final = [None]  # the sender's final status (mode STOPPED or later): its telemetry_published
 
     def on_state(s):
         received["states"] += 1
         now_ns = time.time_ns()
         if (received["states"] - 1) % a.every == 0:
             chans["joint_state"].log(to_plain(s), log_time=now_ns)
+            # s.error is q_des - q_true (the loop's); the measured one, q_des - q, in double as the loop would.
             err = [None if not math.isfinite(e) else e for e in s.error]
+            err_measured = [d - q for d, q in zip(s.q_des, s.q, strict=True)]
+            err_measured = [None if not math.isfinite(e) else e for e in err_measured]
             finite = [abs(e) for e in err if e is not None]
-            chans["tracking_error"].log({"t": s.t, "tick": s.tick, "error": err,
+            chans["tracking_error"].log({"t": s.t, "tick": s.tick, "error": err, "error_measured": err_measured,
                                          "max_abs_error": max(finite) if finite else None}, log_time=now_ns)
             served["joint_state"] += 1
             served["tracking_error"] += 1
@@ -153,23 +197,40 @@ def main():
                 received[key] += 1
                 chans[key].log(to_plain(m))
                 served[key] += 1
+                if key == "status" and m.mode >= rrr_msgs.status_t.STOPPED and final[0] is None:
+                    final[0] = m
 
     passthrough = {a.timing_channel: ("timing", rrr_msgs.loop_timing_t),
                    a.status_channel: ("status", rrr_msgs.status_t)}
 
     lc = lcm.LCM(url)
     for ch in (a.state_channel, a.batch_channel, a.timing_channel, a.status_channel):
-        lc.subscribe(ch, on_lcm)
+        lc.subscribe(ch, on_lcm).set_queue_capacity(100000)
     print(f"foxglove_bridge: serving ws://{a.host}:{server.port} from {url}", flush=True)
     start = time.monotonic()
+    stop = [False]
+
+    def on_signal(_sig, _frame):  # SIGINT or SIGTERM: stop and report (also when started in the background,
+        stop[0] = True             # where a shell ignores SIGINT)
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
     try:
-        while a.duration is None or time.monotonic() - start < a.duration:
-            lc.handle_timeout(50)
-    except KeyboardInterrupt:
-        pass
+        while not stop[0] and (a.duration is None or time.monotonic() - start < a.duration):
+            # select (which Python retries after a signal, having run its handler),
+            # not handle_timeout (which raises OSError when a signal interrupts it)
+            if select.select([lc.fileno()], [], [], 0.05)[0]:
+                lc.handle()
     finally:
         server.stop()
     print(f"foxglove_bridge: received {received}; served {served}", flush=True)
+    f = final[0]
+    if f is None:
+        print(f"foxglove_bridge: {received['states']} states received; the sender's final status did not come, "
+              "so its loss is not known", flush=True)
+    else:
+        print(f"foxglove_bridge: received {received['states']} of {f.telemetry_published} states published, "
+              f"{f.telemetry_published - received['states']} lost before the bridge", flush=True)
 
 
 if __name__ == "__main__":
