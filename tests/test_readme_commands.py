@@ -6,6 +6,10 @@ build tree's, so what a command writes under build/ stays in that folder),
 and must exit 0 within the timeout without changing the source tree's
 `git status`. LCM stays off unless a block names a URL: LCM_DEFAULT_URL
 is removed from the commands' environment, as are the tests' own paths.
+A block that reads `out/run.lcmlog` without writing it (the live replay)
+runs in a folder where the block that writes it (LCM's file:// provider)
+ran first; a block that starts with tools/netns_run.sh is skipped only where
+namespaces cannot be made at all (netns_run.sh exits 77).
 Run by CTest through pytest (py_test_readme_commands)."""
 import os
 import subprocess
@@ -75,6 +79,28 @@ def repository_like(folder):
         os.symlink(os.path.join(BUILD, name), os.path.join(folder, "build", name))
 
 
+LOG = "out/run.lcmlog"
+LOG_WRITER = "file://$PWD/out/run.lcmlog?mode=w"
+
+
+def prepare(text, folder, env):
+    """What a block needs before it runs as written: the log it replays
+    (written by the README's own file:// block, in the same folder), and
+    namespaces for a block that runs in one (else a skip, with the reason)."""
+    if text.startswith("tools/netns_run.sh"):
+        r = subprocess.run([os.path.join(ROOT, "tools", "netns_run.sh"), "true"], capture_output=True, text=True)
+        if r.returncode == 77:
+            pytest.skip(f"no network namespaces here: {r.stderr.strip()}")
+    if LOG in text and LOG_WRITER not in text:
+        writers = [(f, n, t) for f, n, t in BLOCKS if LOG_WRITER in t]
+        assert len(writers) == 1, f"{len(writers)} marked blocks write {LOG}, expected 1"
+        f, n, t = writers[0]
+        r = subprocess.run(["bash", "-euo", "pipefail", "-c", t], cwd=folder, env=env,
+                           capture_output=True, text=True, timeout=TIMEOUT_S)
+        assert r.returncode == 0 and os.path.getsize(os.path.join(folder, LOG)) > 0, \
+            f"{f}:{n} (writing {LOG} first): exit {r.returncode}\n{r.stderr[-2000:]}"
+
+
 def test_the_readmes_mark_the_commands_this_test_runs():
     # The blocks of rrr_model and of rrr_control must be found, so that this
     # test cannot pass by finding nothing.
@@ -83,6 +109,8 @@ def test_the_readmes_mark_the_commands_this_test_runs():
     assert os.path.join("controller", "README.md") in files
     commands = "".join(text for _, _, text in BLOCKS)
     assert "build/bin/rrr_model" in commands and "build/bin/rrr_control" in commands
+    # The live replay, and the block that writes the log it replays.
+    assert "plot_run.py --live" in commands and LOG_WRITER in commands
 
 
 @pytest.mark.parametrize(("readme", "line", "text"), BLOCKS, ids=[f"{f}:{n}" for f, n, _ in BLOCKS])
@@ -92,6 +120,7 @@ def test_a_marked_readme_block_runs_as_written(readme, line, text, tmp_path):
     # names one), and no test-only paths (the tools find build/ themselves).
     env = {k: v for k, v in os.environ.items() if k not in ("LCM_DEFAULT_URL", "RRR_LCM_TYPES", "RRR_BUILD_DIR")}
     before = git_status()
+    prepare(text, str(tmp_path), env)
     r = subprocess.run(["bash", "-euo", "pipefail", "-c", text], cwd=tmp_path, env=env,
                        capture_output=True, text=True, timeout=TIMEOUT_S)
     assert r.returncode == 0, (f"{readme}:{line}: exit {r.returncode}\n{text}\n"
