@@ -2,7 +2,9 @@
 
 #include <cvode/cvode.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -100,6 +102,37 @@ std::unique_ptr<Plant> make_plant(const RrrParameters& params, const IntegratorS
                                   const PlantState& x0) {
   if (auto err = validate(params)) throw std::invalid_argument(*err);
   return make_plant(RrrArmModel(params), settings, t0, x0);
+}
+
+PlantAccelerations::PlantAccelerations(const ArmModel& model, const PlantOptions& options) {
+  if (auto err = validate(options, model.dof())) throw std::invalid_argument(*err);
+  dyn_ = std::make_unique<PlantDynamics>(model, options);
+}
+
+PlantAccelerations::~PlantAccelerations() = default;
+
+const ArmModel& PlantAccelerations::model() const noexcept { return dyn_->model(); }
+
+JointVector PlantAccelerations::at_tick_start(const PlantState& x, const JointVector& tau,
+                                              const std::int8_t* modes_before, std::int8_t* modes_at_tk) noexcept {
+  const int n = dyn_->dof();
+  StateVector y(dyn_->size()), ydot(dyn_->size());
+  dyn_->pack(x, y.data());
+  if (!y.allFinite()) {
+    if (modes_at_tk) std::fill(modes_at_tk, modes_at_tk + n, std::int8_t{0});
+    return JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  }
+  if (dyn_->stick_slip()) {
+    // What step_to does first (Rk4Plant, CvodePlant): the new torque, then the modes.
+    dyn_->set_modes(modes_before);
+    dyn_->set_torque(tau);
+    dyn_->update_modes(y.data(), nullptr);
+  }
+  if (modes_at_tk) {
+    for (int i = 0; i < n; ++i) modes_at_tk[i] = static_cast<std::int8_t>(dyn_->mode(i));
+  }
+  dyn_->derivative(y.data(), tau, ydot.data());
+  return ydot.segment(n, n);
 }
 
 std::string plant_flag_name(IntegratorMethod method, int flag) {

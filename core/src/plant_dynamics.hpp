@@ -66,6 +66,11 @@ class PlantDynamics {
   /// Index in y of joint i's friction coordinate (qd_i or thetad_i).
   int velocity_index(int i) const noexcept { return (flexible_ ? 3 * n_ : n_) + i; }
   int mode(int i) const noexcept { return mode_[i]; }
+  /// Sets the modes (n entries: +1, -1, 0) as a plant had them, to evaluate
+  /// its right-hand side elsewhere (PlantAccelerations).
+  void set_modes(const std::int8_t* modes) noexcept {
+    for (int i = 0; i < n_; ++i) mode_[i] = modes[i];
+  }
   /// g_i(y), one per joint: v_i while slipping (a zero is the joint coming to
   /// rest), breakaway - |holding torque| while stuck (a zero is breakaway).
   void root_functions(const double* y, double* g) const noexcept;

@@ -130,6 +130,37 @@ class Plant {
   virtual JointVector acceleration(const PlantState& x, const JointVector& tau) const noexcept = 0;
 };
 
+class PlantDynamics;  // the right-hand side the plants share (core/src/plant_dynamics.hpp)
+
+/// The plant's right-hand side apart from any plant: its own copy of the model
+/// and the options, so that derived telemetry (qdd) is computed off the loop's
+/// thread, exactly as the plant evaluates it. Built at start-up (allocates);
+/// at_tick_start() does not allocate. One per thread.
+class PlantAccelerations {
+ public:
+  /// Throws std::invalid_argument naming the field if the options are invalid.
+  PlantAccelerations(const ArmModel& model, const PlantOptions& options);
+  ~PlantAccelerations();
+  PlantAccelerations(const PlantAccelerations&) = delete;
+  PlantAccelerations& operator=(const PlantAccelerations&) = delete;
+
+  /// qdd (rad/s^2) of the plant's right-hand side at x = x(t_k) under the
+  /// torque tau (N m) applied over [t_k, t_k+1), with the friction modes in
+  /// effect at t_k: `modes_before` (n entries, Plant::friction_mode read just
+  /// before step_to: the modes the previous tick ended with) go through the
+  /// same update the plant makes at a tick's start (a new torque may release a
+  /// stuck joint; a joint at rest may stick). `modes_at_tk` (n entries, may
+  /// be null) receives the modes used. Without stick-slip the modes are
+  /// ignored (all 0). NaN where x is not finite.
+  JointVector at_tick_start(const PlantState& x, const JointVector& tau, const std::int8_t* modes_before,
+                            std::int8_t* modes_at_tk = nullptr) noexcept;
+  /// The model (the plant's link side).
+  const ArmModel& model() const noexcept;
+
+ private:
+  std::unique_ptr<PlantDynamics> dyn_;
+};
+
 /// Creates the plant for `model` (copied) with the given integrator and
 /// options, starting at t0 (s) from x0; an empty x0.q or x0.qd stands for
 /// zeros, and for flexible joints an empty theta or thetad for q or qd.
