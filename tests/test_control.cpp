@@ -151,7 +151,10 @@ TEST_CASE("offline mode gives bit-for-bit the same samples as real time", "[cont
     REQUIRE(b.size() == 600);
     TickSample sa, sb;
     long differing = 0;
+    TickDerivation derive(*c.plant_model(), c.plant_options);  // qdd as the publisher computes it
     while (a.try_pop(sa) && b.try_pop(sb)) {
+      derive.fill(sa);
+      derive.fill(sb);
       const bool same = sa.tick == sb.tick && sa.t == sb.t && std::memcmp(sa.q, sb.q, sizeof sa.q) == 0 &&
                         std::memcmp(sa.qd, sb.qd, sizeof sa.qd) == 0 && std::memcmp(sa.qdd, sb.qdd, sizeof sa.qdd) == 0 &&
                         std::memcmp(sa.q_d, sb.q_d, sizeof sa.q_d) == 0 &&

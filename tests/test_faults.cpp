@@ -148,8 +148,9 @@ TEST_CASE("a safe stop ends with a zero-torque sample and the state one period a
   TickSample s;
   while (ring.try_pop(s)) samples.push_back(s);
   REQUIRE(samples.size() == static_cast<std::size_t>(r.ticks) + 1);
-  const TickSample& last = samples.back();
+  TickSample& last = samples.back();
   const TickSample& before = samples[samples.size() - 2];
+  TickDerivation(*c.plant_model(), c.plant_options).fill(last);  // qdd, as the publisher computes it
   // The fault tick itself was published with its real torque, then the safe stop.
   CHECK_FALSE(before.safe_stop);
   CHECK(before.q[0] <= 0.3);

@@ -81,7 +81,8 @@ TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-
       const TickSample &x = a[i], &y = b[i];
       const bool same = x.tick == y.tick && same_bits(x.q, y.q, 3) && same_bits(x.qd, y.qd, 3) &&
                         same_bits(x.q_true, y.q_true, 3) && same_bits(x.qd_true, y.qd_true, 3) &&
-                        same_bits(x.theta, y.theta, 3) && same_bits(x.tau, y.tau, 3) &&
+                        x.motors == y.motors && same_bits(x.theta, y.theta, x.motors) &&  // theta: flexible only
+                        same_bits(x.tau, y.tau, 3) &&
                         same_bits(x.tau_cmd, y.tau_cmd, 3) && x.steps == y.steps;
       differing += !same;
     }

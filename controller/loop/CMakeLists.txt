@@ -6,6 +6,7 @@ add_library(rrr_loop STATIC
   src/loop_config.cpp
   src/trajectory_config.cpp
   src/control_loop.cpp
+  src/tick_sample.cpp
   src/summary.cpp
   src/realtime_settings.cpp
 )

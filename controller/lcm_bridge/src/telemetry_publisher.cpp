@@ -26,6 +26,7 @@ TelemetryPublisher::TelemetryPublisher(lcm::LCM* lcm, const LoopConfig& config, 
       events_(events),
       counters_(counters),
       trace_(trace),
+      derive_(*config.plant_model(), config.plant_options),
       batch_size_(config.lcm.effective_batch_size(config.rate_hz, config.offline)),
       min_gap_(config.lcm.effective_max_messages_per_s(config.offline) > 0
                    ? std::chrono::duration<double>(1.0 / config.lcm.effective_max_messages_per_s(config.offline))
@@ -104,11 +105,14 @@ void TelemetryPublisher::flush_batch() {
   publish_timing(last_batched_);  // one timing message per state message, a partial last batch too
 }
 
-void TelemetryPublisher::publish_sample(const TickSample& s) {
+void TelemetryPublisher::publish_sample(TickSample& s) {
   last_tick_.store(s.tick);
-  if (trace_) trace_->write(s);
   // The safe-stop sample is always published, whatever the decimation.
-  if (!lcm_ || (s.tick % config_.lcm.publish_every != 0 && !s.safe_stop)) return;
+  const bool publish = lcm_ && (s.tick % config_.lcm.publish_every == 0 || s.safe_stop);
+  // qdd and the tool pose, here rather than on the loop's thread.
+  if (publish || trace_) derive_.fill(s);
+  if (trace_) trace_->write(s);
+  if (!publish) return;
   if (batch_size_ > 1) {
     batch_.samples.push_back(to_state_message(s));
     last_batched_ = s;

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -43,15 +44,21 @@ void copy_joints(double* dst, const JointVector& v) noexcept {
   for (Eigen::Index i = 0; i < v.size(); ++i) dst[i] = v[i];
 }
 
-// The motion part of a sample: the measured and the true state at t_k, qdd
-// under the applied torque (the plant's own right-hand side), the desired
-// motion, both torques, the tip pose and the error q_d - q_true. A
-// non-finite state gets NaN qdd and the base frame as its tip pose.
-void fill_motion(TickSample& s, const Plant& plant, std::int64_t k, double t, std::int64_t utime,
-                 const PlantState& x, const PlantState& measured, const DesiredState& d, const JointVector& tau_cmd,
-                 const JointVector& tau) noexcept {
-  const bool finite = x.q.allFinite() && x.qd.allFinite();
-  const int n = plant.model().dof();
+using FrictionModes = std::array<std::int8_t, kMaxJoints>;
+
+// The plant's friction modes before its step (the previous tick's end): with
+// the state and the torque they determine qdd at t_k (TickDerivation::fill).
+void read_modes(const Plant& plant, int n, bool stick_slip, FrictionModes& modes) noexcept {
+  for (int i = 0; i < n; ++i) modes[i] = stick_slip ? static_cast<std::int8_t>(plant.friction_mode(i)) : 0;
+}
+
+// The motion part of a sample: the measured and the true state at t_k, the
+// friction modes before the step, the desired motion, both torques and the
+// error q_d - q_true. The derived quantities (qdd, tip pose) are computed
+// from these off the loop's thread (TickDerivation::fill).
+void fill_motion(TickSample& s, int n, std::int64_t k, double t, std::int64_t utime, const PlantState& x,
+                 const PlantState& measured, const FrictionModes& modes, const DesiredState& d,
+                 const JointVector& tau_cmd, const JointVector& tau) noexcept {
   s.tick = k;
   s.t = t;
   s.utime = utime;
@@ -65,20 +72,13 @@ void fill_motion(TickSample& s, const Plant& plant, std::int64_t k, double t, st
     copy_joints(s.theta, x.theta);
     copy_joints(s.thetad, x.thetad);
   }
-  copy_joints(s.qdd, finite ? plant.acceleration(x, tau)
-                            : JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN()));
+  for (int i = 0; i < n; ++i) s.friction_modes[i] = modes[i];
   copy_joints(s.q_d, d.q);
   copy_joints(s.qd_d, d.qd);
   copy_joints(s.qdd_d, d.qdd);
   copy_joints(s.tau_cmd, tau_cmd);
   copy_joints(s.tau, tau);
   copy_joints(s.error, d.q - x.q);
-  const TipPose tip = finite ? plant.model().tip_pose(x.q) : TipPose{};
-  for (int i = 0; i < 3; ++i) s.tip_position[i] = tip.position[i];
-  s.tip_orientation[0] = tip.orientation.w();
-  s.tip_orientation[1] = tip.orientation.x();
-  s.tip_orientation[2] = tip.orientation.y();
-  s.tip_orientation[3] = tip.orientation.z();
 }
 
 }  // namespace
@@ -105,6 +105,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
       sensors_(config.sensing, config.dof(), config.period_s()),
       delayed_torque_(JointVector::Zero(config.dof())) {
   validate_loop_config(config_);
+  stick_slip_ = config_.plant_options.friction.model == FrictionModel::kStickSlip;
   plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
   if (config_.controller == ControllerType::kComputedTorque) {
@@ -258,6 +259,8 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       applied = delayed_torque_;
       delayed_torque_ = sat.applied;
     }
+    FrictionModes modes_before;
+    if (telemetry_) read_modes(*plant_, c.dof(), stick_slip_, modes_before);
     const std::int64_t plant_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
     const StepResult step = plant_->step_to(applied, static_cast<double>(k + 1) * period);
     if (c.profile_plant) r.plant.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start));
@@ -300,7 +303,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       TickSample* slot = claim_sample(c.offline);
       if (slot) {
         TickSample& s = *slot;
-        fill_motion(s, *plant_, k, t, (wake / 1000) + epoch_offset_us, truth, x, d, tau_cmd, applied);
+        fill_motion(s, c.dof(), k, t, (wake / 1000) + epoch_offset_us, truth, x, modes_before, d, tau_cmd, applied);
         s.wake_latency_ns = latency_ns;
         s.compute_ns = compute_ns;
         s.overruns = r.overruns;
@@ -375,6 +378,8 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   const std::int64_t wake = now_ns(CLOCK_MONOTONIC);
   const DesiredState d = trajectory_.evaluate(t);
   StepStats stats;
+  FrictionModes modes_before;
+  read_modes(*plant_, config_.dof(), stick_slip_, modes_before);
   if (finite && fault_kind_ != kIntegrator) {
     const StepResult step = plant_->step_to(zero, static_cast<double>(k + 1) * period);
     stats = step.stats;
@@ -393,7 +398,8 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
     return;
   }
   TickSample& s = *slot;
-  fill_motion(s, *plant_, k, t, (wake / 1000) + epoch_offset_us, x, sensors_.measure(x), d, zero, zero);
+  fill_motion(s, config_.dof(), k, t, (wake / 1000) + epoch_offset_us, x, sensors_.measure(x), modes_before, d, zero,
+              zero);
   s.wake_latency_ns = 0.0;
   s.compute_ns = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wake);
   s.overruns = r.overruns;

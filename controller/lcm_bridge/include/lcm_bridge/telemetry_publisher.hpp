@@ -2,7 +2,8 @@
 /// \file telemetry_publisher.hpp
 /// Drains the loop's sample and event rings on its own thread and publishes
 /// arm_state_t (or arm_state_batch_t), loop_timing_t and status_t; writes the
-/// optional trace. Never on the real-time thread.
+/// optional trace. Never on the real-time thread. Computes each sample's
+/// derived fields (qdd, tool pose: TickDerivation) before both.
 ///
 /// Thread contract: start() / finish() / publish_final() from the owning
 /// thread; publish_status() from any thread (LCM's publish is thread-safe).
@@ -42,7 +43,7 @@ class TelemetryPublisher {
 
  private:
   void run();
-  void publish_sample(const TickSample& s);
+  void publish_sample(TickSample& s);  // fills the sample's derived fields
   void flush_batch();
   void publish_timing(const TickSample& s);
   void pace();
@@ -53,6 +54,7 @@ class TelemetryPublisher {
   SpscRing<LoopEvent>& events_;
   BridgeCounters& counters_;
   TraceWriter* trace_;
+  TickDerivation derive_;  // qdd and tool pose from each sample, with this thread's own model
   std::thread thread_;
   std::atomic<bool> done_{false};
   std::atomic<std::int64_t> last_tick_{0};

@@ -8,7 +8,9 @@
 ///   4. plant integrates [t_k, t_{k+1}] with tau held (zero-order hold), or
 ///      with the previous tick's tau when the torque is delayed a tick
 ///   5. checks: finite state and torque, integrator flag, joint limits
-///   6. hands a TickSample to the telemetry ring (never waits in real time)
+///   6. hands a TickSample to the telemetry ring (never waits in real time);
+///      what is derived from the state (qdd, tool pose) is computed by the
+///      consumer (TickDerivation), not on this thread
 /// On any stop other than completion (signal, STOP command, emergency stop,
 /// fault, overruns) the loop's last act is the safe stop: it commands zero
 /// torque, hands that sample over (safe_stop set) and lets the plant run one
@@ -68,6 +70,7 @@ class ControlLoop {
   LimitCheck fault_limit_;
   LoopCommand command_scratch_;  // a member: no 2 kB to construct per tick
   std::int64_t fault_tick_ = -1;
+  bool stick_slip_ = false;  // the plant has friction modes for the samples to carry
 };
 
 }  // namespace rrr

@@ -2,10 +2,16 @@
 /// \file tick_sample.hpp
 /// One tick of the loop as it is handed to telemetry: fixed size, trivially
 /// copyable, filled in place in the ring's slot by the real-time thread.
+///
+/// The loop's thread writes what it has (states, torques, timing) and what
+/// the plant's right-hand side depends on (the friction modes); the derived
+/// quantities (qdd, the tool pose) are computed from those off that thread,
+/// by TickDerivation::fill, the one function the publisher and the trace use.
 
 #include <cstdint>
 
 #include "core/joint_vector.hpp"
+#include "core/plant.hpp"
 
 namespace rrr {
 
@@ -17,20 +23,44 @@ struct TickSample {
   // Joint arrays, entry i for joint i + 1:
   double q[kMaxJoints], qd[kMaxJoints];          ///< measured at t_k: what the controller saw (rad, rad/s)
   double q_true[kMaxJoints], qd_true[kMaxJoints];  ///< the plant's true state at t_k (rad, rad/s)
-  double qdd[kMaxJoints];                        ///< plant's link accelerations at t_k under tau, rad/s^2
+  /// Derived (TickDerivation::fill; not written by the loop): the plant's link
+  /// accelerations at x(t_k) under tau over [t_k, t_k+1) with the friction
+  /// modes in effect at t_k, rad/s^2.
+  double qdd[kMaxJoints];
+  /// Stick-slip modes (+1 / -1 slipping, 0 stuck) the plant held just before
+  /// this tick's step (the previous tick's end); the step's start updates
+  /// them under tau (PlantAccelerations::at_tick_start). 0 without stick-slip.
+  std::int8_t friction_modes[kMaxJoints];
   std::int32_t motors = 0;                       ///< n for flexible joints, else 0
   double theta[kMaxJoints], thetad[kMaxJoints];  ///< true motor angles and rates (flexible), rad, rad/s
   double q_d[kMaxJoints], qd_d[kMaxJoints], qdd_d[kMaxJoints];  ///< desired at t_k (rad, rad/s, rad/s^2)
   double tau_cmd[kMaxJoints], tau[kMaxJoints];  ///< commanded (before saturation) and applied torque, N m
   double error[kMaxJoints];           ///< tracking error q_d - q_true, rad
-  double tip_position[3];             ///< tool frame origin in {0} at t_k, m
-  double tip_orientation[4];          ///< tool frame orientation in {0}, unit quaternion (w, x, y, z)
+  double tip_position[3];             ///< derived (TickDerivation::fill): tool frame origin in {0} at t_k, m
+  double tip_orientation[4];          ///< derived: tool frame orientation in {0}, unit quaternion (w, x, y, z)
   double wake_latency_ns = 0.0;       ///< wake time minus deadline, ns (0 offline)
   double compute_ns = 0.0;            ///< controller + plant + checks, ns
   std::int64_t overruns = 0;          ///< total so far
   std::int64_t dropped = 0;           ///< telemetry samples dropped so far
   std::int32_t steps = 0, rhs_evals = 0;  ///< integrator cost of this tick
   bool safe_stop = false;             ///< the loop's last sample: zero torque after a stop
+};
+
+/// Computes a sample's derived telemetry from its true state, applied torque
+/// and friction modes, with its own copy of the plant's model and options
+/// (never the loop's). Start-up builds it (allocates); fill() does not
+/// allocate. One per consumer thread.
+class TickDerivation {
+ public:
+  /// `plant_model`: the simulated arm (LoopConfig::plant_model()); `options`:
+  /// the plant's (LoopConfig::plant_options).
+  TickDerivation(const ArmModel& plant_model, const PlantOptions& options);
+  /// Fills s.qdd, s.tip_position and s.tip_orientation. A non-finite state
+  /// gets NaN qdd and the base frame as its tip pose.
+  void fill(TickSample& s) noexcept;
+
+ private:
+  PlantAccelerations acc_;
 };
 
 }  // namespace rrr
