@@ -45,7 +45,7 @@ rrr_add_test(test_task_space_goal controller)
 rrr_add_test(test_puma560_ik controller)
 
 # Loop-level tests use the shipped default configuration.
-foreach(t test_control test_control_loop_alloc test_plant_realism)
+foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation)
   if(t STREQUAL "test_control_loop_alloc")
     rrr_add_test(${t} alloc)  # replaces malloc: not under the sanitizers
   else()
