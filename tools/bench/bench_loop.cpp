@@ -4,18 +4,23 @@
 // side (the plant model's forward dynamics) and the share of the plant's
 // time spent in right-hand sides (the rest is the integrator's own work);
 // heap allocations per tick (malloc and operator new are counted in this
-// binary); peak resident memory. Any shipped configuration (--config): the
+// binary); peak resident memory; each tick against an outside anchor, a
+// bare RK4 step of the same arm timed in the same run (tick/anchor). Any shipped configuration (--config): the
 // RRR default, or config/puma560.json.
 //
-//   bench_loop [--repeats N] [--json FILE] [--config FILE]
+//   bench_loop [--repeats N] [--json FILE] [--config FILE]... [--integrator NAME]...
 #include <sys/resource.h>
+#include <time.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <new>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "loop/control_loop.hpp"
 #include "bench_common.hpp"
@@ -24,20 +29,26 @@
 
 using namespace rrr;
 
-int main(int argc, char** argv) {
-  bench::Flags f;
-  f.config = RRR_DEFAULT_CONFIG;
-  CLI::App app{"bench_loop: full tick offline, with allocation counting", "bench_loop"};
-  app.add_option("--repeats", f.repeats, "repetitions (median reported)")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--json", f.json, "write the figures as JSON");
-  app.add_option("--config", f.config, "loop configuration")->capture_default_str();
-  bench::parse_or_exit(app, argc, argv);
-  const int repeats = f.repeats;
-  LoopConfig base = load_loop_config(f.config);
+namespace {
+
+// CPU time of the calling thread, ns.
+double thread_cpu_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
+
+struct Timed {
+  double wall_ns, cpu_ns;  // per call
+};
+
+// Every row of one configuration (one robot): appended to `out`.
+void bench_config(const std::string& path, int repeats, const std::vector<IntegratorMethod>& methods,
+                  nlohmann::json& out) {
+  LoopConfig base = load_loop_config(path);
   base.offline = true;
   base.progress = false;
   base.profile_plant = false;  // the whole tick as in production; the plant is timed in a second run
-  nlohmann::json out = nlohmann::json::array();
   // One right-hand side: the plant model's forward dynamics at states along a swing.
   const std::unique_ptr<ArmModel> arm = base.plant_model();
   const int dof = arm->dof();
@@ -48,11 +59,51 @@ int main(int argc, char** argv) {
     bench::do_not_optimize(arm->forward_dynamics(q, q, q));
   });
   std::printf("%s (%d joints): one right-hand side (forward dynamics) %.1f ns\n", arm->name(), dof, rhs.median);
-  std::printf("%-26s %-9s %11s %8s %8s %10s %8s %10s %10s %12s\n", "integrator", "telemetry", "us/tick med", "min",
-              "max", "plant us", "RHS/tick", "RHS share", "RT factor", "allocs/tick");
-  for (IntegratorMethod m : {IntegratorMethod::kRk4, IntegratorMethod::kCvodeAdams, IntegratorMethod::kCvodeBdf}) {
+  // The outside anchor: one bare RK4 step of the same arm, written here and
+  // not through the plant (y = [q; qd], y' = [qd; FD(q, qd, tau)], tau held,
+  // h = one period; four forward dynamics and the vector updates). Timed again
+  // just before and after each loop run, so that the tick / anchor ratio is
+  // measured under the same load as the tick: the ratio is what the targets are
+  // about (issue 16: the RRR's RK4 tick with telemetry <= 3.5x), the
+  // microseconds vary with the machine. Both in wall time (what LoopResult
+  // reports) and in this thread's CPU time (CLOCK_THREAD_CPUTIME_ID: without
+  // the time the thread waited for a core, which a loaded machine adds to both
+  // sides unequally).
+  const double h = base.period_s();
+  auto anchor = [&] {
+    constexpr long kCalls = 100000;
+    const double c0 = thread_cpu_ns();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < kCalls; ++i) {
+      const JointVector& q = qs[i & 63];
+      const JointVector& qd = qs[(i + 7) & 63];
+      const JointVector& tau = qs[(i + 13) & 63];
+      const JointVector a1 = arm->forward_dynamics(q, qd, tau);
+      const JointVector v2 = qd + 0.5 * h * a1;
+      const JointVector a2 = arm->forward_dynamics(q + 0.5 * h * qd, v2, tau);
+      const JointVector v3 = qd + 0.5 * h * a2;
+      const JointVector a3 = arm->forward_dynamics(q + 0.5 * h * v2, v3, tau);
+      const JointVector v4 = qd + h * a3;
+      const JointVector a4 = arm->forward_dynamics(q + h * v3, v4, tau);
+      const JointVector q1 = q + h / 6.0 * (qd + 2.0 * v2 + 2.0 * v3 + v4);
+      const JointVector qd1 = qd + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+      bench::do_not_optimize(q1);
+      bench::do_not_optimize(qd1);
+    }
+    const double wall = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    return Timed{wall / kCalls, (thread_cpu_ns() - c0) / kCalls};
+  };
+  {
+    const Timed a = anchor();
+    std::printf("%s: one bare RK4 step (outside anchor, 4 right-hand sides) %.1f ns wall, %.1f ns CPU\n", arm->name(),
+                a.wall_ns, a.cpu_ns);
+  }
+  std::printf("%-26s %-9s %11s %8s %8s %10s %8s %10s %10s %12s %12s %12s %13s\n", "integrator", "telemetry", "us/tick med", "min",
+              "max", "plant us", "RHS/tick", "RHS share", "RT factor", "allocs/tick", "tick/anchor", "CPU us/tick",
+              "CPU t/anchor");
+  for (IntegratorMethod m : methods) {
     for (bool telemetry : {false, true}) {
-      std::vector<double> us, plant_us, rtf, rhs_per_tick;
+      std::vector<double> us, plant_us, rtf, rhs_per_tick, ratio, cpu_us, cpu_ratio;
       long allocs = 0, ticks = 0;
       for (int r = 0; r < repeats; ++r) {
         LoopConfig c = base;
@@ -72,17 +123,25 @@ int main(int argc, char** argv) {
             bench::do_not_optimize(n);
           });
         }
+        const Timed anchor_before = anchor();
+        const double cpu0 = thread_cpu_ns();
         {
           test::AllocationScope scope;
           loop.run(stop);
           allocs = scope.count();
         }
+        const double cpu_tick_ns = (thread_cpu_ns() - cpu0) / static_cast<double>(loop.result().ticks);
+        const Timed anchor_after = anchor();
         done = true;
         if (consumer.joinable()) consumer.join();
         const LoopResult& res = loop.result();
         ticks = res.ticks;
         us.push_back(res.wall_s * 1e6 / static_cast<double>(res.ticks));
         rtf.push_back(res.sim_s / res.wall_s);
+        // This repeat's tick against the anchor timed just before and after it.
+        ratio.push_back(us.back() * 1e3 / (0.5 * (anchor_before.wall_ns + anchor_after.wall_ns)));
+        cpu_us.push_back(cpu_tick_ns * 1e-3);
+        cpu_ratio.push_back(cpu_tick_ns / (0.5 * (anchor_before.cpu_ns + anchor_after.cpu_ns)));
         // The plant alone, from a profiled run of the same configuration.
         LoopConfig cp = c;
         cp.profile_plant = true;
@@ -91,16 +150,15 @@ int main(int argc, char** argv) {
         plant_us.push_back(profiled.result().plant.mean_ns() * 1e-3);
         rhs_per_tick.push_back(static_cast<double>(res.rhs_evals) / static_cast<double>(res.ticks));
       }
-      const auto s = bench::stats_of(us), sp = bench::stats_of(plant_us), sr = bench::stats_of(rtf);
+      const auto s = bench::stats_of(us), sp = bench::stats_of(plant_us), sr = bench::stats_of(rtf),
+                 sa = bench::stats_of(ratio), sc = bench::stats_of(cpu_us), sca = bench::stats_of(cpu_ratio);
       const double evals = bench::stats_of(rhs_per_tick).median;
       // The plant's time in right-hand sides; the rest is CVODE's (or RK4's) own bookkeeping.
       const double rhs_share = evals * rhs.median * 1e-3 / sp.median;
-      const char* name = m == IntegratorMethod::kRk4          ? "rk4"
-                         : m == IntegratorMethod::kCvodeAdams ? "cvode-adams"
-                                                              : "cvode-bdf";
-      std::printf("%-26s %-9s %11.3f %8.3f %8.3f %10.3f %8.2f %9.0f%% %10.0f %12.4f\n", name,
+      const char* name = integrator_method_name(m);
+      std::printf("%-26s %-9s %11.3f %8.3f %8.3f %10.3f %8.2f %9.0f%% %10.0f %12.4f %11.2fx %12.3f %12.2fx\n", name,
                   telemetry ? "ring" : "off", s.median, s.min, s.max, sp.median, evals, 100.0 * rhs_share, sr.median,
-                  static_cast<double>(allocs) / static_cast<double>(ticks));
+                  static_cast<double>(allocs) / static_cast<double>(ticks), sa.median, sc.median, sca.median);
       out.push_back({{"integrator", name},
                      {"telemetry", telemetry},
                      {"us_per_tick", s.json()},
@@ -111,9 +169,38 @@ int main(int argc, char** argv) {
                      {"rhs_evals_per_tick", evals},
                      {"rhs_share_of_plant", rhs_share},
                      {"real_time_factor", sr.json()},
+                     {"tick_over_bare_rk4_step", sa.json()},
+                     {"cpu_us_per_tick", sc.json()},
+                     {"cpu_tick_over_bare_rk4_step", sca.json()},
                      {"allocations_per_tick", static_cast<double>(allocs) / static_cast<double>(ticks)}});
     }
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bench::Flags f;
+  std::vector<std::string> configs{RRR_DEFAULT_CONFIG};
+  std::vector<std::string> integrators{"rk4", "cvode-adams", "cvode-bdf"};
+  CLI::App app{"bench_loop: full tick offline, with allocation counting", "bench_loop"};
+  app.add_option("--repeats", f.repeats, "repetitions (median reported)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--json", f.json, "write the figures as JSON");
+  app.add_option("--config", configs, "loop configuration; repeat it for several robots in one run")
+      ->capture_default_str();
+  app.add_option("--integrator", integrators, "rk4, cvode-adams, cvode-bdf (repeatable)")->capture_default_str();
+  bench::parse_or_exit(app, argc, argv);
+  std::vector<IntegratorMethod> methods;
+  for (const std::string& name : integrators) {
+    const auto m = parse_integrator_method(name);
+    if (!m) {
+      std::fprintf(stderr, "bench_loop: error: --integrator %s: expected rk4, cvode-adams or cvode-bdf\n", name.c_str());
+      return 2;
+    }
+    methods.push_back(*m);
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::string& path : configs) bench_config(path, f.repeats, methods, out);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   std::printf("peak resident memory of this process: %.1f MiB\n", ru.ru_maxrss / 1024.0);
