@@ -126,7 +126,8 @@ JointVector PlantAccelerations::at_tick_start(const PlantState& x, const JointVe
     // What step_to does first (Rk4Plant, CvodePlant): the new torque, then the modes.
     dyn_->set_modes(modes_before);
     dyn_->set_torque(tau);
-    dyn_->update_modes(y.data(), nullptr);
+    StepStats ignored;  // the plant counts its own events; this copy only reads the modes
+    dyn_->update_modes(y.data(), nullptr, 0.0, ignored);
   }
   if (modes_at_tk) {
     for (int i = 0; i < n; ++i) modes_at_tk[i] = static_cast<std::int8_t>(dyn_->mode(i));
