@@ -69,18 +69,15 @@ JointFriction friction_from_json(const json& j, const LoopConfig& c) {
   return f;
 }
 
-// "plant.flexible": Kj required; Dj zeros unless given; B required for the
-// RRR, G^2 Jm for the PUMA unless given.
+// "plant.flexible": Kj required; Dj zeros unless given; B the robot's
+// nominal one (nominal_motor_inertia()) unless given.
 FlexibleJoints flexible_from_json(const json& j, const LoopConfig& c) {
   Section s(j, "plant.flexible");
   const int n = c.dof();
   FlexibleJoints f;
   f.damping = JointVector::Zero(n);
-  if (c.robot == Robot::kPuma560) f.motor_inertia = puma560_reflected_motor_inertia();
+  f.motor_inertia = nominal_motor_inertia(c.robot);
   if (!s.has("stiffness")) throw ConfigError("plant.flexible.stiffness: required (N m/rad per joint)");
-  if (c.robot == Robot::kRrr && !s.has("motor_inertia")) {
-    throw ConfigError("plant.flexible.motor_inertia: required for robot \"rrr\" (kg m^2 per joint)");
-  }
   s.joints("stiffness", f.stiffness, n, 0.0, 1e12, true);
   s.joints("damping", f.damping, n, 0.0, 1e9);
   s.joints("motor_inertia", f.motor_inertia, n, 0.0, 1e6, true);
@@ -111,10 +108,50 @@ SensorSettings sensing_from_json(const json& j, const LoopConfig& c) {
   else if (velocity == "backward_difference") ss.velocity = VelocitySource::kBackwardDifference;
   else throw ConfigError("sensing.velocity: must be \"true\" or \"backward_difference\" (got \"" + velocity + "\")");
   s.number("velocity_cutoff_hz", ss.velocity_cutoff_hz, 0.0, 1e6);
+  if (ss.velocity == VelocitySource::kTrue && ss.velocity_cutoff_hz > 0) {
+    // The low pass filters the difference quotient; the true rate has none to filter.
+    throw ConfigError("sensing.velocity_cutoff_hz: filters the estimated velocity only; with sensing.velocity \"true\" "
+                      "it would be ignored (set velocity \"backward_difference\" or the cutoff 0)");
+  }
   return ss;
 }
 
+// "controller.model": the controller's own arm, over the robot's nominal
+// model (never the plant's), and its own motors' B ("flexible.motor_inertia").
+void controller_model_from_json(const json& j, LoopConfig& c) {
+  if (!j.is_object()) throw ConfigError("controller.model: must be an object");
+  json links = j;
+  if (const auto it = links.find("flexible"); it != links.end()) {
+    if (!c.plant_options.flexible) throw ConfigError("controller.model.flexible: for flexible joints only (plant.flexible)");
+    {
+      Section s(*it, "controller.model.flexible");  // refers to *it: closed before the erase
+      s.joints("motor_inertia", c.controller_motor_inertia, c.dof(), 0.0, 1e6, true);
+    }
+    links.erase("flexible");
+  }
+  if (c.robot == Robot::kRrr) {
+    c.controller_model = parameters_from_json(links, "controller.model", RrrParameters{});
+  } else {
+    c.puma_controller = puma_options_from_json(links, "controller.model", Puma560Options{});
+    if (c.plant_options.flexible && links.contains("motor_inertia")) {
+      c.notes.push_back("controller.model.motor_inertia is not used with plant.flexible: the controller's motors are "
+                        "controller.model.flexible.motor_inertia (B)");
+    }
+  }
+}
+
 }  // namespace
+
+JointVector nominal_motor_inertia(Robot r) {
+  if (r == Robot::kPuma560) return puma560_reflected_motor_inertia();
+  JointVector b(3);
+  b << 0.05, 0.02, 0.002;
+  return b;
+}
+
+JointVector LoopConfig::controller_B() const {
+  return controller_motor_inertia.size() != 0 ? controller_motor_inertia : nominal_motor_inertia(robot);
+}
 
 const char* robot_name(Robot r) noexcept { return r == Robot::kRrr ? "rrr" : "puma560"; }
 
@@ -135,7 +172,7 @@ std::unique_ptr<ArmModel> LoopConfig::controller_arm_model() const {
     links = make_puma560_arm(o);
   }
   if (!plant_options.flexible) return links;
-  return std::make_unique<MotorInertiaArm>(*links, plant_options.joints.motor_inertia);
+  return std::make_unique<MotorInertiaArm>(*links, controller_B());
 }
 
 long LoopConfig::ticks() const noexcept { return std::lround(duration_s * rate_hz); }
@@ -153,11 +190,21 @@ void validate_loop_config(const LoopConfig& c) {
   if (c.robot == Robot::kRrr) {
     if (auto err = validate(c.plant)) throw ConfigError("plant.parameters." + *err);
     if (auto err = validate(c.controller_model)) throw ConfigError("controller.model." + *err);
-  } else if (c.integrator.method == IntegratorMethod::kCvodeBdf && c.integrator.analytic_jacobian) {
+  }
+  if (c.robot != Robot::kRrr && c.integrator.method == IntegratorMethod::kCvodeBdf && c.integrator.analytic_jacobian) {
     throw ConfigError("integrator.jacobian: \"analytic\" is for robot \"rrr\" only (the puma560 chain has no "
                       "analytic derivatives); use \"difference-quotient\"");
   }
   if (auto err = validate(c.integrator)) throw ConfigError("integrator." + *err);
+  if (c.controller_motor_inertia.size() != 0) {
+    if (!c.plant_options.flexible) throw ConfigError("controller.model.flexible: for flexible joints only (plant.flexible)");
+    if (c.controller_motor_inertia.size() != n) {
+      throw ConfigError("controller.model.flexible.motor_inertia: must have one entry per joint");
+    }
+    if (!(c.controller_motor_inertia.array() > 0).all() || !c.controller_motor_inertia.allFinite()) {
+      throw ConfigError("controller.model.flexible.motor_inertia: every entry must be finite and > 0");
+    }
+  }
   if (auto err = validate(c.plant_options, n)) throw ConfigError("plant." + *err);
   if (auto err = validate(c.sensing, n)) throw ConfigError("sensing." + *err);
   if (c.motor_velocity_gain.size() != 0 && !c.plant_options.flexible) {
@@ -240,6 +287,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       }
     }
     const json* controller_json = nullptr;
+    bool puma_motor_inertia_given = false;
     if (const json* j = top.take("plant")) {
       Section s(*j, "plant");
       if (const json* p = s.take("parameters")) {
@@ -249,6 +297,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       if (const json* p = s.take("puma560")) {
         if (rrr) throw ConfigError("plant.puma560: for robot \"puma560\" only");
         c.puma_plant = puma_options_from_json(*p, "plant.puma560", c.puma_plant);
+        puma_motor_inertia_given = p->contains("motor_inertia");
       }
       s.joints("initial_q", c.initial.q, n, -kBig, kBig);
       s.joints("initial_qd", c.initial.qd, n, -kBig, kBig);
@@ -257,13 +306,16 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         c.plant_options.flexible = true;
         c.plant_options.joints = flexible_from_json(*f, c);
         // The PUMA's G^2 Jm leaves M whatever plant.puma560.motor_inertia says:
-        // with flexible joints the motors are B (plant_model(); the summary says so).
+        // with flexible joints the motors are B (plant_model()), and the summary says so.
+        if (puma_motor_inertia_given) {
+          c.notes.push_back("plant.puma560.motor_inertia is not used with plant.flexible: the motors are "
+                            "plant.flexible.motor_inertia (B)");
+        }
       }
     }
     if (const json* j = top.take("sensing")) c.sensing = sensing_from_json(*j, c);
-    // A perfect model unless the controller says otherwise.
-    c.controller_model = c.plant;
-    c.puma_controller = c.puma_plant;
+    // The controller's model stays the nominal one (LoopConfig's defaults)
+    // unless controller.model says otherwise: plant.* never reaches it.
     if (const json* j = top.take("integrator")) {
       Section s(*j, "integrator");
       std::string method = integrator_method_name(c.integrator.method);
@@ -293,10 +345,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       if (type == "computed_torque") c.controller = ControllerType::kComputedTorque;
       else if (type == "pd_gravity") c.controller = ControllerType::kPdGravity;
       else throw ConfigError("controller.type: must be \"computed_torque\" or \"pd_gravity\" (got \"" + type + "\")");
-      if (const json* m = s.take("model")) {
-        if (rrr) c.controller_model = parameters_from_json(*m, "controller.model", c.plant);
-        else c.puma_controller = puma_options_from_json(*m, "controller.model", c.puma_plant);
-      }
+      if (const json* m = s.take("model")) controller_model_from_json(*m, c);
       const bool by_frequency = s.has("natural_frequency") || s.has("damping_ratio");
       const bool direct = s.has("kp") || s.has("kd");
       if (by_frequency && direct) {

@@ -26,6 +26,40 @@ nlohmann::json percentiles_us(const DurationHistogram& h) {
           {"max", h.max_ns() * 1e-3}};
 }
 
+// One model of the arm as the summary states it: the RRR's parameters or the
+// PUMA's options, and B for flexible joints. With flexible joints the PUMA's
+// links leave out G^2 Jm ("motor_inertia" false): the motors are B.
+nlohmann::json model_json(const LoopConfig& c, const RrrParameters& p, const Puma560Options& o, const JointVector& B) {
+  nlohmann::json j;
+  if (c.robot == Robot::kRrr) {
+    j = parameters_to_json(p);
+  } else {
+    j = {{"motor_inertia", o.motor_inertia && !c.plant_options.flexible},
+         {"payload_kg", o.payload_kg},
+         {"mass_scale", o.mass_scale},
+         {"payload_com_m", vec(o.payload_com_m)}};
+  }
+  if (c.plant_options.flexible) j["flexible_motor_inertia"] = vec(B);
+  return j;
+}
+
+// Every parameter in which two models of the same layout differ, by name
+// ("m3", "payload_com_m[2]"), with both values.
+nlohmann::json model_differences(const nlohmann::json& plant, const nlohmann::json& controller) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [key, a] : plant.items()) {
+    const nlohmann::json& b = controller.at(key);
+    if (a.is_array()) {
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        if (a[i] != b[i]) out.push_back({{"name", key + "[" + std::to_string(i) + "]"}, {"plant", a[i]}, {"controller", b[i]}});
+      }
+    } else if (a != b) {
+      out.push_back({{"name", key}, {"plant", a}, {"controller", b}});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
@@ -55,19 +89,12 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
                              {"final", vec(r.final_error)}};
   j["peak_torque_nm"] = vec(r.peak_torque);
   j["torque_limit_nm"] = vec(c.limits.tau_max);
-  if (c.robot == Robot::kRrr) {
-    j["plant_parameters"] = parameters_to_json(c.plant);
-  } else {
-    // With flexible joints the motors' inertia is B, not in M.
-    j["plant_parameters"] = {{"motor_inertia", c.puma_plant.motor_inertia && !c.plant_options.flexible},
-                             {"payload_kg", c.puma_plant.payload_kg},
-                             {"mass_scale", c.puma_plant.mass_scale},
-                             {"payload_com_m", vec(c.puma_plant.payload_com_m)}};
-    j["controller_model"] = {{"motor_inertia", c.puma_controller.motor_inertia || c.plant_options.flexible},
-                             {"payload_kg", c.puma_controller.payload_kg},
-                             {"mass_scale", c.puma_controller.mass_scale},
-                             {"payload_com_m", vec(c.puma_controller.payload_com_m)}};
-  }
+  // The simulated arm and the controller's model of it, and where they differ
+  // (the controller's is the nominal model unless controller.model says otherwise).
+  j["plant_parameters"] = model_json(c, c.plant, c.puma_plant, c.plant_options.joints.motor_inertia);
+  j["controller_model"] = model_json(c, c.controller_model, c.puma_controller, c.controller_B());
+  j["model_differences"] = model_differences(j["plant_parameters"], j["controller_model"]);
+  j["notes"] = c.notes;
   // What made the plant realistic, so a study's table can name each run's conditions.
   const PlantOptions& po = c.plant_options;
   nlohmann::json realism = {{"friction", friction_model_name(po.friction.model)},
@@ -132,6 +159,23 @@ std::string summary_text(const nlohmann::json& j) {
                 j["simulated_s"].get<double>(), j["wall_s"].get<double>(), j["real_time_factor"].get<double>(),
                 j["overruns"].get<long long>(), j["max_consecutive_overruns"].get<long long>());
   os << buf;
+  if (j.contains("plant_parameters") && j.contains("controller_model")) {
+    // Both models, then each parameter in which they differ.
+    auto model = [](const nlohmann::json& m) {
+      std::string out;
+      for (const auto& [key, v] : m.items()) out += (out.empty() ? "" : ", ") + key + " " + v.dump();
+      return out;
+    };
+    os << "  plant model        " << model(j["plant_parameters"]) << "\n";
+    os << "  controller model   " << model(j["controller_model"]) << "\n";
+    std::string diff;
+    for (const auto& d : j.value("model_differences", nlohmann::json::array())) {
+      diff += (diff.empty() ? "" : ", ") + d["name"].get<std::string>() + " (plant " + d["plant"].dump() +
+              ", controller " + d["controller"].dump() + ")";
+    }
+    os << "  model differences  " << (diff.empty() ? "none: the controller's model is the plant" : diff) << "\n";
+  }
+  for (const auto& note : j.value("notes", nlohmann::json::array())) os << "  note               " << note.get<std::string>() << "\n";
   if (j.contains("plant_realism")) {
     // One line of what is not ideal about the plant, if anything.
     const auto& pr = j["plant_realism"];

@@ -91,8 +91,15 @@ struct LoopConfig {
   SensorSettings sensing;      ///< what the controller sees ("sensing"); ideal by default
 
   ControllerType controller = ControllerType::kComputedTorque;
-  RrrParameters controller_model;  ///< the controller's own estimate of the arm (robot rrr)
-  Puma560Options puma_controller;  ///< the controller's own estimate of the arm (robot puma560)
+  /// The controller's own estimate of the arm: the robot's nominal model (the
+  /// shipped parameters, RrrParameters{} / Puma560Options{}) unless
+  /// "controller.model" says otherwise. Nothing under "plant" reaches it.
+  RrrParameters controller_model;  ///< robot rrr
+  Puma560Options puma_controller;  ///< robot puma560
+  /// Flexible joints: the controller's estimate of the motors' inertia B,
+  /// kg m^2 per joint ("controller.model.flexible.motor_inertia"); default
+  /// the nominal B (nominal_motor_inertia()), whatever plant.flexible says.
+  JointVector controller_motor_inertia;
   JointGains gains;
   /// Flexible joints: the composite law's gain Kf on thetad - qd, N m s/rad
   /// per joint, tau = tau_rigid - Kf (thetad - qd); empty = rigid computed
@@ -103,6 +110,11 @@ struct LoopConfig {
   int torque_delay_ticks = 0;
   JointLimits limits;
   std::vector<Waypoint> trajectory;  ///< joint goals (task-space goals already converted)
+
+  /// Settings that are read but change nothing as written, and other facts a
+  /// reader of the summary must not miss (e.g. "the arm only holds"): one
+  /// sentence each, printed in the summary. Start-up only.
+  std::vector<std::string> notes;
 
   std::string summary_path = "rrr_control_summary.json";  ///< "" = none
   std::string trace_path;      ///< CSV of every trace_every-th tick; "" = none
@@ -118,9 +130,17 @@ struct LoopConfig {
   /// Start-up only.
   std::unique_ptr<ArmModel> plant_model() const;
   std::unique_ptr<ArmModel> controller_arm_model() const;
+  /// The controller's B (flexible joints): controller_motor_inertia, or the
+  /// nominal one when that is empty. kg m^2 per joint.
+  JointVector controller_B() const;
   long ticks() const noexcept;       ///< round(duration_s * rate_hz)
   double period_s() const noexcept;  ///< 1 / rate_hz
 };
+
+/// The robot's nominal motor inertia B for flexible joints, kg m^2 per joint:
+/// the PUMA's G^2 Jm (Armstrong, Khatib and Burdick); for the RRR, which has
+/// no sourced motors, (0.05, 0.02, 0.002), as in default.json.
+JointVector nominal_motor_inertia(Robot r);
 
 /// Reads and validates a configuration file. Throws ConfigError whose
 /// message names the key path and the rule ("limits.torque[1]: must be > 0").
