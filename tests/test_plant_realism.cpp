@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
 
 using namespace rrr;
@@ -220,7 +221,6 @@ TEST_CASE("the realism keys are read with their defaults, and refused by name wh
   refused(R"({"plant": {"friction": {"model": "coulomb"}}})", "plant.friction.model");
   refused(R"({"plant": {"friction": {"model": "smooth", "coulomb_positive": [0.1, 0.2, 0.3], "static_ratio": 0.5}}})",
           "plant.friction.static_ratio");
-  refused(R"({"plant": {"flexible": {"stiffness": [1, 2, 3]}}})", "plant.flexible.motor_inertia: required");
   refused(R"({"plant": {"flexible": {"motor_inertia": [1, 2, 3]}}})", "plant.flexible.stiffness: required");
   refused(R"({"plant": {"flexible": {"stiffness": [1, 0, 3], "motor_inertia": [1, 2, 3]}}})",
           "plant.flexible.stiffness[1]");
@@ -230,4 +230,48 @@ TEST_CASE("the realism keys are read with their defaults, and refused by name wh
   refused(R"({"controller": {"torque_delay_ticks": 2}})", "controller.torque_delay_ticks");
   refused(R"({"controller": {"motor_velocity_gain": [1, 1, 1]}})", "controller.motor_velocity_gain: for flexible");
   refused(R"({"plant": {"friction": {"model": "none", "coulomb": [1, 1, 1]}}})", "plant.friction.coulomb: unknown key");
+  // A low pass on a velocity that is not estimated would be ignored: refused.
+  refused(R"({"sensing": {"velocity": "true", "velocity_cutoff_hz": 100}})", "sensing.velocity_cutoff_hz");
+  CHECK_NOTHROW(parse(R"({"sensing": {"velocity": "backward_difference", "velocity_cutoff_hz": 100}})"));
+  refused(R"({"controller": {"model": {"flexible": {"motor_inertia": [1, 1, 1]}}}})", "controller.model.flexible: for flexible");
+  refused(R"({"plant": {"flexible": {"stiffness": [1, 2, 3]}}, "controller": {"model": {"flexible": {"motor_inertia": [1, 0, 1]}}}})",
+          "controller.model.flexible.motor_inertia[1]");
+}
+
+TEST_CASE("flexible joints: the controller's B is its own (nominal unless controller.model says), and what is not used is reported",
+          "[realism][config]") {
+  auto parse = [](const std::string& text) { return parse_loop_config(text, "test"); };
+  const JointVector q = JointVector::Constant(3, 0.3);
+  // The plant's B given, the controller's not: the controller keeps the nominal
+  // B = (0.05, 0.02, 0.002) kg m^2, and the summary names each joint that differs.
+  const LoopConfig c = parse(R"({"plant": {"flexible": {"stiffness": [1e5, 5e4, 2e4], "motor_inertia": [0.1, 0.02, 0.004]}}})");
+  const JointMatrix M_links = c.plant_model()->mass_matrix(q), M_ctrl = c.controller_arm_model()->mass_matrix(q);
+  const Vector3 B_ctrl = (M_ctrl - M_links).diagonal();
+  CHECK((B_ctrl - Vector3(0.05, 0.02, 0.002)).norm() < 1e-15);
+  CHECK(((M_ctrl - M_links) - JointMatrix(B_ctrl.asDiagonal())).norm() < 1e-15);  // B only on the diagonal
+  const nlohmann::json s = summary_json(c, LoopResult{});
+  CHECK(s["model_differences"] == nlohmann::json::parse(R"([
+      {"name": "flexible_motor_inertia[0]", "plant": 0.1, "controller": 0.05},
+      {"name": "flexible_motor_inertia[2]", "plant": 0.004, "controller": 0.002}])"));
+  CHECK(summary_text(s).find("flexible_motor_inertia[0] (plant 0.1, controller 0.05)") != std::string::npos);
+  // Without either: both nominal, no difference.
+  const LoopConfig nominal = parse(R"({"plant": {"flexible": {"stiffness": [1e5, 5e4, 2e4]}}})");
+  CHECK((nominal.plant_options.joints.motor_inertia - Vector3(0.05, 0.02, 0.002)).norm() == 0);
+  CHECK(summary_json(nominal, LoopResult{})["model_differences"].empty());
+  // controller.model.flexible.motor_inertia: the controller's own B.
+  const LoopConfig own = parse(R"({"plant": {"flexible": {"stiffness": [1e5, 5e4, 2e4]}},
+                                   "controller": {"model": {"flexible": {"motor_inertia": [0.06, 0.02, 0.002]}}}})");
+  CHECK((own.controller_arm_model()->mass_matrix(q) - own.plant_model()->mass_matrix(q)).diagonal()[0] == Approx(0.06));
+  CHECK(summary_json(own, LoopResult{})["model_differences"].size() == 1);
+  // The PUMA's plant.puma560.motor_inertia means nothing with flexible joints (the
+  // motors are B): read, not used, and the summary says so.
+  const LoopConfig puma = parse(R"({"robot": "puma560", "plant": {"puma560": {"motor_inertia": true},
+                                    "flexible": {"stiffness": [1e5, 2e5, 1e5, 1e4, 1e4, 1e4]}},
+                                    "integrator": {"method": "cvode-bdf", "jacobian": "difference-quotient"}})");
+  REQUIRE(puma.notes.size() == 1);
+  CHECK(puma.notes[0].find("plant.puma560.motor_inertia is not used with plant.flexible") != std::string::npos);
+  CHECK(summary_text(summary_json(puma, LoopResult{})).find("note               plant.puma560.motor_inertia") !=
+        std::string::npos);
+  CHECK(summary_json(puma, LoopResult{})["model_differences"].empty());  // both B = G^2 Jm
+  CHECK(parse(R"({"robot": "puma560"})").notes.empty());
 }

@@ -310,3 +310,69 @@ TEST_CASE("a full disk for the summary is a clear error and the result is still 
   CHECK(r.out.find("rrr_control summary") != std::string::npos);
   CHECK(r.err.find("cannot write summary /dev/full") != std::string::npos);
 }
+
+TEST_CASE("a payload set under plant.* is not in the controller's model: the summary names it and tracking suffers",
+          "[cli][config]") {
+  // The RRR: 1 kg more on link 3 (m3 0.5 -> 1.5 kg) under plant.parameters.
+  // The controller keeps the nominal m3 = 0.5 kg, so at rest after the move
+  // (t = 2..3 s) computed torque leaves the offset that balances the weight it
+  // does not know: tau = M^(q) Kp e + g^(q) = g(q), i.e.
+  //   e = Kp^-1 M^(q)^-1 (g(q) - g^(q)),  g - g^ = dm3 g (L2 cos q1, L3/2 cos q2, 0),
+  // with M^ the seed's mass matrix at the nominal parameters (rrr_dynamics.hpp).
+  const std::string move = R"("trajectory": [{"q": [0.8, 0.2, 1.5], "duration": 2.0}], "loop": {"duration_s": 3.0})";
+  const std::string gains = R"("kp": [400, 400, 400], "kd": [40, 40, 40])";
+  write("payload_nominal.json", R"({"controller": {)" + gains + "}, " + move + "}");
+  write("payload_unknown.json", R"({"plant": {"parameters": {"m3": 1.5}}, "controller": {)" + gains + "}, " + move + "}");
+  write("payload_known.json", R"({"plant": {"parameters": {"m3": 1.5}}, "controller": {"model": {"m3": 1.5}, )" + gains +
+                                  "}, " + move + "}");
+  auto run = [](const std::string& name) {
+    const Run r = run_control("--config " + name + ".json --offline --quiet --summary " + name + "_summary.json");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return std::make_pair(r.out, json::parse(slurp(name + "_summary.json")));
+  };
+  const auto [nominal_out, nominal] = run("payload_nominal");
+  const auto [unknown_out, unknown] = run("payload_unknown");
+  const auto [known_out, known] = run("payload_known");
+  // The summary prints both models and names the one parameter that differs.
+  CHECK(unknown["plant_parameters"]["m3"] == 1.5);
+  CHECK(unknown["controller_model"]["m3"] == 0.5);
+  CHECK(unknown["model_differences"] == json::parse(R"([{"name": "m3", "plant": 1.5, "controller": 0.5}])"));
+  CHECK(unknown_out.find("model differences  m3 (plant 1.5, controller 0.5)") != std::string::npos);
+  CHECK(known["model_differences"].empty());
+  CHECK(nominal["model_differences"].empty());
+  CHECK(known_out.find("model differences  none") != std::string::npos);
+  // The offset the unknown weight leaves, in closed form at the final q.
+  const double m2 = 0.8, m3 = 0.5, L2 = 0.4, L3 = 0.35, I1 = 0.02, I2 = 0.015, g = 9.81, dm3 = 1.0, kp = 400.0;
+  const double q1 = unknown["final_state"]["q"][0], q2 = unknown["final_state"]["q"][1];
+  const double a = I1 + 0.25 * L2 * L2 * m2 + L2 * L2 * m3, b = 0.5 * L2 * L3 * m3 * std::cos(q1 - q2),
+               d = I2 + 0.25 * L3 * L3 * m3;
+  const double dg1 = dm3 * g * L2 * std::cos(q1), dg2 = dm3 * g * 0.5 * L3 * std::cos(q2);
+  const double det = a * d - b * b;
+  const double e1 = (d * dg1 - b * dg2) / det / kp, e2 = (a * dg2 - b * dg1) / det / kp;
+  const double f1 = unknown["tracking_error_rad"]["final"][0], f2 = unknown["tracking_error_rad"]["final"][1];
+  INFO("final error " << f1 << ", " << f2 << " rad; closed form " << e1 << ", " << e2 << " rad");
+  // Measured agreement 3e-7 rad (of 0.03 and 0.11 rad); margin 1e-6 rad.
+  CHECK(f1 == Approx(e1).margin(1e-6));
+  CHECK(f2 == Approx(e2).margin(1e-6));
+  // Known to the controller, the payload costs next to nothing: what is left
+  // is the sampled loop's own error. Measured max 2.6e-5 and 3.4e-5 rad on
+  // joints 1 and 2 (nominal arm: 1.9e-5, 1.5e-5; unknown payload: 0.03, 0.11
+  // rad); bound 1e-4 rad, 3x the figure and 300x below the unknown case.
+  for (int i = 0; i < 2; ++i) {
+    INFO("joint " << i + 1);
+    CHECK(known["tracking_error_rad"]["max"][i].get<double>() < 1e-4);
+    CHECK(nominal["tracking_error_rad"]["max"][i].get<double>() < 1e-4);
+    CHECK(unknown["tracking_error_rad"]["max"][i].get<double>() > 0.02);
+  }
+  // The PUMA: the payload under plant.puma560 stays out of the controller too.
+  write("puma_payload.json", R"({"robot": "puma560", "plant": {"puma560": {"payload_kg": 2.0}},
+      "trajectory": [{"q": [0.5, -0.6, 0.4, 0.6, 0.5, -0.5], "duration": 1.0}], "loop": {"duration_s": 1.5}})");
+  const Run p = run_control("--config puma_payload.json --offline --quiet --summary puma_payload_summary.json");
+  INFO(p.err);
+  REQUIRE(p.exit_code == 0);
+  const json ps = json::parse(slurp("puma_payload_summary.json"));
+  CHECK(ps["controller_model"]["payload_kg"] == 0.0);
+  CHECK(ps["model_differences"] == json::parse(R"([{"name": "payload_kg", "plant": 2.0, "controller": 0.0}])"));
+  CHECK(p.out.find("model differences  payload_kg (plant 2.0, controller 0.0)") != std::string::npos);
+}
