@@ -33,7 +33,15 @@ Puma560Options puma_options_from_json(const json& j, const std::string& where, P
 void robot_defaults(LoopConfig& c) {
   const int n = c.dof();
   c.initial = PlantState(n);
-  c.gains = JointGains::uniform(n, 100.0, 20.0);
+  // The values of the shipped files (default.json, puma560.json), so that a
+  // key left out means what the file says (test_control compares them all):
+  // gains wn = 20 rad/s, zeta = 1, i.e. Kp = wn^2, Kd = 2 zeta wn.
+  c.gains = JointGains::uniform(n, 400.0, 40.0);
+  if (c.robot == Robot::kRrr) {
+    c.limits.q_min = Vector3(-3.2, -3.2, -6.3);
+    c.limits.q_max = Vector3(3.2, 3.2, 6.3);
+    c.limits.qd_max = Vector3(15.0, 15.0, 30.0);
+  }
   if (c.robot == Robot::kPuma560) {
     const auto q_lim = puma560_joint_limits();
     c.limits.tau_max = puma560_torque_limits();
@@ -371,6 +379,9 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       s.joints("qd_max", c.limits.qd_max, n, 0.0, 1e6, true);
     }
     if (const json* j = top.take("trajectory")) read_trajectory(*j, c);
+    if (c.trajectory.empty()) {
+      c.notes.push_back("no trajectory: the arm only holds its initial pose (until a trajectory command arrives)");
+    }
     if (const json* j = top.take("output")) {
       Section s(*j, "output");
       s.string("summary_json", c.summary_path);

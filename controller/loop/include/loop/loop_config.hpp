@@ -116,7 +116,7 @@ struct LoopConfig {
   /// sentence each, printed in the summary. Start-up only.
   std::vector<std::string> notes;
 
-  std::string summary_path = "rrr_control_summary.json";  ///< "" = none
+  std::string summary_path;    ///< summary JSON ("output.summary_json", --summary); "" = none (stdout only)
   std::string trace_path;      ///< CSV of every trace_every-th tick; "" = none
   long trace_every = 1;
   bool progress = true;        ///< one line per second on stderr on long runs
