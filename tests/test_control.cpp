@@ -6,7 +6,10 @@
 #include "controller/computed_torque.hpp"
 #include "core/puma560.hpp"
 #include "core/rotation.hpp"
+#include "loop/parameters_json.hpp"
 #include "loop_fixtures.hpp"
+
+#include <sstream>
 
 using namespace rrr;
 
@@ -234,4 +237,76 @@ TEST_CASE("a payload on link 6 that the PUMA's controller does not know degrades
   // No integral action: the unmodelled weight leaves a steady offset at the end.
   CHECK(r_unknown.final_error.cwiseAbs().maxCoeff() > 1e-4);
   CHECK(r_known.err_max.maxCoeff() < 2 * perfect.err_max.maxCoeff());
+}
+
+namespace {
+
+// Every field of a configuration that a key of the shipped files sets, as text
+// (the trajectory apart: the file's is its demo), so two configurations can be
+// compared whole and a difference is printed by name.
+std::string settings_text(const LoopConfig& c) {
+  std::ostringstream os;
+  os.precision(17);
+  auto v = [&](const char* name, const JointVector& x) {
+    os << name << " [";
+    for (Eigen::Index i = 0; i < x.size(); ++i) os << (i ? " " : "") << x[i];
+    os << "]\n";
+  };
+  const IntegratorSettings& in = c.integrator;
+  const RealtimeSettings& rt = c.realtime;
+  os << "robot " << robot_name(c.robot) << "\nrate_hz " << c.rate_hz << "\nduration_s " << c.duration_s << "\noffline "
+     << c.offline << "\nstop_after_consecutive_overruns " << c.stop_after_consecutive_overruns << "\nprofile_plant "
+     << c.profile_plant << "\nrealtime " << rt.fifo_priority << " " << rt.lock_memory << " " << rt.cpu << " "
+     << rt.spin_margin_us << " " << rt.low_timer_slack << "\nplant.parameters " << parameters_to_json(c.plant).dump()
+     << "\nplant.puma560 " << c.puma_plant.motor_inertia << " " << c.puma_plant.payload_kg << " "
+     << c.puma_plant.payload_com_m.transpose() << " " << c.puma_plant.mass_scale << "\n";
+  v("initial_q", c.initial.q);
+  v("initial_qd", c.initial.qd);
+  os << "friction " << friction_model_name(c.plant_options.friction.model) << "\nflexible " << c.plant_options.flexible
+     << "\nsensing " << c.sensing.counts_per_rev << " " << c.sensing.noise_std << " " << c.sensing.seed << " "
+     << static_cast<int>(c.sensing.velocity) << " " << c.sensing.velocity_cutoff_hz << "\n";
+  v("sensing.gear_ratio", c.sensing.gear_ratio);
+  os << "integrator " << integrator_method_name(in.method) << " " << in.rtol << " " << in.atol << " "
+     << in.max_steps_per_tick << " " << in.reinit_each_tick << " " << in.initial_step << " " << in.max_order << " "
+     << in.analytic_jacobian << " " << in.rk4_substeps << "\ncontroller " << static_cast<int>(c.controller)
+     << "\ncontroller.model " << parameters_to_json(c.controller_model).dump() << " " << c.puma_controller.motor_inertia
+     << " " << c.puma_controller.payload_kg << " " << c.puma_controller.mass_scale << "\n";
+  v("kp", c.gains.kp);
+  v("kd", c.gains.kd);
+  v("motor_velocity_gain", c.motor_velocity_gain);
+  os << "torque_delay_ticks " << c.torque_delay_ticks << "\n";
+  v("limits.torque", c.limits.tau_max);
+  v("limits.q_min", c.limits.q_min);
+  v("limits.q_max", c.limits.q_max);
+  v("limits.qd_max", c.limits.qd_max);
+  const LcmSettings& l = c.lcm;
+  os << "lcm " << l.url << " " << l.state_channel << " " << l.batch_channel << " " << l.timing_channel << " "
+     << l.command_channel << " " << l.status_channel << " " << l.publish_every << " " << l.batch_size << " "
+     << l.max_messages_per_s << "\noutput '" << c.summary_path << "' '" << c.trace_path << "' " << c.trace_every << " "
+     << c.progress << "\n";
+  return os.str();
+}
+
+}  // namespace
+
+TEST_CASE("the built-in defaults are the shipped files' values, key for key (the trajectory apart)", "[control][config]") {
+  // A key left out of a configuration means what default.json (puma560.json)
+  // says: parse the file, and parse nothing but its robot; every setting must
+  // agree. (The file's trajectory is its demo; without one the arm holds, and
+  // the summary says so.)
+  const std::string path = GENERATE(std::string(RRR_DEFAULT_CONFIG), std::string(RRR_PUMA_CONFIG));
+  INFO(path);
+  const LoopConfig file = load_loop_config(path);
+  const LoopConfig built_in = parse_loop_config(std::string(R"({"robot": ")") + robot_name(file.robot) + "\"}", "{}");
+  CHECK(settings_text(built_in) == settings_text(file));
+  CHECK_FALSE(file.trajectory.empty());
+  CHECK(file.notes.empty());
+  REQUIRE(built_in.trajectory.empty());
+  REQUIRE(built_in.notes.size() == 1);
+  CHECK(built_in.notes[0].find("no trajectory: the arm only holds") != std::string::npos);
+}
+
+TEST_CASE("without limits the RRR is held to default.json's: a goal at q1 = 5 rad is refused", "[control][config]") {
+  CHECK_THROWS_WITH(parse_loop_config(R"({"trajectory": [{"q": [5, 0, 0], "duration": 1}]})", "q5"),
+                    Catch::Contains("trajectory[0]: joint 1 goal 5 rad is outside limits.q_min/q_max"));
 }

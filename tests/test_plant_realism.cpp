@@ -268,10 +268,13 @@ TEST_CASE("flexible joints: the controller's B is its own (nominal unless contro
   const LoopConfig puma = parse(R"({"robot": "puma560", "plant": {"puma560": {"motor_inertia": true},
                                     "flexible": {"stiffness": [1e5, 2e5, 1e5, 1e4, 1e4, 1e4]}},
                                     "integrator": {"method": "cvode-bdf", "jacobian": "difference-quotient"}})");
-  REQUIRE(puma.notes.size() == 1);
-  CHECK(puma.notes[0].find("plant.puma560.motor_inertia is not used with plant.flexible") != std::string::npos);
+  auto noted = [](const LoopConfig& c, const std::string& what) {
+    for (const auto& n : c.notes) if (n.find(what) != std::string::npos) return true;
+    return false;
+  };
+  CHECK(noted(puma, "plant.puma560.motor_inertia is not used with plant.flexible"));
   CHECK(summary_text(summary_json(puma, LoopResult{})).find("note               plant.puma560.motor_inertia") !=
         std::string::npos);
   CHECK(summary_json(puma, LoopResult{})["model_differences"].empty());  // both B = G^2 Jm
-  CHECK(parse(R"({"robot": "puma560"})").notes.empty());
+  CHECK_FALSE(noted(parse(R"({"robot": "puma560", "plant": {"puma560": {"motor_inertia": true}}})"), "motor_inertia"));
 }
