@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<lcm::LCM> lcm;
   std::unique_ptr<rrr::ControlApp> app;
   try {
-    if (!config.trace_path.empty()) trace = std::make_unique<rrr::TraceWriter>(config.trace_path, config.trace_every, config.dof());
+    if (!config.trace_path.empty()) trace = std::make_unique<rrr::TraceWriter>(config.trace_path, config.trace_every, config.dof(),
+                                                  /*true_state=*/!config.sensing.ideal());
     if (!config.lcm.url.empty()) {
       lcm = std::make_unique<lcm::LCM>(config.lcm.url);
       if (!lcm->good()) {
