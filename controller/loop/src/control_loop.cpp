@@ -39,6 +39,11 @@ void busy_wait_ns(double ns) noexcept {
   }
 }
 
+// The whole state, motors included (theta, thetad are empty for rigid joints).
+bool all_finite(const PlantState& x) noexcept {
+  return x.q.allFinite() && x.qd.allFinite() && x.theta.allFinite() && x.thetad.allFinite();
+}
+
 void copy_joints(double* dst, const JointVector& v) noexcept {
   for (Eigen::Index i = 0; i < v.size(); ++i) dst[i] = v[i];
 }
@@ -50,7 +55,7 @@ void copy_joints(double* dst, const JointVector& v) noexcept {
 void fill_motion(TickSample& s, const Plant& plant, std::int64_t k, double t, std::int64_t utime,
                  const PlantState& x, const PlantState& measured, const DesiredState& d, const JointVector& tau_cmd,
                  const JointVector& tau) noexcept {
-  const bool finite = x.q.allFinite() && x.qd.allFinite();
+  const bool finite = all_finite(x);
   const int n = plant.model().dof();
   s.tick = k;
   s.t = t;
@@ -241,7 +246,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const DesiredState d = trajectory_.evaluate(t);
     JointVector tau_cmd = controller_->compute(d, x);
     if (k == c.faults.nan_torque_tick) tau_cmd[0] = std::numeric_limits<double>::quiet_NaN();
-    if (!truth.q.allFinite() || !truth.qd.allFinite()) {
+    if (!all_finite(truth)) {
       fault_kind_ = kNanState;
     } else if (!tau_cmd.allFinite()) {
       fault_kind_ = kNanTorque;
@@ -371,13 +376,17 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   const double t = static_cast<double>(k) * period;
   const PlantState x = plant_->state();
   const JointVector zero = JointVector::Zero(config_.dof());
-  const bool finite = x.q.allFinite() && x.qd.allFinite();
+  const bool finite = all_finite(x);
   const std::int64_t wake = now_ns(CLOCK_MONOTONIC);
   const DesiredState d = trajectory_.evaluate(t);
   StepStats stats;
   if (finite && fault_kind_ != kIntegrator) {
     const StepResult step = plant_->step_to(zero, static_cast<double>(k + 1) * period);
     stats = step.stats;
+    if (!step.ok) {  // the final state is then the one at t_k (the fault text says so)
+      safe_stop_failed_ = true;
+      safe_stop_flag_ = step.flag;
+    }
   }
   r.safe_stop = true;
   r.final_torque = zero;
@@ -433,6 +442,11 @@ void ControlLoop::finish_fault_text() {
            << config_.stop_after_consecutive_overruns << ")";
       }
       break;
+  }
+  if (safe_stop_failed_) {
+    os << (os.tellp() > 0 ? "; " : "") << "the safe stop's period under zero torque failed: "
+       << plant_flag_name(config_.integrator.method, safe_stop_flag_) << " (flag " << safe_stop_flag_
+       << "), final state at the stop tick";
   }
   result_.fault = os.str();
 }

@@ -65,6 +65,8 @@ class ControlLoop {
   std::atomic<std::int64_t> ticks_done_{0};
   // Fault details recorded on the RT thread as plain values; text built later.
   int fault_kind_ = 0, fault_flag_ = 0;
+  bool safe_stop_failed_ = false;  ///< the safe stop's own step failed ...
+  int safe_stop_flag_ = 0;         ///< ... with this flag
   LimitCheck fault_limit_;
   LoopCommand command_scratch_;  // a member: no 2 kB to construct per tick
   std::int64_t fault_tick_ = -1;
