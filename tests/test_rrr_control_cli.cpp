@@ -201,7 +201,7 @@ TEST_CASE("the golden scenario reproduces its stored reference trajectory", "[cl
   REQUIRE(r.exit_code == 0);
   const auto actual = read_csv("golden_run.csv");
   const auto expected = read_csv(std::string(RRR_GOLDEN_DIR) + "/golden_trajectory.csv");
-  REQUIRE(expected.size() == 300);
+  REQUIRE(expected.size() == 301);  // every 10th tick of 3000, and the last (2999)
   REQUIRE(actual.size() == expected.size());
   double worst_q = 0, worst_tau = 0;
   for (std::size_t k = 0; k < expected.size(); ++k) {
@@ -375,4 +375,49 @@ TEST_CASE("a payload set under plant.* is not in the controller's model: the sum
   CHECK(ps["controller_model"]["payload_kg"] == 0.0);
   CHECK(ps["model_differences"] == json::parse(R"([{"name": "payload_kg", "plant": 2.0, "controller": 0.0}])"));
   CHECK(p.out.find("model differences  payload_kg (plant 2.0, controller 0.0)") != std::string::npos);
+}
+
+TEST_CASE("the trace always ends with the run's last sample, and carries the true state when the sensors are not ideal",
+          "[cli][loop]") {
+  // A fault: joint 1 driven past qd_max = 2 rad/s; every 7th tick traced.
+  write("trace_fault.json", R"({"trajectory": [{"q": [3.0, 0, 0], "duration": 0.5}], "loop": {"duration_s": 1.0},
+      "limits": {"qd_max": [2, 15, 30]}, "sensing": {"counts_per_rev": 1024},
+      "output": {"trace_every": 7, "progress": false}})");
+  const Run r = run_control("--config trace_fault.json --offline --summary trace_fault_summary.json --trace trace_fault.csv");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 1);
+  const json s = json::parse(slurp("trace_fault_summary.json"));
+  const long ticks = s["ticks"];
+  const auto rows = read_csv("trace_fault.csv");
+  REQUIRE(rows.size() >= 2);
+  CHECK(ticks % 7 != 0);  // else this would not test the point
+  CHECK(rows.back()[1] == ticks);   // the safe-stop row, at tick k = ticks
+  CHECK(rows.back().back() == 1);   // safe_stop
+  CHECK(rows[rows.size() - 2][1] == (ticks - 1) / 7 * 7);
+  CHECK(s["trace"]["rows"] == static_cast<long>(rows.size()));
+  // Encoders: q, qd are measured; q_true, qd_true follow. One count is
+  // 2 pi / 1024 rad on the motor (gear ratio 1): |q - q_true| below it.
+  std::ifstream in("trace_fault.csv");
+  std::string header;
+  std::getline(in, header);
+  CHECK(header.find(",q1_des_rad,q2_des_rad,q3_des_rad,q1_true_rad,q2_true_rad,q3_true_rad,qd1_true_rad_s,") !=
+        std::string::npos);
+  double worst = 0;
+  bool differs = false;
+  for (const auto& row : rows) {
+    REQUIRE(row.size() == 2 + 6 * 3 + 1);
+    worst = std::max(worst, std::abs(row[2] - row[14]));
+    differs = differs || row[2] != row[14];
+  }
+  CHECK(differs);
+  CHECK(worst <= 2 * M_PI / 1024);
+  // A completed run with trace_every 7: its last tick too, and no true-state columns on ideal sensors.
+  write("trace_done.json", R"({"loop": {"duration_s": 0.1}, "output": {"trace_every": 7}})");
+  const Run c = run_control("--config trace_done.json --offline --quiet --trace trace_done.csv");
+  REQUIRE(c.exit_code == 0);
+  const auto done = read_csv("trace_done.csv");
+  REQUIRE_FALSE(done.empty());
+  CHECK(done.back()[1] == 99);  // not a multiple of 7
+  CHECK(done.size() == 100 / 7 + 1 + 1);  // ticks 0, 7, .., 98, and 99
+  CHECK(done.back().size() == 2 + 4 * 3 + 1);
 }
