@@ -63,9 +63,23 @@ bool same_bits(const double* a, const double* b, int n) { return std::memcmp(a, 
 }  // namespace
 
 TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-time run", "[realism][realtime]") {
+  // Rigid, and with every option on at once (the README's claim).
   for (bool flexible : {false, true}) {
-    INFO((flexible ? "flexible, composite" : "rigid, stick-slip, encoders, noise, delay"));
-    LoopConfig c = flexible ? flexible_rrr(1e4, true) : realistic_rrr();
+    INFO((flexible ? "every option: flexible joints under the composite law, stick-slip on the motors, encoders, "
+                     "noise, estimated velocity, delay"
+                   : "rigid, stick-slip, encoders, noise, estimated velocity, delay"));
+    LoopConfig c = realistic_rrr();  // stick-slip, encoders, noise, estimated velocity, delay
+    if (flexible) {
+      const LoopConfig f = flexible_rrr(1e4, true);
+      c.integrator = f.integrator;
+      c.plant_options.flexible = true;
+      c.plant_options.joints = f.plant_options.joints;
+      c.motor_velocity_gain = f.motor_velocity_gain;
+    }
+    REQUIRE(c.plant_options.friction.model == FrictionModel::kStickSlip);
+    REQUIRE(c.sensing.counts_per_rev > 0);
+    REQUIRE(c.sensing.velocity == VelocitySource::kBackwardDifference);
+    REQUIRE(c.torque_delay_ticks == 1);
     c.sensing.noise_std = 2e-5;  // noise in both
     c.sensing.seed = 11;
     c.duration_s = 0.5;
@@ -82,11 +96,14 @@ TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-
       const TickSample &x = a[i], &y = b[i];
       const bool same = x.tick == y.tick && same_bits(x.q, y.q, 3) && same_bits(x.qd, y.qd, 3) &&
                         same_bits(x.q_true, y.q_true, 3) && same_bits(x.qd_true, y.qd_true, 3) &&
-                        same_bits(x.theta, y.theta, 3) && same_bits(x.tau, y.tau, 3) &&
+                        same_bits(x.theta, y.theta, 3) && same_bits(x.thetad, y.thetad, 3) && same_bits(x.tau, y.tau, 3) &&
                         same_bits(x.tau_cmd, y.tau_cmd, 3) && x.steps == y.steps;
       differing += !same;
     }
     CHECK(differing == 0);
+    // The options were really on: events, and motors that move unlike the links.
+    CHECK(rt.friction_events > 0);
+    if (flexible) CHECK(a.back().motors == 3);
   }
 }
 
@@ -175,19 +192,29 @@ TEST_CASE("stick-slip friction the controller does not know degrades tracking, a
 
 TEST_CASE("on lightly damped flexible joints rigid computed torque fails and the composite law tracks",
           "[realism][flexible]") {
-  // Measured over the 10 s demo (README; Kj = s (1, 0.5, 0.2), Dj = (0.5,
-  // 0.2, 0.05)): rigid computed torque leaves its velocity limit or
-  // saturates for every s from 1e3 to 1e5; Kf = (5, 2, 0.2) tracks to
-  // 2.4e-3 rad at s = 1e3 and 2.1e-4 rad at s = 1e4. Here the first 3 s,
-  // which hold the worst of it; bounds 1.7x and 1.9x those figures.
-  for (double s : {1e3, 1e4}) {
-    INFO("stiffness scale " << s);
-    const LoopResult rigid = test::run_loop(flexible_rrr(s, false));
-    const LoopResult composite = test::run_loop(flexible_rrr(s, true));
-    CHECK((rigid.reason == StopReason::kFault || rigid.saturated_ticks > 100));
+  // The README's table, over its 10 s demo (Kj = s (1, 0.5, 0.2), Dj = (0.5,
+  // 0.2, 0.05), B = (0.05, 0.02, 0.002)): rigid computed torque faults with
+  // "joint 2 over its velocity limit" at 3.9 s (s = 1e3) and 4.7 s (s = 1e4),
+  // measured at ticks 3937 and 4732; the bounds are the README's one decimal
+  // (+-0.05 s). Kf = (5, 2, 0.2) tracks to 2.4e-3 and 2.1e-4 rad; bounds 1.25x.
+  const struct {
+    double s, fault_s, composite_max;
+  } rows[] = {{1e3, 3.9, 3e-3}, {1e4, 4.7, 2.6e-4}};
+  for (const auto& row : rows) {
+    INFO("stiffness scale " << row.s);
+    LoopConfig rigid_config = flexible_rrr(row.s, false), composite_config = flexible_rrr(row.s, true);
+    rigid_config.duration_s = composite_config.duration_s = 10.0;
+    const LoopResult rigid = test::run_loop(rigid_config);
+    const LoopResult composite = test::run_loop(composite_config);
+    INFO("rigid: " << rigid.fault << " (" << rigid.ticks << " ticks); composite max error " << composite.err_max.maxCoeff());
+    WARN("s = " << row.s << ": rigid " << rigid.fault << " at " << rigid.sim_s << " s; composite max error "
+                << composite.err_max.maxCoeff() << " rad (README figures)");
+    REQUIRE(rigid.reason == StopReason::kFault);
+    CHECK(rigid.fault.find("joint 2 velocity above qd_max") != std::string::npos);
+    CHECK(std::abs(rigid.sim_s - row.fault_s) < 0.05);
     CHECK(composite.reason == StopReason::kCompleted);
     CHECK(composite.saturated_ticks == 0);
-    CHECK(composite.err_max.maxCoeff() < (s == 1e3 ? 4e-3 : 4e-4));
+    CHECK(composite.err_max.maxCoeff() < row.composite_max);
   }
 }
 
