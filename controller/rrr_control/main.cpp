@@ -1,4 +1,4 @@
-// rrr_control: the arm in closed loop, in real time or offline (as fast as possible).
+// rrr_control: an arm (the RRR or the PUMA 560) in closed loop, in real time or offline (as fast as possible).
 //
 //   rrr_control [--config FILE] [--duration S] [--rate HZ] [--offline]
 //               [--summary FILE] [--trace FILE] [--lcm-url URL] [--quiet]
@@ -58,7 +58,9 @@ const CLI::Validator kFinitePositive(
 int main(int argc, char** argv) {
   install_signal_handlers();
 
-  CLI::App cli{"rrr_control: the RRR arm under computed-torque control in a fixed-step loop, real time or offline.\n"
+  CLI::App cli{"rrr_control: an arm (the RRR or the PUMA 560: the configuration's \"robot\") under computed-torque\n"
+               "or PD + gravity control in a fixed-step loop, real time or offline. The summary goes to stdout, and to a\n"
+               "JSON file only if asked (--summary or output.summary_json).\n"
                "Exit codes: 0 completed, signal or STOP command; 1 fault or an unwritable output; "
                "2 bad command line or configuration; 3 emergency stop."};
   std::string config_path = RRR_DEFAULT_CONFIG;
@@ -69,7 +71,7 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration, "run length, s (overrides loop.duration_s)")->check(kFinitePositive);
   cli.add_option("--rate", rate, "control rate, Hz (overrides loop.rate_hz)")->check(kFinitePositive);
   cli.add_flag("--offline", offline, "as fast as possible, no sleeping: not real time, the same results");
-  auto* summary_opt = cli.add_option("--summary", summary_path, "summary JSON path (\"\" for none)");
+  auto* summary_opt = cli.add_option("--summary", summary_path, "summary JSON path (default: none, or output.summary_json)");
   auto* trace_opt = cli.add_option("--trace", trace_path, "trace CSV path");
   auto* url_opt = cli.add_option("--lcm-url", lcm_url, "LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 or memq://");
   cli.add_flag("--quiet", quiet, "no progress lines");

@@ -263,7 +263,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
   try {
     root = json::parse(json_text, nullptr, true, /*ignore_comments=*/true);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
-    throw ConfigError(origin + ": not valid JSON: " + e.what());
+    throw ConfigError(json_error_text(origin, e));
   }
   LoopConfig c;
   {

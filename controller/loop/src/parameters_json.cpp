@@ -1,5 +1,6 @@
 #include "loop/parameters_json.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -16,7 +17,22 @@ constexpr std::pair<const char*, double RrrParameters::*> kFields[] = {
     {"b3", &RrrParameters::b3},
 };
 
+// The path of `key` inside `where`: "controller.model.m3", or for a file
+// "p.json: m3" (a file name is not a key).
+std::string child(const std::string& where, const std::string& key) {
+  const bool file = where.size() > 5 && where.compare(where.size() - 5, 5, ".json") == 0;
+  return where + (file ? ": " : ".") + key;
+}
+
 }  // namespace
+
+std::string json_error_text(const std::string& origin, const nlohmann::json::exception& e) {
+  // nlohmann throws out_of_range (406) for a number a double cannot hold (1e999).
+  if (dynamic_cast<const nlohmann::json::out_of_range*>(&e)) {
+    return origin + ": a number is out of range (not finite as a double, beyond +-1.8e308): " + e.what();
+  }
+  return origin + ": not valid JSON: " + e.what();
+}
 
 RrrParameters parameters_from_json(const nlohmann::json& j, const std::string& where,
                                    const RrrParameters& defaults) {
@@ -27,16 +43,18 @@ RrrParameters parameters_from_json(const nlohmann::json& j, const std::string& w
     for (const auto& [name, member] : kFields) {
       if (key != name) continue;
       found = true;
-      if (!value.is_number()) throw ConfigError(where + "." + key + ": must be a number");
+      if (!value.is_number()) throw ConfigError(child(where, key) + ": must be a number");
       p.*member = value.get<double>();
     }
-    if (!found) throw ConfigError(where + "." + key + ": unknown key");
+    if (!found) throw ConfigError(child(where, key) + ": unknown key");
   }
-  if (auto err = validate(p)) throw ConfigError(where + "." + *err);
+  if (auto err = validate(p)) throw ConfigError(child(where, *err));
   return p;
 }
 
 nlohmann::json read_json_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a configuration file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot be opened");
   std::stringstream buffer;
@@ -44,7 +62,7 @@ nlohmann::json read_json_file(const std::string& path) {
   try {
     return nlohmann::json::parse(buffer.str(), nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
-    throw ConfigError(path + ": not valid JSON: " + e.what());
+    throw ConfigError(json_error_text(path, e));
   }
 }
 

@@ -18,7 +18,12 @@ namespace rrr {
 RrrParameters parameters_from_json(const nlohmann::json& j, const std::string& where,
                                    const RrrParameters& defaults = RrrParameters{});
 
-/// Reads a whole file as JSON (comments allowed); errors name the file.
+/// The message for a JSON error of `origin` (a file or a name): "not valid
+/// JSON", or for a number a double cannot hold (1e999) "out of range".
+std::string json_error_text(const std::string& origin, const nlohmann::json::exception& e);
+
+/// Reads a whole file as JSON (comments allowed); errors name the file, and
+/// a directory is refused as such.
 nlohmann::json read_json_file(const std::string& path);
 
 /// Serialises parameters, every field.
