@@ -310,3 +310,12 @@ TEST_CASE("without limits the RRR is held to default.json's: a goal at q1 = 5 ra
   CHECK_THROWS_WITH(parse_loop_config(R"({"trajectory": [{"q": [5, 0, 0], "duration": 1}]})", "q5"),
                     Catch::Contains("trajectory[0]: joint 1 goal 5 rad is outside limits.q_min/q_max"));
 }
+
+TEST_CASE("a parameters file's unknown key is named as the key in the file, not as a key path", "[control][config]") {
+  // rrr_model --params p_typo.json read "p_typo.json.mm2: unknown key".
+  CHECK_THROWS_WITH(parameters_from_json(nlohmann::json{{"mm2", 1.0}}, "p_typo.json"),
+                    "p_typo.json: mm2: unknown key");
+  CHECK_THROWS_WITH(parameters_from_json(nlohmann::json{{"m2", "x"}}, "dir/p.json"), "dir/p.json: m2: must be a number");
+  CHECK_THROWS_WITH(parameters_from_json(nlohmann::json{{"mm2", 1.0}}, "controller.model"),
+                    "controller.model.mm2: unknown key");
+}

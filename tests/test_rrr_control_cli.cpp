@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -220,7 +221,10 @@ TEST_CASE("a number too large for a double is a configuration error, not a crash
   write("huge_number.json", R"({"loop": {"rate_hz": 1e999}})");
   const Run r = run_control("--config huge_number.json --offline --quiet");
   CHECK(r.exit_code == 2);
-  CHECK(r.err.find("not valid JSON") != std::string::npos);
+  INFO(r.err);
+  CHECK(r.err.find("huge_number.json: a number is out of range (not finite as a double") != std::string::npos);
+  CHECK(r.err.find("1e999") != std::string::npos);
+  CHECK(r.err.find("not valid JSON") == std::string::npos);  // it is valid JSON
 }
 
 TEST_CASE("every key of both shipped configurations is type-checked and named (table from the file)", "[cli][config]") {
@@ -420,4 +424,36 @@ TEST_CASE("the trace always ends with the run's last sample, and carries the tru
   CHECK(done.back()[1] == 99);  // not a multiple of 7
   CHECK(done.size() == 100 / 7 + 1 + 1);  // ticks 0, 7, .., 98, and 99
   CHECK(done.back().size() == 2 + 4 * 3 + 1);
+}
+
+TEST_CASE("rough edges: a directory as --config, --help names both arms, no summary file unless asked, a typo named",
+          "[cli][config]") {
+  // A directory is said to be one (it read "unexpected end of input").
+  std::filesystem::create_directory("a_directory");
+  const Run dir = run_control("--config a_directory --offline --quiet");
+  CHECK(dir.exit_code == 2);
+  CHECK(dir.err.find("a_directory: is a directory, not a configuration file") != std::string::npos);
+  // --help: every robot, not "the RRR arm".
+  const Run help = run_control("--help");
+  CHECK(help.exit_code == 0);
+  CHECK(help.out.find("the RRR arm") == std::string::npos);
+  CHECK(help.out.find("PUMA 560") != std::string::npos);
+  // Without --summary or output.summary_json: the summary on stdout, no file.
+  std::filesystem::create_directory("clean_cwd");
+  // (A subshell, so that run_command's output files stay out of clean_cwd.)
+  const Run run = test::run_command("(cd clean_cwd && " + std::string(RRR_CONTROL_EXE), "--offline --quiet --duration 0.1)");
+  CHECK(run.exit_code == 0);
+  CHECK(run.out.find("rrr_control summary") != std::string::npos);
+  CHECK(run.out.find("summary written to") == std::string::npos);
+  CHECK(std::filesystem::is_empty("clean_cwd"));
+  // The default demo has a trajectory; a configuration without one says the arm only holds.
+  CHECK(run.out.find("only holds") == std::string::npos);
+  write("hold_only.json", R"({"loop": {"duration_s": 0.1}})");
+  const Run hold = run_control("--config hold_only.json --offline --quiet");
+  CHECK(hold.out.find("note               no trajectory: the arm only holds its initial pose") != std::string::npos);
+  // A typo'd key names its full path.
+  write("typo.json", R"({"plant": {"parameters": {"mm2": 1}}})");
+  const Run typo = run_control("--config typo.json --offline --quiet");
+  CHECK(typo.exit_code == 2);
+  CHECK(typo.err.find("plant.parameters.mm2: unknown key") != std::string::npos);
 }
