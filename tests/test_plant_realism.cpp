@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
 
 using namespace rrr;
@@ -62,9 +63,23 @@ bool same_bits(const double* a, const double* b, int n) { return std::memcmp(a, 
 }  // namespace
 
 TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-time run", "[realism][realtime]") {
+  // Rigid, and with every option on at once (the README's claim).
   for (bool flexible : {false, true}) {
-    INFO((flexible ? "flexible, composite" : "rigid, stick-slip, encoders, noise, delay"));
-    LoopConfig c = flexible ? flexible_rrr(1e4, true) : realistic_rrr();
+    INFO((flexible ? "every option: flexible joints under the composite law, stick-slip on the motors, encoders, "
+                     "noise, estimated velocity, delay"
+                   : "rigid, stick-slip, encoders, noise, estimated velocity, delay"));
+    LoopConfig c = realistic_rrr();  // stick-slip, encoders, noise, estimated velocity, delay
+    if (flexible) {
+      const LoopConfig f = flexible_rrr(1e4, true);
+      c.integrator = f.integrator;
+      c.plant_options.flexible = true;
+      c.plant_options.joints = f.plant_options.joints;
+      c.motor_velocity_gain = f.motor_velocity_gain;
+    }
+    REQUIRE(c.plant_options.friction.model == FrictionModel::kStickSlip);
+    REQUIRE(c.sensing.counts_per_rev > 0);
+    REQUIRE(c.sensing.velocity == VelocitySource::kBackwardDifference);
+    REQUIRE(c.torque_delay_ticks == 1);
     c.sensing.noise_std = 2e-5;  // noise in both
     c.sensing.seed = 11;
     c.duration_s = 0.5;
@@ -82,11 +97,14 @@ TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-
       const bool same = x.tick == y.tick && same_bits(x.q, y.q, 3) && same_bits(x.qd, y.qd, 3) &&
                         same_bits(x.q_true, y.q_true, 3) && same_bits(x.qd_true, y.qd_true, 3) &&
                         x.motors == y.motors && same_bits(x.theta, y.theta, x.motors) &&  // theta: flexible only
-                        same_bits(x.tau, y.tau, 3) &&
+                        same_bits(x.thetad, y.thetad, x.motors) && same_bits(x.tau, y.tau, 3) &&
                         same_bits(x.tau_cmd, y.tau_cmd, 3) && x.steps == y.steps;
       differing += !same;
     }
     CHECK(differing == 0);
+    // The options were really on: events, and motors that move unlike the links.
+    CHECK(rt.friction_events > 0);
+    if (flexible) CHECK(a.back().motors == 3);
   }
 }
 
@@ -175,19 +193,29 @@ TEST_CASE("stick-slip friction the controller does not know degrades tracking, a
 
 TEST_CASE("on lightly damped flexible joints rigid computed torque fails and the composite law tracks",
           "[realism][flexible]") {
-  // Measured over the 10 s demo (README; Kj = s (1, 0.5, 0.2), Dj = (0.5,
-  // 0.2, 0.05)): rigid computed torque leaves its velocity limit or
-  // saturates for every s from 1e3 to 1e5; Kf = (5, 2, 0.2) tracks to
-  // 2.4e-3 rad at s = 1e3 and 2.1e-4 rad at s = 1e4. Here the first 3 s,
-  // which hold the worst of it; bounds 1.7x and 1.9x those figures.
-  for (double s : {1e3, 1e4}) {
-    INFO("stiffness scale " << s);
-    const LoopResult rigid = test::run_loop(flexible_rrr(s, false));
-    const LoopResult composite = test::run_loop(flexible_rrr(s, true));
-    CHECK((rigid.reason == StopReason::kFault || rigid.saturated_ticks > 100));
+  // The README's table, over its 10 s demo (Kj = s (1, 0.5, 0.2), Dj = (0.5,
+  // 0.2, 0.05), B = (0.05, 0.02, 0.002)): rigid computed torque faults with
+  // "joint 2 over its velocity limit" at 3.9 s (s = 1e3) and 4.7 s (s = 1e4),
+  // measured at ticks 3937 and 4732; the bounds are the README's one decimal
+  // (+-0.05 s). Kf = (5, 2, 0.2) tracks to 2.4e-3 and 2.1e-4 rad; bounds 1.25x.
+  const struct {
+    double s, fault_s, composite_max;
+  } rows[] = {{1e3, 3.9, 3e-3}, {1e4, 4.7, 2.6e-4}};
+  for (const auto& row : rows) {
+    INFO("stiffness scale " << row.s);
+    LoopConfig rigid_config = flexible_rrr(row.s, false), composite_config = flexible_rrr(row.s, true);
+    rigid_config.duration_s = composite_config.duration_s = 10.0;
+    const LoopResult rigid = test::run_loop(rigid_config);
+    const LoopResult composite = test::run_loop(composite_config);
+    INFO("rigid: " << rigid.fault << " (" << rigid.ticks << " ticks); composite max error " << composite.err_max.maxCoeff());
+    WARN("s = " << row.s << ": rigid " << rigid.fault << " at " << rigid.sim_s << " s; composite max error "
+                << composite.err_max.maxCoeff() << " rad (README figures)");
+    REQUIRE(rigid.reason == StopReason::kFault);
+    CHECK(rigid.fault.find("joint 2 velocity above qd_max") != std::string::npos);
+    CHECK(std::abs(rigid.sim_s - row.fault_s) < 0.05);
     CHECK(composite.reason == StopReason::kCompleted);
     CHECK(composite.saturated_ticks == 0);
-    CHECK(composite.err_max.maxCoeff() < (s == 1e3 ? 4e-3 : 4e-4));
+    CHECK(composite.err_max.maxCoeff() < row.composite_max);
   }
 }
 
@@ -221,7 +249,6 @@ TEST_CASE("the realism keys are read with their defaults, and refused by name wh
   refused(R"({"plant": {"friction": {"model": "coulomb"}}})", "plant.friction.model");
   refused(R"({"plant": {"friction": {"model": "smooth", "coulomb_positive": [0.1, 0.2, 0.3], "static_ratio": 0.5}}})",
           "plant.friction.static_ratio");
-  refused(R"({"plant": {"flexible": {"stiffness": [1, 2, 3]}}})", "plant.flexible.motor_inertia: required");
   refused(R"({"plant": {"flexible": {"motor_inertia": [1, 2, 3]}}})", "plant.flexible.stiffness: required");
   refused(R"({"plant": {"flexible": {"stiffness": [1, 0, 3], "motor_inertia": [1, 2, 3]}}})",
           "plant.flexible.stiffness[1]");
@@ -231,4 +258,51 @@ TEST_CASE("the realism keys are read with their defaults, and refused by name wh
   refused(R"({"controller": {"torque_delay_ticks": 2}})", "controller.torque_delay_ticks");
   refused(R"({"controller": {"motor_velocity_gain": [1, 1, 1]}})", "controller.motor_velocity_gain: for flexible");
   refused(R"({"plant": {"friction": {"model": "none", "coulomb": [1, 1, 1]}}})", "plant.friction.coulomb: unknown key");
+  // A low pass on a velocity that is not estimated would be ignored: refused.
+  refused(R"({"sensing": {"velocity": "true", "velocity_cutoff_hz": 100}})", "sensing.velocity_cutoff_hz");
+  CHECK_NOTHROW(parse(R"({"sensing": {"velocity": "backward_difference", "velocity_cutoff_hz": 100}})"));
+  refused(R"({"controller": {"model": {"flexible": {"motor_inertia": [1, 1, 1]}}}})", "controller.model.flexible: for flexible");
+  refused(R"({"plant": {"flexible": {"stiffness": [1, 2, 3]}}, "controller": {"model": {"flexible": {"motor_inertia": [1, 0, 1]}}}})",
+          "controller.model.flexible.motor_inertia[1]");
+}
+
+TEST_CASE("flexible joints: the controller's B is its own (nominal unless controller.model says), and what is not used is reported",
+          "[realism][config]") {
+  auto parse = [](const std::string& text) { return parse_loop_config(text, "test"); };
+  const JointVector q = JointVector::Constant(3, 0.3);
+  // The plant's B given, the controller's not: the controller keeps the nominal
+  // B = (0.05, 0.02, 0.002) kg m^2, and the summary names each joint that differs.
+  const LoopConfig c = parse(R"({"plant": {"flexible": {"stiffness": [1e5, 5e4, 2e4], "motor_inertia": [0.1, 0.02, 0.004]}}})");
+  const JointMatrix M_links = c.plant_model()->mass_matrix(q), M_ctrl = c.controller_arm_model()->mass_matrix(q);
+  const Vector3 B_ctrl = (M_ctrl - M_links).diagonal();
+  CHECK((B_ctrl - Vector3(0.05, 0.02, 0.002)).norm() < 1e-15);
+  CHECK(((M_ctrl - M_links) - JointMatrix(B_ctrl.asDiagonal())).norm() < 1e-15);  // B only on the diagonal
+  const nlohmann::json s = summary_json(c, LoopResult{});
+  CHECK(s["model_differences"] == nlohmann::json::parse(R"([
+      {"name": "flexible_motor_inertia[0]", "plant": 0.1, "controller": 0.05},
+      {"name": "flexible_motor_inertia[2]", "plant": 0.004, "controller": 0.002}])"));
+  CHECK(summary_text(s).find("flexible_motor_inertia[0] (plant 0.1, controller 0.05)") != std::string::npos);
+  // Without either: both nominal, no difference.
+  const LoopConfig nominal = parse(R"({"plant": {"flexible": {"stiffness": [1e5, 5e4, 2e4]}}})");
+  CHECK((nominal.plant_options.joints.motor_inertia - Vector3(0.05, 0.02, 0.002)).norm() == 0);
+  CHECK(summary_json(nominal, LoopResult{})["model_differences"].empty());
+  // controller.model.flexible.motor_inertia: the controller's own B.
+  const LoopConfig own = parse(R"({"plant": {"flexible": {"stiffness": [1e5, 5e4, 2e4]}},
+                                   "controller": {"model": {"flexible": {"motor_inertia": [0.06, 0.02, 0.002]}}}})");
+  CHECK((own.controller_arm_model()->mass_matrix(q) - own.plant_model()->mass_matrix(q)).diagonal()[0] == Approx(0.06));
+  CHECK(summary_json(own, LoopResult{})["model_differences"].size() == 1);
+  // The PUMA's plant.puma560.motor_inertia means nothing with flexible joints (the
+  // motors are B): read, not used, and the summary says so.
+  const LoopConfig puma = parse(R"({"robot": "puma560", "plant": {"puma560": {"motor_inertia": true},
+                                    "flexible": {"stiffness": [1e5, 2e5, 1e5, 1e4, 1e4, 1e4]}},
+                                    "integrator": {"method": "cvode-bdf", "jacobian": "difference-quotient"}})");
+  auto noted = [](const LoopConfig& c, const std::string& what) {
+    for (const auto& n : c.notes) if (n.find(what) != std::string::npos) return true;
+    return false;
+  };
+  CHECK(noted(puma, "plant.puma560.motor_inertia is not used with plant.flexible"));
+  CHECK(summary_text(summary_json(puma, LoopResult{})).find("note               plant.puma560.motor_inertia") !=
+        std::string::npos);
+  CHECK(summary_json(puma, LoopResult{})["model_differences"].empty());  // both B = G^2 Jm
+  CHECK_FALSE(noted(parse(R"({"robot": "puma560", "plant": {"puma560": {"motor_inertia": true}}})"), "motor_inertia"));
 }

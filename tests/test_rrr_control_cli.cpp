@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -227,7 +228,7 @@ TEST_CASE("the golden scenario reproduces its stored reference trajectory", "[cl
   REQUIRE(r.exit_code == 0);
   const auto actual = read_csv("golden_run.csv");
   const auto expected = read_csv(std::string(RRR_GOLDEN_DIR) + "/golden_trajectory.csv");
-  REQUIRE(expected.size() == 300);
+  REQUIRE(expected.size() == 301);  // every 10th tick of 3000, and the last (2999)
   REQUIRE(actual.size() == expected.size());
   double worst_q = 0, worst_tau = 0;
   for (std::size_t k = 0; k < expected.size(); ++k) {
@@ -246,7 +247,10 @@ TEST_CASE("a number too large for a double is a configuration error, not a crash
   write("huge_number.json", R"({"loop": {"rate_hz": 1e999}})");
   const Run r = run_control("--config huge_number.json --offline --quiet");
   CHECK(r.exit_code == 2);
-  CHECK(r.err.find("not valid JSON") != std::string::npos);
+  INFO(r.err);
+  CHECK(r.err.find("huge_number.json: a number is out of range (not finite as a double") != std::string::npos);
+  CHECK(r.err.find("1e999") != std::string::npos);
+  CHECK(r.err.find("not valid JSON") == std::string::npos);  // it is valid JSON
 }
 
 TEST_CASE("every key of both shipped configurations is type-checked and named (table from the file)", "[cli][config]") {
@@ -338,4 +342,147 @@ TEST_CASE("a full disk for the summary is a clear error and the result is still 
   CHECK(r.exit_code == 1);
   CHECK(r.out.find("rrr_control summary") != std::string::npos);
   CHECK(r.err.find("cannot write summary /dev/full") != std::string::npos);
+}
+
+TEST_CASE("a payload set under plant.* is not in the controller's model: the summary names it and tracking suffers",
+          "[cli][config]") {
+  // The RRR: 1 kg more on link 3 (m3 0.5 -> 1.5 kg) under plant.parameters.
+  // The controller keeps the nominal m3 = 0.5 kg, so at rest after the move
+  // (t = 2..3 s) computed torque leaves the offset that balances the weight it
+  // does not know: tau = M^(q) Kp e + g^(q) = g(q), i.e.
+  //   e = Kp^-1 M^(q)^-1 (g(q) - g^(q)),  g - g^ = dm3 g (L2 cos q1, L3/2 cos q2, 0),
+  // with M^ the seed's mass matrix at the nominal parameters (rrr_dynamics.hpp).
+  const std::string move = R"("trajectory": [{"q": [0.8, 0.2, 1.5], "duration": 2.0}], "loop": {"duration_s": 3.0})";
+  const std::string gains = R"("kp": [400, 400, 400], "kd": [40, 40, 40])";
+  write("payload_nominal.json", R"({"controller": {)" + gains + "}, " + move + "}");
+  write("payload_unknown.json", R"({"plant": {"parameters": {"m3": 1.5}}, "controller": {)" + gains + "}, " + move + "}");
+  write("payload_known.json", R"({"plant": {"parameters": {"m3": 1.5}}, "controller": {"model": {"m3": 1.5}, )" + gains +
+                                  "}, " + move + "}");
+  auto run = [](const std::string& name) {
+    const Run r = run_control("--config " + name + ".json --offline --quiet --summary " + name + "_summary.json");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return std::make_pair(r.out, json::parse(slurp(name + "_summary.json")));
+  };
+  const auto [nominal_out, nominal] = run("payload_nominal");
+  const auto [unknown_out, unknown] = run("payload_unknown");
+  const auto [known_out, known] = run("payload_known");
+  // The summary prints both models and names the one parameter that differs.
+  CHECK(unknown["plant_parameters"]["m3"] == 1.5);
+  CHECK(unknown["controller_model"]["m3"] == 0.5);
+  CHECK(unknown["model_differences"] == json::parse(R"([{"name": "m3", "plant": 1.5, "controller": 0.5}])"));
+  CHECK(unknown_out.find("model differences  m3 (plant 1.5, controller 0.5)") != std::string::npos);
+  CHECK(known["model_differences"].empty());
+  CHECK(nominal["model_differences"].empty());
+  CHECK(known_out.find("model differences  none") != std::string::npos);
+  // The offset the unknown weight leaves, in closed form at the final q.
+  const double m2 = 0.8, m3 = 0.5, L2 = 0.4, L3 = 0.35, I1 = 0.02, I2 = 0.015, g = 9.81, dm3 = 1.0, kp = 400.0;
+  const double q1 = unknown["final_state"]["q"][0], q2 = unknown["final_state"]["q"][1];
+  const double a = I1 + 0.25 * L2 * L2 * m2 + L2 * L2 * m3, b = 0.5 * L2 * L3 * m3 * std::cos(q1 - q2),
+               d = I2 + 0.25 * L3 * L3 * m3;
+  const double dg1 = dm3 * g * L2 * std::cos(q1), dg2 = dm3 * g * 0.5 * L3 * std::cos(q2);
+  const double det = a * d - b * b;
+  const double e1 = (d * dg1 - b * dg2) / det / kp, e2 = (a * dg2 - b * dg1) / det / kp;
+  const double f1 = unknown["tracking_error_rad"]["final"][0], f2 = unknown["tracking_error_rad"]["final"][1];
+  INFO("final error " << f1 << ", " << f2 << " rad; closed form " << e1 << ", " << e2 << " rad");
+  // Measured agreement 3e-7 rad (of 0.03 and 0.11 rad); margin 1e-6 rad.
+  CHECK(f1 == Approx(e1).margin(1e-6));
+  CHECK(f2 == Approx(e2).margin(1e-6));
+  // Known to the controller, the payload costs next to nothing: what is left
+  // is the sampled loop's own error. Measured max 2.6e-5 and 3.4e-5 rad on
+  // joints 1 and 2 (nominal arm: 1.9e-5, 1.5e-5; unknown payload: 0.03, 0.11
+  // rad); bound 1e-4 rad, 3x the figure and 300x below the unknown case.
+  for (int i = 0; i < 2; ++i) {
+    INFO("joint " << i + 1);
+    CHECK(known["tracking_error_rad"]["max"][i].get<double>() < 1e-4);
+    CHECK(nominal["tracking_error_rad"]["max"][i].get<double>() < 1e-4);
+    CHECK(unknown["tracking_error_rad"]["max"][i].get<double>() > 0.02);
+  }
+  // The PUMA: the payload under plant.puma560 stays out of the controller too.
+  write("puma_payload.json", R"({"robot": "puma560", "plant": {"puma560": {"payload_kg": 2.0}},
+      "trajectory": [{"q": [0.5, -0.6, 0.4, 0.6, 0.5, -0.5], "duration": 1.0}], "loop": {"duration_s": 1.5}})");
+  const Run p = run_control("--config puma_payload.json --offline --quiet --summary puma_payload_summary.json");
+  INFO(p.err);
+  REQUIRE(p.exit_code == 0);
+  const json ps = json::parse(slurp("puma_payload_summary.json"));
+  CHECK(ps["controller_model"]["payload_kg"] == 0.0);
+  CHECK(ps["model_differences"] == json::parse(R"([{"name": "payload_kg", "plant": 2.0, "controller": 0.0}])"));
+  CHECK(p.out.find("model differences  payload_kg (plant 2.0, controller 0.0)") != std::string::npos);
+}
+
+TEST_CASE("the trace always ends with the run's last sample, and carries the true state when the sensors are not ideal",
+          "[cli][loop]") {
+  // A fault: joint 1 driven past qd_max = 2 rad/s; every 7th tick traced.
+  write("trace_fault.json", R"({"trajectory": [{"q": [3.0, 0, 0], "duration": 0.5}], "loop": {"duration_s": 1.0},
+      "limits": {"qd_max": [2, 15, 30]}, "sensing": {"counts_per_rev": 1024},
+      "output": {"trace_every": 7, "progress": false}})");
+  const Run r = run_control("--config trace_fault.json --offline --summary trace_fault_summary.json --trace trace_fault.csv");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 1);
+  const json s = json::parse(slurp("trace_fault_summary.json"));
+  const long ticks = s["ticks"];
+  const auto rows = read_csv("trace_fault.csv");
+  REQUIRE(rows.size() >= 2);
+  CHECK(ticks % 7 != 0);  // else this would not test the point
+  CHECK(rows.back()[1] == ticks);   // the safe-stop row, at tick k = ticks
+  CHECK(rows.back().back() == 1);   // safe_stop
+  CHECK(rows[rows.size() - 2][1] == (ticks - 1) / 7 * 7);
+  CHECK(s["trace"]["rows"] == static_cast<long>(rows.size()));
+  // Encoders: q, qd are measured; q_true, qd_true follow. One count is
+  // 2 pi / 1024 rad on the motor (gear ratio 1): |q - q_true| below it.
+  std::ifstream in("trace_fault.csv");
+  std::string header;
+  std::getline(in, header);
+  CHECK(header.find(",q1_des_rad,q2_des_rad,q3_des_rad,q1_true_rad,q2_true_rad,q3_true_rad,qd1_true_rad_s,") !=
+        std::string::npos);
+  double worst = 0;
+  bool differs = false;
+  for (const auto& row : rows) {
+    REQUIRE(row.size() == 2 + 6 * 3 + 1);
+    worst = std::max(worst, std::abs(row[2] - row[14]));
+    differs = differs || row[2] != row[14];
+  }
+  CHECK(differs);
+  CHECK(worst <= 2 * M_PI / 1024);
+  // A completed run with trace_every 7: its last tick too, and no true-state columns on ideal sensors.
+  write("trace_done.json", R"({"loop": {"duration_s": 0.1}, "output": {"trace_every": 7}})");
+  const Run c = run_control("--config trace_done.json --offline --quiet --trace trace_done.csv");
+  REQUIRE(c.exit_code == 0);
+  const auto done = read_csv("trace_done.csv");
+  REQUIRE_FALSE(done.empty());
+  CHECK(done.back()[1] == 99);  // not a multiple of 7
+  CHECK(done.size() == 100 / 7 + 1 + 1);  // ticks 0, 7, .., 98, and 99
+  CHECK(done.back().size() == 2 + 4 * 3 + 1);
+}
+
+TEST_CASE("rough edges: a directory as --config, --help names both arms, no summary file unless asked, a typo named",
+          "[cli][config]") {
+  // A directory is said to be one (it read "unexpected end of input").
+  std::filesystem::create_directory("a_directory");
+  const Run dir = run_control("--config a_directory --offline --quiet");
+  CHECK(dir.exit_code == 2);
+  CHECK(dir.err.find("a_directory: is a directory, not a configuration file") != std::string::npos);
+  // --help: every robot, not "the RRR arm".
+  const Run help = run_control("--help");
+  CHECK(help.exit_code == 0);
+  CHECK(help.out.find("the RRR arm") == std::string::npos);
+  CHECK(help.out.find("PUMA 560") != std::string::npos);
+  // Without --summary or output.summary_json: the summary on stdout, no file.
+  std::filesystem::create_directory("clean_cwd");
+  // (A subshell, so that run_command's output files stay out of clean_cwd.)
+  const Run run = test::run_command("(cd clean_cwd && " + std::string(RRR_CONTROL_EXE), "--offline --quiet --duration 0.1)");
+  CHECK(run.exit_code == 0);
+  CHECK(run.out.find("rrr_control summary") != std::string::npos);
+  CHECK(run.out.find("summary written to") == std::string::npos);
+  CHECK(std::filesystem::is_empty("clean_cwd"));
+  // The default demo has a trajectory; a configuration without one says the arm only holds.
+  CHECK(run.out.find("only holds") == std::string::npos);
+  write("hold_only.json", R"({"loop": {"duration_s": 0.1}})");
+  const Run hold = run_control("--config hold_only.json --offline --quiet");
+  CHECK(hold.out.find("note               no trajectory: the arm only holds its initial pose") != std::string::npos);
+  // A typo'd key names its full path.
+  write("typo.json", R"({"plant": {"parameters": {"mm2": 1}}})");
+  const Run typo = run_control("--config typo.json --offline --quiet");
+  CHECK(typo.exit_code == 2);
+  CHECK(typo.err.find("plant.parameters.mm2: unknown key") != std::string::npos);
 }
