@@ -12,6 +12,7 @@
 
 using namespace rrr;
 using rrr::test::joints;
+using rrr::test::DraggedJointArm;
 using rrr::test::OneJointArm;
 
 namespace {
@@ -366,5 +367,181 @@ TEST_CASE("a motor without Coulomb friction under the stick-slip model is never 
     CHECK(plant->state().theta[0] == Approx(xc + J / (J + B) * r).epsilon(0).margin(1e-8));
     CHECK(plant->state().q[0] == Approx(xc - B / (J + B) * r).epsilon(0).margin(1e-8));
     CHECK(events == 0);  // nothing to stick on
+  }
+}
+
+// --- stick-slip events inside a tick ----------------------------------------
+// The torque is constant over each tick, so an event inside one must come
+// from the state. The rig: a joint dragged through a spring by an anchor
+// moving at v0 (one_joint_arm.hpp, DraggedJointArm), no viscous friction,
+// Coulomb level c both ways, breakaway s c, no torque. From q0 = q1 = 0, at rest:
+//   stuck:    q0 = const, the holding torque K (v0 t - q0) is a ramp;
+//             it reaches s c at t_b = (s c / K + q0) / v0.
+//   slipping: J q0'' = K (q1 - q0) - c. With x = q0 - q1 + c / K (the offset
+//             from the sliding balance), x'' = -w^2 x, w = sqrt(K / J), from
+//             x0 = -(s - 1) c / K, x0' = -v0 (q0' = 0 at breakaway):
+//               x(tau) = x0 cos(w tau) - (v0 / w) sin(w tau),
+//               q0'(tau) = v0 (1 - cos w tau) + a sin w tau,  a = w (s - 1) c / K,
+//             zero again at tan(w tau / 2) = -a / v0:
+//               tau_s = 2 (pi - atan(a / v0)) / w,
+//             where x = -x0 (the other point of the ellipse with x' = -v0), so
+//             it sticks at q0 = v0 t_s - (2 - s) c / K, holding (2 - s) c < s c.
+//   then the ramp from (2 - s) c to s c takes 2 (s - 1) c / (K v0): the next breakaway.
+// Numbers: J = 1e-4 kg m^2, K = 400 N m/rad (w = 2000 rad/s), c = 0.3 N m,
+// s = 1.4, v0 = 0.6 rad/s (= a, which makes tau_s first-order insensitive
+// to a late breakaway: d t_s / d t_b = 1 - 2 / (1 + (a / v0)^2) = 0). Then
+// t_b1 = 1.75 ms, t_s1 = t_b1 + 3 pi / (2 w) = 4.106 ms, t_b2 = 5.106 ms,
+// t_s2 = 7.462 ms: every event well inside a 1 ms tick.
+namespace {
+
+struct DraggedRig {
+  static constexpr double J = 1e-4, K = 400.0, c = 0.3, s = 1.4, v0 = 0.6;
+  const double w = std::sqrt(K / J);
+  const double a = w * (s - 1) * c / K;
+  const double t_b1 = s * c / (K * v0);
+  const double tau_s = 2 * (M_PI - std::atan(a / v0)) / w;
+  const double t_s1 = t_b1 + tau_s;
+  const double q_s1 = v0 * t_s1 - (2 - s) * c / K;
+  const double t_b2 = (s * c / K + q_s1) / v0;
+  const double t_s2 = t_b2 + tau_s;
+  const double q_s2 = v0 * t_s2 - (2 - s) * c / K;
+  // q0 while slipping, tau after a breakaway at t_b.
+  double q_slipping(double t, double t_b) const {
+    const double tau = t - t_b, x0 = -(s - 1) * c / K;
+    return v0 * t + x0 * std::cos(w * tau) - v0 / w * std::sin(w * tau) - c / K;
+  }
+  PlantOptions options() const {
+    PlantOptions o;
+    o.friction.model = FrictionModel::kStickSlip;
+    o.friction.viscous = joints({0.0, 0.0});
+    o.friction.coulomb_positive = o.friction.coulomb_negative = joints({c, 0.0});  // the anchor never sticks
+    o.friction.static_ratio = s;
+    return o;
+  }
+  PlantState x0() const {
+    PlantState x(2);
+    x.qd = joints({0.0, v0});
+    return x;
+  }
+};
+
+// Runs `ticks` 1 ms ticks under zero torque, collecting every event in order.
+std::vector<FrictionEvent> run_logging(Plant& plant, int ticks) {
+  std::vector<FrictionEvent> log;
+  const int n = plant.model().dof();
+  for (int k = 1; k <= ticks; ++k) {
+    const StepResult r = plant.step_to(JointVector::Zero(n), k * 1e-3);
+    REQUIRE(r.ok);
+    REQUIRE(r.stats.logged == r.stats.events);  // none beyond the log's 4
+    for (int e = 0; e < r.stats.logged; ++e) log.push_back(r.stats.event_log[e]);
+  }
+  return log;
+}
+
+// Whether t is a whole number of steps h.
+bool on_step_boundary(double t, double h) { return std::abs(t / h - std::round(t / h)) < 1e-6; }
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("CVODE finds a breakaway inside a tick at its closed-form time",
+                       "[friction]", ((int M), M), 0, 1) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  const DraggedRig rig;
+  auto plant = make_plant(DraggedJointArm(rig.J, rig.K), settings_for(method), 0.0, rig.x0(), rig.options());
+  // Tick 1: the ramp reaches 0.4 N m < s c = 0.42 N m: exactly still.
+  REQUIRE(plant->step_to(JointVector::Zero(2), 1e-3).ok);
+  CHECK(plant->state().q[0] == 0.0);
+  CHECK(plant->friction_mode(0) == 0);
+  // Tick 2 holds t_b1 = 1.75 ms.
+  const StepResult r = plant->step_to(JointVector::Zero(2), 2e-3);
+  REQUIRE(r.ok);
+  INFO(integrator_method_name(method));
+  REQUIRE(r.stats.events == 1);
+  const FrictionEvent e = r.stats.event_log[0];
+  CHECK(e.kind == FrictionEvent::kBreakaway);
+  CHECK(e.joint == 0);
+  CHECK(e.direction == 1);
+  CHECK(r.stats.restarts == 1);  // a root return inside the tick, not the tick boundary
+  WARN(integrator_method_name(method) << ": breakaway at " << e.t << " s, closed form " << rig.t_b1
+                                      << " s, error " << e.t - rig.t_b1 << " s; q0(2 ms) error "
+                                      << plant->state().q[0] - rig.q_slipping(2e-3, rig.t_b1) << " rad");
+  // The ramp is linear and the anchor's motion exact for both methods, so
+  // what is left is CVODE's root tolerance (measured ~1e-17 s; bound 1e-12 s).
+  CHECK(e.t == Approx(rig.t_b1).epsilon(0).margin(1e-12));
+  // The slide from there: 0.25 ms of it by the tick's end (q0 = 4.3e-5 rad;
+  // measured error ~1e-14 rad, bound 1e-11 rad, 1e-7 of the value).
+  CHECK(plant->state().q[0] == Approx(rig.q_slipping(2e-3, rig.t_b1)).epsilon(0).margin(1e-11));
+  CHECK(plant->friction_mode(0) == 1);
+}
+
+TEST_CASE("RK4 sees a breakaway inside a tick at the end of the step that holds it", "[friction]") {
+  const DraggedRig rig;
+  for (int substeps : {1, 10}) {
+    const double h = 1e-3 / substeps;
+    auto plant = make_plant(DraggedJointArm(rig.J, rig.K), settings_for(IntegratorMethod::kRk4, substeps), 0.0,
+                            rig.x0(), rig.options());
+    const std::vector<FrictionEvent> log = run_logging(*plant, 2);
+    INFO("substeps " << substeps);
+    REQUIRE(log.size() == 1u);
+    CHECK(log[0].kind == FrictionEvent::kBreakaway);
+    CHECK(log[0].direction == 1);
+    // RK4 is exact on the stuck phase (the anchor moves linearly), so it
+    // finds the ramp past s c at the first step end after t_b1: 2 ms at
+    // h = 1 ms, 1.8 ms at h = 0.1 ms.
+    CHECK(on_step_boundary(log[0].t, h));
+    CHECK(log[0].t >= rig.t_b1);
+    CHECK(log[0].t < rig.t_b1 + h);
+  }
+}
+
+TEMPLATE_TEST_CASE_SIG("a joint that breaks away inside a tick sticks again at the closed-form time, and the cycle "
+                       "repeats", "[friction]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  const DraggedRig rig;
+  // RK4 needs small steps for the w = 2000 rad/s slide (w h = 0.2 at 10 substeps).
+  const int substeps = 10;
+  const double h = 1e-3 / substeps;
+  auto plant =
+      make_plant(DraggedJointArm(rig.J, rig.K), settings_for(method, substeps), 0.0, rig.x0(), rig.options());
+  // Ticks up to 8 ms: breakaway, stick, breakaway, stick (the next breakaway is at 8.46 ms).
+  const std::vector<FrictionEvent> log = run_logging(*plant, 8);
+  INFO(integrator_method_name(method));
+  REQUIRE(log.size() == 4u);
+  const double t_exact[4] = {rig.t_b1, rig.t_s1, rig.t_b2, rig.t_s2};
+  for (int j = 0; j < 4; ++j) {
+    CHECK(log[j].kind == (j % 2 == 0 ? FrictionEvent::kBreakaway : FrictionEvent::kStick));
+    CHECK(log[j].joint == 0);
+    CHECK(log[j].direction == 1);
+    WARN(integrator_method_name(method) << " event " << j << ": t " << log[j].t << " s, closed form " << t_exact[j]
+                                        << " s, error " << log[j].t - t_exact[j] << " s");
+  }
+  CHECK(plant->friction_mode(0) == 0);
+  // Stuck since t_s2: q0 is the second sticking position.
+  const double q_err = plant->state().q[0] - rig.q_s2;
+  WARN(integrator_method_name(method) << ": q0 after the second stick " << plant->state().q[0] << " rad, closed form "
+                                      << rig.q_s2 << " rad, error " << q_err << " rad");
+  if (method != IntegratorMethod::kRk4) {
+    // Located events: CVODE's tolerance on a w = 2000 rad/s slide (measured
+    // up to 2.6e-12 s and 2.5e-12 rad, BDF; bounds 1e-10 s and 1e-11 rad).
+    for (int j = 0; j < 4; ++j) CHECK(log[j].t == Approx(t_exact[j]).epsilon(0).margin(1e-10));
+    CHECK(plant->state().q[0] == Approx(rig.q_s2).epsilon(0).margin(1e-11));
+  } else {
+    // RK4 sees each event at a step end, so each is late: a breakaway waits
+    // for the next step end after its (already shifted) time, so the shift
+    // grows by up to h a cycle; a stick comes the slide's shift later (the
+    // choice a = v0 cancels the slide's own dependence on it to first order)
+    // plus up to h to be seen. Bounds: h, 2 h, 2 h, 3 h (measured 0.50, 0.94,
+    // 0.94, 1.38 h).
+    const double late[4] = {h, 2 * h, 2 * h, 3 * h};
+    for (int j = 0; j < 4; ++j) {
+      CHECK(on_step_boundary(log[j].t, h));
+      CHECK(log[j].t > t_exact[j] - 1e-12);
+      CHECK(log[j].t < t_exact[j] + late[j]);
+    }
+    // The stuck position follows the anchor: a slide shifted by < 2 h ends
+    // v0 x 2 h = 1.2e-4 rad further, plus the turn-back past the stick,
+    // (s - 1) c / J h^2 / 2 = 6e-6 rad (measured 5.3e-5 rad; bound 1.3e-4 rad).
+    CHECK(q_err > 0.0);
+    CHECK(q_err < rig.v0 * 2 * h + (rig.s - 1) * rig.c / rig.J * h * h / 2);
   }
 }
