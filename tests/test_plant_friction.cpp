@@ -545,3 +545,69 @@ TEMPLATE_TEST_CASE_SIG("a joint that breaks away inside a tick sticks again at t
     CHECK(q_err < rig.v0 * 2 * h + (rig.s - 1) * rig.c / rig.J * h * h / 2);
   }
 }
+
+TEMPLATE_TEST_CASE_SIG("c+ and c- decelerate and hold a joint each in its own direction", "[friction]", ((int M), M),
+                       0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // One joint, J = 0.5 kg m^2, b = 0.2 N m s/rad (T = J / b = 2.5 s),
+  // c+ = 0.3 N m, c- = 0.5 N m, s = 1.5: breakaway s c+ = 0.45 N m, s c- = 0.75 N m.
+  const double cp = 0.3, cm = 0.5, T = kJ / kB;
+  PlantOptions o = stick_slip(1.5);
+  o.friction.coulomb_positive = joints({cp});
+  o.friction.coulomb_negative = joints({cm});
+  INFO(integrator_method_name(method));
+  // Thrown at +-v0 with no torque, it slides against c = c+ (moving +) or
+  // c- (moving -): J v' = -b v - c sign(v), so |v| = (v0 + c / b) e^(-t/T) - c / b,
+  // at rest at t* = T ln(1 + b v0 / c), having gone T (v0 + c / b)(1 - e^(-t*/T)) - (c / b) t*.
+  const double v0 = 1.0;
+  for (int dir : {1, -1}) {
+    const double c = dir > 0 ? cp : cm;
+    const double t_stop = T * std::log(1 + kB * v0 / c);  // + 1.2771 s, - 0.8412 s
+    const double q_stop = dir * (T * (v0 + c / kB) * (1 - std::exp(-t_stop / T)) - c / kB * t_stop);
+    PlantState x0(1);
+    x0.qd = joints({dir * v0});
+    auto plant = make_plant(OneJointArm(kJ), settings_for(method), 0.0, x0, o);
+    const std::vector<FrictionEvent> log = run_logging(*plant, 1500);
+    INFO("direction " << dir);
+    REQUIRE(log.size() == 1u);
+    CHECK(log[0].kind == FrictionEvent::kStick);
+    CHECK(log[0].direction == dir);
+    CHECK(plant->friction_mode(0) == 0);
+    WARN(integrator_method_name(method) << " dir " << dir << ": stop at " << log[0].t << " s, error "
+                                        << log[0].t - t_stop << " s; q " << plant->state().q[0] << " rad, error "
+                                        << plant->state().q[0] - q_stop << " rad");
+    if (method != IntegratorMethod::kRk4) {
+      // CVODE's tolerance over ~1000 restarts at ticks, as in the symmetric
+      // case above: the velocity error at the stop, over the deceleration c / J,
+      // is the time error (measured 1.4e-9 s and 2e-9 rad; bounds 1e-8 s, 1e-8 rad).
+      CHECK(log[0].t == Approx(t_stop).epsilon(0).margin(1e-8));
+      CHECK(plant->state().q[0] == Approx(q_stop).epsilon(0).margin(1e-8));
+    } else {
+      // At the first step end past t*, d = t - t* < h later. q* is the
+      // turning point, so the slide law carried on past it comes back short of
+      // q* by (c / J) d^2 / 2 (the viscous part adds b d / J ~ 4e-4 of that:
+      // measured 2.63e-7 and 3.36e-7 rad, within 1e-3 of the formula; bound 1e-2).
+      CHECK(on_step_boundary(log[0].t, 1e-3));
+      const double d = log[0].t - t_stop;
+      CHECK(d >= 0.0);
+      CHECK(d < 1e-3);
+      CHECK(plant->state().q[0] - q_stop == Approx(-dir * 0.5 * c / kJ * d * d).epsilon(1e-2));
+    }
+  }
+  // At rest: 0.46 N m breaks it away forward (> s c+), -0.46 N m does not
+  // move it backward (< s c-), -0.76 N m does (> s c-), and it slides back
+  // as J v' = tau + c- - b v: v = -(0.76 - c-) / b (1 - e^(-t/T)).
+  auto forward = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), o);
+  run(*forward, 0.46, 10);
+  CHECK(forward->friction_mode(0) == 1);
+  auto held = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), o);
+  run(*held, -0.46, 1000);
+  CHECK(held->state().q[0] == 0.0);
+  CHECK(held->friction_mode(0) == 0);
+  auto back = make_plant(OneJointArm(kJ), settings_for(method), 0.0, PlantState(1), o);
+  run(*back, -0.76, 1000);
+  const double V = -(0.76 - cm) / kB, t = 1.0;
+  CHECK(back->friction_mode(0) == -1);
+  CHECK(back->state().qd[0] == Approx(V * (1 - std::exp(-t / T))).epsilon(0).margin(1e-8));
+  CHECK(back->state().q[0] == Approx(V * (t - T * (1 - std::exp(-t / T)))).epsilon(0).margin(1e-8));
+}
