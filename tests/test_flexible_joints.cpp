@@ -260,3 +260,108 @@ TEST_CASE("the PUMA's reflected motor inertia is G^2 Jm from Armstrong, Khatib a
   CHECK(b[1] == Approx(4.75423).epsilon(1e-4));
   CHECK(b[5] == Approx(0.205823).epsilon(1e-4));
 }
+
+// Motor-side stick-slip: the friction acts on theta. One elastic joint, link
+// J = 0.01 kg m^2, motor B = 1e-3 kg m^2, spring K = 100 N m/rad, no damper,
+// no torque; the link starts at q = 0 moving at v0 = 1 rad/s, the motor at
+// theta = 0 at rest. While the motor is stuck, the link is a spring-mass on a
+// fixed anchor: J q'' = -K q, so q = (v0 / w) sin(w t), w = sqrt(K / J) =
+// 100 rad/s exactly (not the free two-mass sqrt(K (J + B) / (J B)) = 332
+// rad/s), and the motor must be held by B 0 = -K (theta - q) - hold, i.e.
+// hold = K q = (K v0 / w) sin(w t), amplitude 1 N m. With breakaway s c above
+// that the motor never moves; below, it breaks away, forward, where
+// (K v0 / w) sin(w t_b) = s c: t_b = asin(s c w / (K v0)) / w.
+namespace {
+
+constexpr double kLinkJ = 0.01, kMotorB = 1e-3, kSpringK = 100.0, kLinkV0 = 1.0;
+
+PlantOptions motor_stick_slip(double coulomb, double static_ratio) {
+  PlantOptions o = flexible(joints({kSpringK}), joints({0.0}), joints({kMotorB}));
+  o.friction.model = FrictionModel::kStickSlip;
+  o.friction.viscous = joints({0.0});
+  o.friction.coulomb_positive = o.friction.coulomb_negative = joints({coulomb});
+  o.friction.static_ratio = static_ratio;
+  return o;
+}
+
+PlantState link_moving_motor_stuck() {
+  PlantState x(1);
+  x.qd = joints({kLinkV0});
+  x.theta = joints({0.0});
+  x.thetad = joints({0.0});
+  return x;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("a stuck motor holds while the link rings about it at sqrt(Kj / J) exactly", "[flexible]",
+                       ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // Breakaway 1.5 x 1 N m = 1.5 N m > the spring's 1 N m peak.
+  auto plant =
+      make_plant(OneJointArm(kLinkJ), settings_for(method), 0.0, link_moving_motor_stuck(), motor_stick_slip(1.0, 1.5));
+  const double w = std::sqrt(kSpringK / kLinkJ);
+  INFO(integrator_method_name(method));
+  long events = 0;
+  double worst = 0.0;
+  for (int k = 1; k <= 200; ++k) {  // 3.2 periods
+    const StepResult r = plant->step_to(JointVector::Zero(1), k * 1e-3);
+    REQUIRE(r.ok);
+    events += r.stats.events;
+    const double t = k * 1e-3;
+    worst = std::max(worst, std::abs(plant->state().q[0] - kLinkV0 / w * std::sin(w * t)));
+    worst = std::max(worst, std::abs(plant->state().qd[0] - kLinkV0 * std::cos(w * t)) / w);
+  }
+  WARN(integrator_method_name(method) << ": link off the spring-mass closed form by up to " << worst
+                                      << " rad (amplitude 1e-2 rad)");
+  CHECK(events == 0);
+  CHECK(plant->friction_mode(0) == 0);
+  CHECK(plant->state().theta[0] == 0.0);
+  CHECK(plant->state().thetad[0] == 0.0);
+  // CVODE's tolerance, and RK4's phase error at w h = 0.1 over 200 steps
+  // (measured 1.3e-11 rad Adams, 6.4e-11 BDF, 1.6e-7 RK4; bounds 1e-9 rad
+  // CVODE, 15x, and 3e-7 rad RK4, 2x: RK4's error is deterministic).
+  CHECK(worst < (method == IntegratorMethod::kRk4 ? 3e-7 : 1e-9));
+}
+
+TEMPLATE_TEST_CASE_SIG("a stuck motor breaks away when the spring's torque reaches s c: CVODE at the closed-form "
+                       "time, RK4 at the next step end",
+                       "[flexible]", ((int M), M), 0, 1, 2) {
+  const auto method = static_cast<IntegratorMethod>(M);
+  // Breakaway 1.5 x 0.5 = 0.75 N m < the 1 N m peak: t_b = asin(0.75) / w = 8.481 ms.
+  const double c = 0.5, s = 1.5, w = std::sqrt(kSpringK / kLinkJ);
+  const double t_b = std::asin(s * c * w / (kSpringK * kLinkV0)) / w;
+  auto plant =
+      make_plant(OneJointArm(kLinkJ), settings_for(method), 0.0, link_moving_motor_stuck(), motor_stick_slip(c, s));
+  INFO(integrator_method_name(method));
+  for (int k = 1; k <= 8; ++k) {
+    const StepResult r = plant->step_to(JointVector::Zero(1), k * 1e-3);
+    REQUIRE(r.ok);
+    REQUIRE(r.stats.events == 0);
+  }
+  CHECK(plant->state().theta[0] == 0.0);
+  // Measured 5.0e-9 rad off for RK4 (w h = 0.1), < 1e-11 for CVODE: bounds 2e-8 and 1e-9 rad.
+  CHECK(plant->state().q[0] == Approx(kLinkV0 / w * std::sin(w * 8e-3))
+                                   .epsilon(0)
+                                   .margin(method == IntegratorMethod::kRk4 ? 2e-8 : 1e-9));
+  const StepResult r = plant->step_to(JointVector::Zero(1), 9e-3);
+  REQUIRE(r.ok);
+  REQUIRE(r.stats.events >= 1);
+  const FrictionEvent e = r.stats.event_log[0];
+  CHECK(e.kind == FrictionEvent::kBreakaway);
+  CHECK(e.direction == 1);
+  WARN(integrator_method_name(method) << ": motor breakaway at " << e.t << " s, closed form " << t_b << " s, error "
+                                      << e.t - t_b << " s");
+  if (method != IntegratorMethod::kRk4) {
+    // The margin s c - K q falls at K v0 cos(w t_b) = 66 N m/s, so a link
+    // error of 1e-12 rad moves the root by ~1.5e-12 s (measured 1.7e-13 s
+    // Adams, 5.4e-12 s BDF; bound 1e-10 s).
+    CHECK(e.t == Approx(t_b).epsilon(0).margin(1e-10));
+    CHECK(r.stats.restarts >= 1);
+    CHECK(plant->state().theta[0] > 0.0);  // dragged forward by the spring for 0.52 ms
+  } else {
+    // At the step end after t_b = 8.481 ms: released there, not yet moved.
+    CHECK(e.t == Approx(9e-3).epsilon(0).margin(1e-12));
+    CHECK(plant->friction_mode(0) == 1);
+  }
+}
