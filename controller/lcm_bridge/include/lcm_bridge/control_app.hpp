@@ -31,8 +31,11 @@ class ControlApp {
  public:
   /// `lcm` may be null (no telemetry, no commands); `trace` may be null.
   /// `telemetry_capacity`: samples the ring holds before the loop drops (real
-  /// time) or waits (offline mode).
-  ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* trace, std::size_t telemetry_capacity = 1 << 15);
+  /// time) or waits (offline mode). The default, 2^13, is 8.2 s of a 1 kHz
+  /// loop (0.82 s at 10 kHz) for the publisher to fall behind by, in about
+  /// 6 MiB of locked memory (2^15 took 24 MiB and put rrr_control over its
+  /// 32 MiB target).
+  ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* trace, std::size_t telemetry_capacity = 1 << 13);
   ~ControlApp();
 
   /// Starts the threads. The loop thread first applies the real-time
