@@ -24,8 +24,11 @@ inline double parse_number(const std::string& text, const std::string& what) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || errno == ERANGE) {
-    throw UsageError(what + ": '" + text + "' is not a number");
+  if (text.empty() || end != begin + text.size()) throw UsageError(what + ": '" + text + "' is not a number");
+  // strtod flags overflow (1e999) and underflow (1e-999, read as 0 or a
+  // subnormal) alike; only overflow loses the value.
+  if (errno == ERANGE && std::fabs(v) > 1.0) {
+    throw UsageError(what + ": '" + text + "' is out of range (beyond +-1.8e308, the largest double)");
   }
   if (!std::isfinite(v)) throw UsageError(what + ": '" + text + "' is not finite");
   return v;
