@@ -234,13 +234,18 @@ TEST_CASE("rrr_model jacobian of the RRR arm matches central differences of its 
   }
 }
 
-TEST_CASE("rrr_model names the rule a bad --every breaks and says --params takes a path", "[cli]") {
+TEST_CASE("rrr_model names the rule a bad --every breaks, says --params takes a path and calls 1e999 out of range", "[cli]") {
   const std::string base = "simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 0.01 --every ";
   for (const char* every : {"0", "-3", "1.5", "x"}) {
     INFO("--every " << every);
     check_usage_error(base + every, "--every: must be a whole number >= 1");
     CHECK(run_model(base + every).err.size() < 120);  // no 309-digit range
   }
+  // A number too large for a double is out of range, not "not a number".
+  check_usage_error("dynamics --q 1e999,0,0 --qd 0,0,0 --tau 0,0,0", "'1e999' is out of range");
+  check_usage_error("dynamics --q 0,0,0 --qd 0,-1e400,0 --tau 0,0,0", "'-1e400' is out of range");
+  check_usage_error("dynamics --q 0,0,0 --qd 0,0,0 --tau 0,0,x", "'x' is not a number");
+  CHECK(run_model("dynamics --q 1e-999,0,0 --qd 0,0,0 --tau 0,0,0").exit_code == 0);  // underflow reads as 0
   for (const char* command : {"dynamics", "simulate", "fk", "jacobian"}) {
     const Run help = run_model(std::string(command) + " --help");
     INFO(command << " --help:\n" << help.out);
