@@ -74,9 +74,11 @@ CvodePlant::CvodePlant(const ArmModel& model, const IntegratorSettings& s, doubl
     // CVODE sets up the linear solver lazily, allocating inside the first
     // CVode() call (cvLsInitialize clones the matrix). Take one tiny step
     // now, at start-up, and restart from x0, so no tick ever allocates.
-    // (If even that fails, e.g. max_steps_per_tick = 1, the first tick will
-    // report the failure through its StepResult.)
-    step_to(JointVector::Zero(n_), t0 + 1e-9);
+    // A step budget too small for even that (max_steps_per_tick = 1) is left
+    // to the first tick, which reports it through its StepResult; any other
+    // failure here is a plant that cannot start, named now.
+    const StepResult warm_up = step_to(JointVector::Zero(n_), t0 + 1e-9);
+    if (!warm_up.ok && warm_up.flag != CV_TOO_MUCH_WORK) check_flag(warm_up.flag, "the warm-up step (CVode)");
     reset(t0, x0);
   } catch (...) {
     release();
