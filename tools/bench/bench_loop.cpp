@@ -108,7 +108,7 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
       for (int r = 0; r < repeats; ++r) {
         LoopConfig c = base;
         c.integrator.method = m;
-        SpscRing<TickSample> ring(1 << 15);
+        SpscRing<TickSample> ring(1 << 13);  // rrr_control's own capacity (ControlApp)
         ControlLoop loop(c, telemetry ? &ring : nullptr);
         std::atomic<bool> stop{false}, done{false};
         std::thread consumer;
