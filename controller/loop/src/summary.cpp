@@ -190,7 +190,7 @@ std::string summary_text(const nlohmann::json& j) {
       diff += (diff.empty() ? "" : ", ") + d["name"].get<std::string>() + " (plant " + d["plant"].dump() +
               ", controller " + d["controller"].dump() + ")";
     }
-    os << "  model differences  " << (diff.empty() ? "none: the controller's model is the plant" : diff) << "\n";
+    os << "  model differences  " << (diff.empty() ? "none in the rigid-body parameters (what the controller does not model is on the plant line)" : diff) << "\n";
   }
   for (const auto& note : j.value("notes", nlohmann::json::array())) os << "  note               " << note.get<std::string>() << "\n";
   if (j.contains("plant_realism")) {
