@@ -49,6 +49,9 @@ def png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
+LOSS_BOUND = 0.05  # fraction of a channel's messages a receiver may lose (see check_received)
+
+
 def check_received(what, got, published, ticks):
     """Exact accounting of one channel of a run with a message per tick:
     received + lost == published, the lost ones being the ticks absent from
@@ -62,6 +65,10 @@ def check_received(what, got, published, ticks):
         fail(f"{what}: {len(got)} received + {len(missing)} lost != {published} published")
     if len(got) < 2:
         fail(f"{what}: {len(got)} messages received, nothing to check")
+    # Losses come in bursts of a stalled logger: the worst measured here was 63
+    # of 5000 (1.3 %); 5 % is that with a 4x margin. More is not a stall.
+    if len(missing) > LOSS_BOUND * ticks:
+        fail(f"{what}: {len(missing)} of {ticks} lost, more than {LOSS_BOUND:.0%} (a stall loses a burst, not this)")
     return missing
 
 
@@ -82,8 +89,8 @@ def telemetry(log, csv_dir, csv_err, plot_dir, summary_path):
     # subscription queue holds 30 messages (LCM's default; the logger has no
     # option for it): a stall of the logger of 15 ms at 2,000 messages/s (state
     # and timing) drops the rest inside LCM, where the kernel's RcvbufErrors
-    # does not see it (0 here with 47 lost). So no rate is promised; every
-    # loss is counted, exactly: the ticks are the sequence numbers.
+    # does not see it (0 here with 47 lost). Every loss is counted, exactly
+    # (the ticks are the sequence numbers), and bounded by LOSS_BOUND.
     missing = check_received("state", [m.tick for m in states], summary["telemetry_published"], ticks)
     if missing:
         print(f"transport lost {len(missing)} of {ticks} state messages (first {missing[:5]})")
