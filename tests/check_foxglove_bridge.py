@@ -100,7 +100,7 @@ def check(out_path, trace_path, summary_path, bridge_out):
             fail(f"{topic} delivered nothing")
     with open(trace_path) as f:
         trace = {int(r["tick"]): r for r in csv.DictReader(f)}
-    joints = sum(1 for k in next(iter(trace.values())) if k.endswith("_rad") and not k.endswith("des_rad"))
+    joints = sum(1 for k in next(iter(trace.values())) if re.fullmatch(r"q\d+_rad", k))  # q1_rad ... (not q1_true_rad)
     # The sender's count: the summary's, and the final status's as it reached the client.
     published, ticks = summary["telemetry_published"], summary["ticks"]
     final = [m["data"] for m in msgs["/status"] if m["data"]["mode"] >= 3]
