@@ -334,6 +334,12 @@ TEST_CASE("more than 1000 friction restarts in one tick end it with TOO_MANY_FRI
 
 TEST_CASE("a motor without Coulomb friction under the stick-slip model is never held by zero breakaway",
           "[friction]") {
+  // c+ = c- = 0: free both ways. c+ = 0, c- = 0.3: the spring pushes the motor
+  // forward only (thetad = J v0 / (J + B) (1 - cos wn t) >= 0, touching 0 at
+  // wn t = 2 pi, where the spring's torque is again exactly 0 and growing), so
+  // the zero forward level must release it at t = 0 and at the touch-down,
+  // and the motion is the free one below whatever c- is.
+  const double c_neg = GENERATE(0.0, 0.3);
   // One flexible joint, link J turning at v0, motor B at rest, spring K, no
   // damping, no torque: the spring's torque on the motor starts at exactly
   // zero and grows. With c+ = c- = 0 (and b = 0) the motor is free: the
@@ -344,6 +350,8 @@ TEST_CASE("a motor without Coulomb friction under the stick-slip model is never 
   PlantOptions o;
   o.friction.model = FrictionModel::kStickSlip;
   o.friction.static_ratio = 1.5;
+  o.friction.coulomb_positive = joints({0.0});
+  o.friction.coulomb_negative = joints({c_neg});
   o.flexible = true;
   o.joints.stiffness = joints({K});
   o.joints.damping = joints({0.0});
@@ -351,6 +359,7 @@ TEST_CASE("a motor without Coulomb friction under the stick-slip model is never 
   PlantState x0(1);
   x0.qd = joints({v0});
   x0.thetad = joints({0.0});
+  INFO("c- = " << c_neg);
   for (int M = 0; M <= 2; ++M) {
     const auto method = static_cast<IntegratorMethod>(M);
     auto plant = make_plant(OneJointArm(J), settings_for(method, 10), 0.0, x0, o);
@@ -366,7 +375,7 @@ TEST_CASE("a motor without Coulomb friction under the stick-slip model is never 
     // Margins: CVODE's 1e-11 tolerance, RK4 x10 substeps' (wn h)^4 error (measured < 1e-9 rad).
     CHECK(plant->state().theta[0] == Approx(xc + J / (J + B) * r).epsilon(0).margin(1e-8));
     CHECK(plant->state().q[0] == Approx(xc - B / (J + B) * r).epsilon(0).margin(1e-8));
-    CHECK(events == 0);  // nothing to stick on
+    if (c_neg == 0.0) CHECK(events == 0);  // nothing to stick on
   }
 }
 
