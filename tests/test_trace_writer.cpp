@@ -78,7 +78,9 @@ TEST_CASE("a six-joint trace has a column per joint of each quantity, in the hea
   REQUIRE(cells.size() == 27);
   CHECK(cells[2 + 12 + 5] == "11");
   CHECK(cells[2 + 18 + 5] == "6.5");
-  CHECK_THROWS_WITH(TraceWriter("trace7.csv", 1, 7), Catch::Contains("7 joints"));
+  // kMaxJoints (7) is the most; 8 is refused, naming the count.
+  CHECK_NOTHROW(TraceWriter("trace7.csv", 1, 7));
+  CHECK_THROWS_WITH(TraceWriter("trace8.csv", 1, 8), Catch::Contains("8 joints"));
 }
 
 TEST_CASE("rows missing after telemetry drops are counted", "[trace]") {

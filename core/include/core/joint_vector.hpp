@@ -1,7 +1,8 @@
 #pragma once
 /// \file joint_vector.hpp
 /// Joint-space vectors and matrices for arms of up to kMaxJoints joints, with
-/// the size set at run time (3 for the RRR arm, 6 for the PUMA 560) and the
+/// the size set at run time (3 for the RRR arm, 6 for the PUMA 560, 1..7 for an
+/// arm from a description) and the
 /// storage fixed at compile time: Eigen keeps a JointVector inside the object,
 /// like a fixed-size vector, so none of them ever touches the heap.
 ///
@@ -13,8 +14,8 @@
 
 namespace rrr {
 
-/// The most joints any arm here has (the PUMA 560's six).
-inline constexpr int kMaxJoints = 6;
+/// The most joints an arm may have: seven, as a Franka Panda or a KUKA iiwa.
+inline constexpr int kMaxJoints = 7;
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
 using JointMatrix =
