@@ -28,6 +28,7 @@ class OneJointArm final : public ArmModel {
   }
   double potential_energy(const JointVector&) const noexcept override { return 0.0; }
   TipPose tip_pose(const JointVector&) const noexcept override { return {}; }
+  FrameOrigins frame_origins(const JointVector&) const noexcept override { return {}; }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<OneJointArm>(j_); }
 
  private:
@@ -85,6 +86,7 @@ class DraggedJointArm final : public ArmModel {
     return 0.5 * k_ * (q[0] - q[1]) * (q[0] - q[1]);
   }
   TipPose tip_pose(const JointVector&) const noexcept override { return {}; }
+  FrameOrigins frame_origins(const JointVector&) const noexcept override { return {}; }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<DraggedJointArm>(j_, k_); }
 
  private:

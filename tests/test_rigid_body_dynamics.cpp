@@ -23,7 +23,7 @@ namespace {
 
 using V6 = Puma560Model::JointVector;
 using M6 = Puma560Model::JointMatrix;
-using V3 = DhChainModel<3>::JointVector;
+using V3 = ChainModel<3>::JointVector;
 
 template <int N>
 Eigen::Matrix<double, N, 1> random_vector(std::mt19937_64& rng, double scale) {
@@ -41,12 +41,17 @@ struct LinkPoses {
 };
 
 template <int N>
-void link_poses(const DhChainModel<N>& m, const typename DhChainModel<N>::JointVector& q, LinkPoses<N>& out) {
+void link_poses(const ChainModel<N>& m, const typename ChainModel<N>::JointVector& q, LinkPoses<N>& out) {
   auto& com = out.com;
   auto& R = out.R;
   Transform T = Transform::Identity();
   for (int i = 0; i < N; ++i) {
-    T = T * dh_transform(m.links[i], q[i], DhConvention::kModified);
+    // ^{i-1}_i T = X_i Rz(q_i), composed here as 4x4 matrices from its definition.
+    Transform X = Transform::Identity(), Rz = Transform::Identity();
+    X.topLeftCorner<3, 3>() = m.joints[i].E;
+    X.topRightCorner<3, 1>() = m.joints[i].p;
+    Rz.topLeftCorner<3, 3>() = Eigen::AngleAxisd(q[i], Vector3::UnitZ()).toRotationMatrix();
+    T = T * X * Rz;
     R[i] = T.template topLeftCorner<3, 3>();
     com[i] = T.template topRightCorner<3, 1>() + R[i] * m.bodies[i].r;
   }
@@ -56,8 +61,8 @@ void link_poses(const DhChainModel<N>& m, const typename DhChainModel<N>::JointV
 // the COM and angular-velocity Jacobians by central differences of the
 // forward kinematics (omega from the skew part of dR R^T).
 template <int N>
-typename DhChainModel<N>::JointMatrix mass_matrix_from_jacobians(const DhChainModel<N>& m,
-                                                                 const typename DhChainModel<N>::JointVector& q) {
+typename ChainModel<N>::JointMatrix mass_matrix_from_jacobians(const ChainModel<N>& m,
+                                                                 const typename ChainModel<N>::JointVector& q) {
   const double h = 1e-6;
   std::array<Eigen::Matrix<double, 3, N>, N> Jv, Jw;
   LinkPoses<N> p0, pp, pm;
@@ -66,7 +71,7 @@ typename DhChainModel<N>::JointMatrix mass_matrix_from_jacobians(const DhChainMo
   const auto &R0 = p0.R, &Rp = pp.R, &Rm = pm.R;
   (void)com0;
   for (int j = 0; j < N; ++j) {
-    typename DhChainModel<N>::JointVector qp = q, qm = q;
+    typename ChainModel<N>::JointVector qp = q, qm = q;
     qp[j] += h;
     qm[j] -= h;
     link_poses(m, qp, pp);
@@ -88,7 +93,7 @@ typename DhChainModel<N>::JointMatrix mass_matrix_from_jacobians(const DhChainMo
 
 // Potential energy U = -sum_i m_i gravity . com_i (J), from forward kinematics.
 template <int N>
-double potential(const DhChainModel<N>& m, const typename DhChainModel<N>::JointVector& q) {
+double potential(const ChainModel<N>& m, const typename ChainModel<N>::JointVector& q) {
   LinkPoses<N> p;
   link_poses(m, q, p);
   double U = 0;
@@ -100,8 +105,8 @@ double potential(const DhChainModel<N>& m, const typename DhChainModel<N>::Joint
 
 TEST_CASE("the generic algorithms reproduce the seed's closed-form RRR M, V, K to 1e-12", "[dynamics][rigid_body]") {
   const RrrParameters p;  // m = (1, 0.8, 0.5), L = (0.3, 0.4, 0.35), I = (0.02, 0.015, 0.005)
-  const DhChainModel<3> chain = rrr_dh_chain(p);  // see core/rrr_dh_chain.hpp for the frames and q = A theta
-  DhChainData<3> data;
+  const ChainModel<3> chain = rrr_dh_chain(p);  // see core/rrr_dh_chain.hpp for the frames and q = A theta
+  ChainData<3> data;
   // q = A theta: the seed's q2 is absolute, the chain's theta2 relative (typed
   // here from that definition, not taken from the code).
   Matrix3 A;
@@ -123,7 +128,7 @@ TEST_CASE("the generic algorithms reproduce the seed's closed-form RRR M, V, K t
 
 TEST_CASE("PUMA 560: M is symmetric positive definite and equals the CRBA of Newton-Euler's columns", "[dynamics][rigid_body]") {
   const Puma560Model model = puma560_model();
-  DhChainData<6> data;
+  ChainData<6> data;
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 100; ++trial) {
     const V6 q = random_vector<6>(rng, M_PI);
@@ -132,7 +137,7 @@ TEST_CASE("PUMA 560: M is symmetric positive definite and equals the CRBA of New
     const Eigen::SelfAdjointEigenSolver<M6> eig(M);
     CHECK(eig.eigenvalues().minCoeff() > 0.0);
     // Column j of M is the Newton-Euler torque for qdd = e_j, without gravity.
-    DhChainModel<6> no_gravity = model;
+    ChainModel<6> no_gravity = model;
     no_gravity.gravity.setZero();
     for (int j = 0; j < 6; ++j) {
       const V6 col = inverse_dynamics(no_gravity, data, q, V6::Zero(), V6::Unit(j));
@@ -144,7 +149,7 @@ TEST_CASE("PUMA 560: M is symmetric positive definite and equals the CRBA of New
 TEST_CASE("PUMA 560: M equals a mass matrix rebuilt from finite-difference link Jacobians", "[dynamics][rigid_body]") {
   for (bool motors : {false, true}) {
     const Puma560Model model = puma560_model(motors);
-    DhChainData<6> data;
+    ChainData<6> data;
     std::mt19937_64 rng(11);
     for (int trial = 0; trial < 30; ++trial) {
       const V6 q = random_vector<6>(rng, M_PI);
@@ -155,7 +160,7 @@ TEST_CASE("PUMA 560: M equals a mass matrix rebuilt from finite-difference link 
     }
   }
   // The reflected motor inertia G^2 Jm is on the diagonal: 1.14 kg m^2 for joint 1.
-  DhChainData<6> data;
+  ChainData<6> data;
   const M6 with = mass_matrix(puma560_model(true), data, V6::Zero());
   const M6 without = mass_matrix(puma560_model(false), data, V6::Zero());
   CHECK(with(0, 0) - without(0, 0) == Approx(62.6111 * 62.6111 * 291e-6).epsilon(1e-14));
@@ -164,7 +169,7 @@ TEST_CASE("PUMA 560: M equals a mass matrix rebuilt from finite-difference link 
 
 TEST_CASE("PUMA 560: g(q) is the gradient of the potential energy", "[dynamics][rigid_body]") {
   const Puma560Model model = puma560_model();
-  DhChainData<6> data;
+  ChainData<6> data;
   std::mt19937_64 rng(13);
   for (int trial = 0; trial < 50; ++trial) {
     const V6 q = random_vector<6>(rng, M_PI);
@@ -185,7 +190,7 @@ TEST_CASE("PUMA 560: g(q) is the gradient of the potential energy", "[dynamics][
 
 TEST_CASE("PUMA 560: c = C qd with C from M's Christoffel symbols, and Mdot - 2C is skew-symmetric", "[dynamics][rigid_body]") {
   const Puma560Model model = puma560_model();
-  DhChainData<6> data;
+  ChainData<6> data;
   std::mt19937_64 rng(17);
   const double h = 1e-6;
   for (int trial = 0; trial < 20; ++trial) {
@@ -212,7 +217,7 @@ TEST_CASE("PUMA 560: c = C qd with C from M's Christoffel symbols, and Mdot - 2C
 TEST_CASE("PUMA 560: inverse then forward dynamics round-trips, with friction and motor inertia", "[dynamics][rigid_body]") {
   Puma560Model model = puma560_model();
   for (int i = 0; i < 6; ++i) model.bodies[i].B = 0.1 * (i + 1);
-  DhChainData<6> data;
+  ChainData<6> data;
   std::mt19937_64 rng(19);
   for (int trial = 0; trial < 100; ++trial) {
     const V6 q = random_vector<6>(rng, M_PI), qd = random_vector<6>(rng, 2.0), qdd = random_vector<6>(rng, 5.0);
@@ -229,7 +234,7 @@ TEST_CASE("PUMA 560: inverse then forward dynamics round-trips, with friction an
 TEST_CASE("PUMA 560: the power balance dE/dt = qd . (tau - B qd) holds along a trajectory", "[dynamics][rigid_body]") {
   Puma560Model model = puma560_model();
   for (int i = 0; i < 6; ++i) model.bodies[i].B = 0.05;
-  DhChainData<6> data;
+  ChainData<6> data;
   auto energy = [&](const V6& q, const V6& qd) {
     return 0.5 * qd.dot(M6(mass_matrix(model, data, q)) * qd) + potential(model, q);
   };

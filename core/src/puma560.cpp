@@ -1,7 +1,7 @@
 #include "core/puma560.hpp"
 #include "core/puma560_dynamics.hpp"
 #include "core/puma560_arm.hpp"
-#include "core/dh_arm_model.hpp"
+#include "core/chain_arm_model.hpp"
 #include "core/rigid_body/payload.hpp"
 
 #include <cmath>
@@ -25,7 +25,7 @@ Puma560Chain puma560_chain() noexcept {
 
 Puma560Model puma560_model(bool motor_inertia) noexcept {
   Puma560Model model;
-  model.links = puma560_chain().links();
+  model.set_modified_dh(puma560_chain().links());
   // Armstrong, Khatib and Burdick (1986), via the Robotics Toolbox's mdl_puma560akb.
   const double m[6] = {0.0, 17.4, 4.8, 0.82, 0.34, 0.09};
   const Vector3 r[6] = {{0, 0, 0}, {0.068, 0.006, -0.016}, {0, -0.070, 0.014},
@@ -73,7 +73,7 @@ std::unique_ptr<ArmModel> make_puma560_arm(const Puma560Options& options) {
     body.I *= options.mass_scale;
   }
   add_point_payload(model, 6, options.payload_kg, options.payload_com_m);
-  return std::make_unique<DhArmModel<6>>(model, "puma560");
+  return std::make_unique<ChainArmModel<6>>(model, "puma560");
 }
 
 }  // namespace rrr

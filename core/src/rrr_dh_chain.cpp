@@ -4,11 +4,11 @@
 
 namespace rrr {
 
-DhChainModel<3> rrr_dh_chain(const RrrParameters& p) noexcept {
-  DhChainModel<3> m;
-  m.links[0] = {0.0, 0.0, 0.0, 0.0, JointType::kRevolute};
-  m.links[1] = {0.0, p.L2, 0.0, -M_PI / 2, JointType::kRevolute};
-  m.links[2] = {-M_PI / 2, 0.0, 0.0, 0.0, JointType::kRevolute};
+ChainModel<3> rrr_dh_chain(const RrrParameters& p) noexcept {
+  ChainModel<3> m;
+  m.set_modified_dh({{{0.0, 0.0, 0.0, 0.0, JointType::kRevolute},
+                      {0.0, p.L2, 0.0, -M_PI / 2, JointType::kRevolute},
+                      {-M_PI / 2, 0.0, 0.0, 0.0, JointType::kRevolute}}});
   m.bodies[0].m = p.m2;
   m.bodies[0].r = Vector3(p.L2 / 2, 0, 0);
   m.bodies[0].I = Vector3(0, 0, p.I1).asDiagonal();

@@ -83,8 +83,8 @@ int main(int argc, char** argv) {
                   })});
   // The generic algorithms (core/rigid_body) on the same RRR arm written as a
   // DH chain, and on the PUMA 560: the closed form's advantage is the ratio.
-  const DhChainModel<3> chain = rrr_dh_chain(p);
-  DhChainData<3> data3;
+  const ChainModel<3> chain = rrr_dh_chain(p);
+  ChainData<3> data3;
   rows.push_back({"RRR as DH chain: forward_dynamics", bench::time_ns_per_call(repeats, n / 4, [&](long i) {
                     const int k = static_cast<int>(i & 1023);
                     bench::do_not_optimize(forward_dynamics(chain, data3, q[k], qd[k], tau[k]));
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
                     bench::do_not_optimize(inverse_dynamics(chain, data3, q[k], qd[k], tau[k]));
                   })});
   const Puma560Model puma = puma560_model();
-  DhChainData<6> data6;
+  ChainData<6> data6;
   std::vector<Puma560Model::JointVector> q6(kStates), qd6(kStates), t6(kStates);
   for (int i = 0; i < kStates; ++i) {
     for (int j = 0; j < 6; ++j) {

@@ -27,16 +27,14 @@ namespace pin = pinocchio;
 
 namespace {
 
-// The same arm in Pinocchio: each modified-DH link transform is
-// Rx(alpha) Dx(a) Rz(theta) Dz(d) = [Rx(alpha) Dx(a) Dz(d)] Rz(theta) (Dz and Rz
-// commute), so the joint placement is the link transform at theta = 0, followed
-// by a revolute joint about z. Inertias at the COM, the motor inertia as armature.
+// The same arm in Pinocchio: each joint is its placement X_i (for modified DH,
+// Rx(alpha) Dx(a) Dz(d) Rz(offset); chain_model.hpp) followed by a revolute
+// joint about z. Inertias at the COM, the motor inertia as armature.
 pin::Model pinocchio_puma(const Puma560Model& m) {
   pin::Model model;
   pin::JointIndex parent = 0;
   for (int i = 0; i < 6; ++i) {
-    const Transform T = dh_transform(m.links[i], 0.0, DhConvention::kModified);
-    const pin::SE3 placement(Matrix3(T.topLeftCorner<3, 3>()), Vector3(T.topRightCorner<3, 1>()));
+    const pin::SE3 placement(m.joints[i].E, m.joints[i].p);
     parent = model.addJoint(parent, pin::JointModelRZ(), placement, "joint" + std::to_string(i + 1));
     const DhLinkInertia& b = m.bodies[i];
     model.appendBodyToJoint(parent, pin::Inertia(b.m, b.r, b.I), pin::SE3::Identity());
@@ -57,7 +55,7 @@ int main(int argc, char** argv) {
   bench::parse_or_exit(app, argc, argv);
 
   const Puma560Model ours = puma560_model();
-  DhChainData<6> data6;
+  ChainData<6> data6;
   const pin::Model pmodel = pinocchio_puma(ours);
   pin::Data pdata(pmodel);
   using V6 = Puma560Model::JointVector;

@@ -157,7 +157,7 @@ json puma_dynamics(const Flags& f) {
   if (!f.params.empty()) throw UsageError("--params is for the RRR model; the PUMA 560 has fixed parameters");
   const auto model = rrr::puma560_model(!f.no_motor_inertia);
   const auto q = vec6(f.q, "--q"), qd = vec6(f.qd, "--qd"), tau = vec6(f.tau, "--tau");
-  rrr::DhChainData<6> data;
+  rrr::ChainData<6> data;
   const rrr::Puma560Model::JointMatrix M = rrr::mass_matrix(model, data, q);
   const rrr::Puma560Model::JointVector c = rrr::velocity_product_terms(model, data, q, qd);
   const rrr::Puma560Model::JointVector g = rrr::gravity_terms(model, data, q);

@@ -8,7 +8,7 @@
 /// Implementations:
 ///   - RrrArmModel (rrr_arm_model.hpp): the seed's RRR arm in closed form, in
 ///     the seed's coordinates (q2 absolute). The fast path.
-///   - DhArmModel<N> (dh_arm_model.hpp): a chain of N revolute joints in
+///   - ChainArmModel<N> (chain_arm_model.hpp): a chain of N revolute joints in
 ///     modified DH by the rigid-body algorithms (rigid_body/); the PUMA 560.
 ///
 /// Every method is real-time safe: no allocation, no exceptions, no I/O.
@@ -19,6 +19,7 @@
 /// positions m.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 
 #include "core/joint_vector.hpp"
@@ -29,6 +30,17 @@ namespace rrr {
 struct TipPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();                  ///< m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();     ///< unit quaternion (w, x, y, z)
+};
+
+/// The most points FrameOrigins holds: the base, one per joint frame, the tool.
+inline constexpr int kMaxFrameOrigins = kMaxJoints + 2;
+
+/// The points a viewer draws the arm through, in the base frame {0}, m:
+/// p[0] the base, then the frames in chain order, p[count - 1] the tool.
+/// Consecutive points may coincide (e.g. the PUMA's wrist frames).
+struct FrameOrigins {
+  int count = 0;
+  std::array<Eigen::Vector3d, kMaxFrameOrigins> p{};
 };
 
 class ArmModel {
@@ -72,6 +84,9 @@ class ArmModel {
   virtual double potential_energy(const JointVector& q) const noexcept = 0;
   /// Pose of the tool frame at q.
   virtual TipPose tip_pose(const JointVector& q) const noexcept = 0;
+  /// The frame origins a viewer draws at q (FrameOrigins), so that no tool
+  /// computes the arm's kinematics again.
+  virtual FrameOrigins frame_origins(const JointVector& q) const noexcept = 0;
 
   /// A copy with its own scratch space (for another thread). Start-up only.
   virtual std::unique_ptr<ArmModel> clone() const = 0;

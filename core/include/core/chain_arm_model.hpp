@@ -1,17 +1,20 @@
 #pragma once
-/// \file dh_arm_model.hpp
-/// A chain of N revolute joints in modified DH as an ArmModel, by the
+/// \file chain_arm_model.hpp
+/// A chain of N revolute joints (chain_model.hpp: a placement, then a
+/// rotation about z, per joint) as an ArmModel, by the
 /// rigid-body algorithms: recursive Newton-Euler for tau (inverse_dynamics.hpp),
 /// composite rigid body for M (mass_matrix.hpp), and both with a Cholesky
-/// solve for qdd (forward_dynamics.hpp). Keeps its DhChainData workspace, so
+/// solve for qdd (forward_dynamics.hpp). Keeps its ChainData workspace, so
 /// one instance serves one thread.
 ///
 /// Potential energy U = -sum_i m_i a0 . p_i, with a0 the gravity vector and
 /// p_i link i's centre of mass in {0} (zero at the base origin). Tool frame:
-/// frame {N}.
+/// frame {N} times a fixed ^N T_tool (identity for a DH table; the tip link's
+/// own frame for a URDF, whose axis was turned onto z).
 
 #include <Eigen/Geometry>
 #include <string>
+#include <utility>
 
 #include "core/arm_model.hpp"
 #include "core/rigid_body/bias_terms.hpp"
@@ -20,19 +23,21 @@
 namespace rrr {
 
 template <int N>
-class DhArmModel final : public ArmModel {
+class ChainArmModel final : public ArmModel {
   static_assert(N <= kMaxJoints, "more joints than JointVector holds");
 
  public:
-  using Model = DhChainModel<N>;
+  using Model = ChainModel<N>;
   using Fixed = typename Model::JointVector;
 
-  /// `name` is returned by name(): a string literal ("puma560").
-  DhArmModel(const Model& model, const char* name) noexcept : model_(model), name_(name) {}
+  /// `name` is returned by name() ("puma560", "ur5"); `tool` is ^N T_tool.
+  ChainArmModel(const Model& model, std::string name, const Transform& tool = Transform::Identity())
+      : model_(model), name_(std::move(name)), tool_(tool) {}
 
   int dof() const noexcept override { return N; }
-  const char* name() const noexcept override { return name_; }
+  const char* name() const noexcept override { return name_.c_str(); }
   const Model& model() const noexcept { return model_; }
+  const Transform& tool() const noexcept { return tool_; }
 
   JointVector inverse_dynamics(const JointVector& q, const JointVector& qd,
                                const JointVector& qdd) const noexcept override {
@@ -62,20 +67,32 @@ class DhArmModel final : public ArmModel {
     TipPose pose;
     for_each_link_frame(q, [&](int i, const Matrix3& R, const Vector3& p) {
       if (i == N) {
-        pose.position = p;
-        pose.orientation = Eigen::Quaterniond(R);
+        pose.position = p + R * tool_.template topRightCorner<3, 1>();
+        pose.orientation = Eigen::Quaterniond(R * tool_.template topLeftCorner<3, 3>());
+        pose.orientation.normalize();
       }
     });
     return pose;
   }
-  std::unique_ptr<ArmModel> clone() const override { return std::make_unique<DhArmModel>(model_, name_); }
+  /// The base, the origins of frames {1}..{N}, and the tool.
+  FrameOrigins frame_origins(const JointVector& q) const noexcept override {
+    FrameOrigins f;
+    f.count = N + 2;
+    f.p[0].setZero();
+    for_each_link_frame(q, [&](int i, const Matrix3& R, const Vector3& p) {
+      f.p[i] = p;
+      if (i == N) f.p[N + 1] = p + R * tool_.template topRightCorner<3, 1>();
+    });
+    return f;
+  }
+  std::unique_ptr<ArmModel> clone() const override { return std::make_unique<ChainArmModel>(model_, name_, tool_); }
 
  private:
   // Calls f(i, ^0_i R, ^0 p_i) for i = 1..N, composing ^0_i T = ^0_{i-1} T ^{i-1}_i T
   // from the link transforms at q.
   template <typename F>
   void for_each_link_frame(const JointVector& q, F&& f) const noexcept {
-    dh_link_transforms(model_, data_, Fixed(q));
+    joint_transforms(model_, data_, Fixed(q));
     Matrix3 R = Matrix3::Identity();
     Vector3 p = Vector3::Zero();
     for (int i = 1; i <= N; ++i) {
@@ -86,8 +103,9 @@ class DhArmModel final : public ArmModel {
   }
 
   Model model_;
-  const char* name_;
-  mutable DhChainData<N> data_;  // scratch of the algorithms; hence one instance per thread
+  std::string name_;
+  Transform tool_;
+  mutable ChainData<N> data_;  // scratch of the algorithms; hence one instance per thread
 };
 
 }  // namespace rrr

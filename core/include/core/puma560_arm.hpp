@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "core/arm_model.hpp"
-#include "core/rigid_body/dh_chain_model.hpp"
+#include "core/rigid_body/chain_model.hpp"
 
 namespace rrr {
 

@@ -24,11 +24,11 @@
 
 #include <array>
 
-#include "core/rigid_body/dh_chain_model.hpp"
+#include "core/rigid_body/chain_model.hpp"
 
 namespace rrr {
 
-using Puma560Model = DhChainModel<6>;
+using Puma560Model = ChainModel<6>;
 
 /// The PUMA 560 rigid-body model; `motor_inertia` adds G^2 Jm to M's diagonal.
 Puma560Model puma560_model(bool motor_inertia = true) noexcept;

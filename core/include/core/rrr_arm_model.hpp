@@ -8,6 +8,7 @@
 /// the roll q3: R = Rz(q2) Rx(q3). Potential energy zero at shoulder height.
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "core/arm_model.hpp"
 #include "core/rrr_dynamics.hpp"
@@ -54,6 +55,15 @@ class RrrArmModel final : public ArmModel {
     pose.position = tip_position(p_, v3(q));
     pose.orientation = Eigen::AngleAxisd(q[1], Vector3::UnitZ()) * Eigen::AngleAxisd(q[2], Vector3::UnitX());
     return pose;
+  }
+  /// Shoulder (the origin), elbow and tip, in the arm's vertical plane (z = 0).
+  FrameOrigins frame_origins(const JointVector& q) const noexcept override {
+    FrameOrigins f;
+    f.count = 3;
+    f.p[0].setZero();
+    f.p[1] = elbow_position(p_, v3(q));
+    f.p[2] = tip_position(p_, v3(q));
+    return f;
   }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<RrrArmModel>(*this); }
 

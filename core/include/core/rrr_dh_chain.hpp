@@ -20,13 +20,13 @@
 /// torque is tau2. Viscous friction b maps the same way only when b1 = 0;
 /// the chain carries b as joint friction on theta (documented, not used here).
 
-#include "core/rigid_body/dh_chain_model.hpp"
+#include "core/rigid_body/chain_model.hpp"
 #include "core/rrr_parameters.hpp"
 
 namespace rrr {
 
 /// The chain of the seed's arm with parameters p (friction left out).
-DhChainModel<3> rrr_dh_chain(const RrrParameters& p) noexcept;
+ChainModel<3> rrr_dh_chain(const RrrParameters& p) noexcept;
 
 /// A, with q_seed = A theta_chain.
 Matrix3 rrr_absolute_from_relative() noexcept;

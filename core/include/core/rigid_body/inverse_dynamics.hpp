@@ -1,6 +1,6 @@
 #pragma once
 /// \file inverse_dynamics.hpp
-/// Recursive Newton-Euler inverse dynamics of a revolute DH chain (Craig,
+/// Recursive Newton-Euler inverse dynamics of a revolute serial chain (chain_model.hpp) (Craig,
 /// Introduction to Robotics, 3rd ed., ch. 6, eqs. 6.45-6.53), in link frames:
 ///
 /// outward, i = 0..N-1 (Z = [0 0 1]^T, R = ^{i+1}_i R = (^i_{i+1} R)^T):
@@ -18,16 +18,16 @@
 /// Gives tau = M(q) qdd + c(q, qd) + g(q) + B qd. Equivalent calls:
 /// bias_terms (qdd = 0, no friction) and gravity_terms (qd = qdd = 0).
 
-#include "core/rigid_body/dh_chain_data.hpp"
+#include "core/rigid_body/chain_data.hpp"
 
 namespace rrr {
 
 namespace detail {
 /// RNEA with an explicit base acceleration and no motor or friction terms.
 template <int N>
-void rnea_links(const DhChainModel<N>& model, DhChainData<N>& data, const typename DhChainModel<N>::JointVector& qd,
-                const typename DhChainModel<N>::JointVector& qdd, const Vector3& base_acceleration,
-                typename DhChainModel<N>::JointVector& tau) noexcept {
+void rnea_links(const ChainModel<N>& model, ChainData<N>& data, const typename ChainModel<N>::JointVector& qd,
+                const typename ChainModel<N>::JointVector& qdd, const Vector3& base_acceleration,
+                typename ChainModel<N>::JointVector& tau) noexcept {
   const Vector3 Z(0, 0, 1);
   data.w[0].setZero();
   data.wd[0].setZero();
@@ -69,11 +69,11 @@ void rnea_links(const DhChainModel<N>& model, DhChainData<N>& data, const typena
 /// tau (N m) = M(q) qdd + c(q, qd) + g(q) + B qd, by recursive Newton-Euler.
 /// q rad, qd rad/s, qdd rad/s^2. Leaves the result in data.tau too.
 template <int N>
-const typename DhChainModel<N>::JointVector& inverse_dynamics(const DhChainModel<N>& model, DhChainData<N>& data,
-                                                               const typename DhChainModel<N>::JointVector& q,
-                                                               const typename DhChainModel<N>::JointVector& qd,
-                                                               const typename DhChainModel<N>::JointVector& qdd) noexcept {
-  dh_link_transforms(model, data, q);
+const typename ChainModel<N>::JointVector& inverse_dynamics(const ChainModel<N>& model, ChainData<N>& data,
+                                                               const typename ChainModel<N>::JointVector& q,
+                                                               const typename ChainModel<N>::JointVector& qd,
+                                                               const typename ChainModel<N>::JointVector& qdd) noexcept {
+  joint_transforms(model, data, q);
   detail::rnea_links(model, data, qd, qdd, -model.gravity, data.tau);
   data.tau += model.reflected_motor_inertia().cwiseProduct(qdd) + model.viscous_friction().cwiseProduct(qd);
   return data.tau;

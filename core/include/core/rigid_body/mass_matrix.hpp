@@ -1,6 +1,6 @@
 #pragma once
 /// \file mass_matrix.hpp
-/// The joint-space mass matrix of a DH chain by the composite rigid body
+/// The joint-space mass matrix of a serial chain (chain_model.hpp) by the composite rigid body
 /// algorithm (Walker and Orin 1982; Featherstone, Rigid Body Dynamics
 /// Algorithms, 2008, table 6.2). The spatial inertia of the composite body
 /// i..N at frame i's origin is kept as its three parts, in frame {i} axes:
@@ -16,7 +16,7 @@
 ///   M_ii = Z . n;  up the chain  f <- E f, n <- E n + P x (E f),  M_ij = Z . n.
 /// Then M_ii += G_i^2 Jm_i.
 
-#include "core/rigid_body/dh_chain_data.hpp"
+#include "core/rigid_body/chain_data.hpp"
 
 namespace rrr {
 
@@ -27,9 +27,9 @@ inline Matrix3 skew(const Vector3& v) noexcept {
   return S;
 }
 
-/// CRBA on link transforms already in data (dh_link_transforms).
+/// CRBA on link transforms already in data (joint_transforms).
 template <int N>
-void crba_links(const DhChainModel<N>& model, DhChainData<N>& data) noexcept {
+void crba_links(const ChainModel<N>& model, ChainData<N>& data) noexcept {
   std::array<double, N + 1> m;
   std::array<Vector3, N + 1> h;
   std::array<Matrix3, N + 1> J;
@@ -69,9 +69,9 @@ void crba_links(const DhChainModel<N>& model, DhChainData<N>& data) noexcept {
 
 /// M(q), kg m^2 (symmetric positive definite). Leaves it in data.M.
 template <int N>
-const typename DhChainModel<N>::JointMatrix& mass_matrix(const DhChainModel<N>& model, DhChainData<N>& data,
-                                                          const typename DhChainModel<N>::JointVector& q) noexcept {
-  dh_link_transforms(model, data, q);
+const typename ChainModel<N>::JointMatrix& mass_matrix(const ChainModel<N>& model, ChainData<N>& data,
+                                                          const typename ChainModel<N>::JointVector& q) noexcept {
+  joint_transforms(model, data, q);
   detail::crba_links(model, data);
   return data.M;
 }

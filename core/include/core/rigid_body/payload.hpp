@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/rigid_body/dh_chain_model.hpp"
+#include "core/rigid_body/chain_model.hpp"
 
 namespace rrr {
 
@@ -19,7 +19,7 @@ namespace rrr {
 /// finite) to link `link` (1..N). Throws std::invalid_argument naming the bad
 /// argument. Start-up only.
 template <int N>
-void add_point_payload(DhChainModel<N>& model, int link, double mass, const Vector3& r) {
+void add_point_payload(ChainModel<N>& model, int link, double mass, const Vector3& r) {
   if (link < 1 || link > N) throw std::invalid_argument("payload link must be 1.." + std::to_string(N));
   if (!(std::isfinite(mass) && mass >= 0)) throw std::invalid_argument("payload mass must be finite and >= 0");
   if (!r.allFinite()) throw std::invalid_argument("payload position must be finite");
