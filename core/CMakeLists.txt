@@ -4,6 +4,7 @@ add_library(rrr_core STATIC
   src/rrr_parameters.cpp
   src/rrr_dynamics.cpp
   src/rrr_dh_chain.cpp
+  src/robot_description.cpp
   src/plant.cpp
   src/cvode_plant.cpp
   src/plant_dynamics.cpp
