@@ -1,5 +1,6 @@
 # controller: the control side, one layer per sub-folder, each using only
 # the ones listed before it:
+#   description/   an arm from a URDF, a DH table or a shipped name      (core)
 #   (this folder)  control laws, limits, trajectories, task-space goals  (core)
 #   loop/          configuration, the fixed-step loop, summary           (+ controller)
 #   lcm_bridge/    telemetry publisher, command server, trace, app       (+ loop, LCM)
@@ -13,6 +14,7 @@ add_library(rrr_controller STATIC
 target_include_directories(rrr_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rrr_controller PUBLIC rrr_core)
 
+add_subdirectory(description)
 add_subdirectory(loop)
 add_subdirectory(lcm_bridge)
 add_subdirectory(rrr_control)
