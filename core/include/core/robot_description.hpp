@@ -57,8 +57,8 @@ struct RobotDescription {
 /// The first thing wrong with `d`, naming the joint or link, or nothing:
 /// 1..kMaxJoints joints and as many bodies; finite placements with a proper
 /// rotation; masses >= 0; inertia about the COM symmetric positive
-/// semi-definite and physical (each principal moment <= the sum of the
-/// other two); Jm >= 0, G finite and non-zero, B >= 0; q_min < q_max,
+/// semi-definite and, for a body with mass, physical (each principal moment
+/// <= the sum of the other two); Jm >= 0, G finite and non-zero, B >= 0; q_min < q_max,
 /// qd_max > 0 and tau_max > 0 (infinities allowed, NaN never); finite gravity.
 std::optional<std::string> validate(const RobotDescription& d);
 
