@@ -1,4 +1,4 @@
-// Generic rigid-body dynamics of a modified-DH chain (core/rigid_body/):
+// Generic rigid-body dynamics of a serial chain (core/rigid_body/):
 // Newton-Euler, composite rigid body, c, g and forward dynamics, checked
 // against the seed's closed-form RRR model and against physics computed
 // here by other means (finite differences of forward kinematics, energy).
@@ -267,4 +267,65 @@ TEST_CASE("PUMA 560: the power balance dE/dt = qd . (tau - B qd) holds along a t
   INFO("worst per-step energy defect " << worst << " J, total |work| " << total_work << " J");
   CHECK(total_work > 1.0);  // the arm was driven
   CHECK(worst < 1e-7);
+}
+
+namespace {
+
+// A 7-joint chain with arbitrary placements (random proper rotations E_i and
+// offsets p_i, as a URDF gives them) and random physical bodies: no DH
+// structure the algorithms could lean on.
+ChainModel<7> random_seven_joint_chain(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.2, 1.0);
+  ChainModel<7> m;
+  for (int i = 0; i < 7; ++i) {
+    const Vector3 axis = Vector3(u(rng), u(rng), u(rng)).normalized();
+    m.joints[i].E = Eigen::AngleAxisd(M_PI * u(rng), axis).toRotationMatrix();
+    m.joints[i].p = 0.3 * Vector3(u(rng), u(rng), u(rng));
+    DhLinkInertia& b = m.bodies[i];
+    b.m = 1.0 + 2.0 * pos(rng);
+    b.r = 0.1 * Vector3(u(rng), u(rng), u(rng));
+    // Principal moments that satisfy the triangle inequality, in a random frame.
+    const Vector3 l(pos(rng), pos(rng), pos(rng));
+    const Matrix3 Q = Eigen::AngleAxisd(M_PI * u(rng), Vector3(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    b.I = 0.05 * Q * Vector3(l[1] + l[2], l[0] + l[2], l[0] + l[1]).asDiagonal() * Q.transpose();
+    b.Jm = 1e-4 * pos(rng);
+    b.G = 50.0;
+    b.B = 0.1 * pos(rng);
+  }
+  m.gravity = Vector3(0.5, -1.0, -9.5);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("a 7-joint chain with arbitrary placements: M from link Jacobians, g the gradient of U, round trip",
+          "[dynamics][rigid_body]") {
+  using V7 = ChainModel<7>::JointVector;
+  using M7 = ChainModel<7>::JointMatrix;
+  std::mt19937_64 rng(23);
+  ChainData<7> data;
+  for (int arm = 0; arm < 5; ++arm) {
+    const ChainModel<7> model = random_seven_joint_chain(rng);
+    for (int trial = 0; trial < 10; ++trial) {
+      const V7 q = random_vector<7>(rng, M_PI), qd = random_vector<7>(rng, 2.0), qdd = random_vector<7>(rng, 5.0);
+      INFO("arm " << arm << ", q = " << q.transpose());
+      const M7 M = mass_matrix(model, data, q);
+      CHECK((M - M.transpose()).cwiseAbs().maxCoeff() == 0.0);
+      CHECK(Eigen::SelfAdjointEigenSolver<M7>(M).eigenvalues().minCoeff() > 0.0);
+      // Central differences of the test's own forward kinematics: O(h^2) = 1e-12
+      // truncation, 1e-10 roundoff per Jacobian entry; measured worst 2e-9 at h = 1e-6.
+      CHECK((M - mass_matrix_from_jacobians(model, q)).cwiseAbs().maxCoeff() < 1e-7);
+      const V7 g = gravity_terms(model, data, q);
+      V7 grad;
+      for (int j = 0; j < 7; ++j) {
+        V7 qp = q, qm = q;
+        qp[j] += 1e-6;
+        qm[j] -= 1e-6;
+        grad[j] = (potential(model, qp) - potential(model, qm)) / 2e-6;
+      }
+      CHECK((g - grad).cwiseAbs().maxCoeff() < 1e-6);
+      const V7 tau = inverse_dynamics(model, data, q, qd, qdd);
+      CHECK((forward_dynamics(model, data, q, qd, tau) - qdd).cwiseAbs().maxCoeff() < 1e-9);
+    }
+  }
 }
