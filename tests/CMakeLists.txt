@@ -26,6 +26,7 @@ rrr_add_test(test_rrr_parameters dynamics)
 rrr_add_test(test_rrr_dynamics dynamics)
 rrr_add_test(test_rigid_body_dynamics dynamics)
 rrr_add_test(test_arm_model dynamics)
+rrr_add_test(test_robot_description dynamics)
 
 rrr_add_test(test_rrr_model_cli cli)
 target_link_libraries(test_rrr_model_cli PRIVATE nlohmann_json::nlohmann_json)
