@@ -1,5 +1,7 @@
 #include "loop/tick_sample.hpp"
 
+#include <limits>
+
 namespace rrr {
 namespace {
 
@@ -26,6 +28,23 @@ void TickDerivation::fill(TickSample& s) noexcept {
   s.tip_orientation[1] = tip.orientation.x();
   s.tip_orientation[2] = tip.orientation.y();
   s.tip_orientation[3] = tip.orientation.z();
+}
+
+}  // namespace rrr
+
+namespace rrr {
+
+void TickDerivation::frames(const TickSample& s, TickFrames& out) noexcept {
+  const int n = s.joints;
+  const ArmModel& model = acc_.model();
+  const Map q_true(s.q_true, n), q(s.q, n), q_d(s.q_d, n);
+  out.at_true = q_true.allFinite() ? model.frame_origins(JointVector(q_true)) : FrameOrigins{};
+  bool same = true;
+  for (int i = 0; i < n; ++i) same = same && s.q[i] == s.q_true[i];
+  out.measured = !same && q.allFinite() ? model.frame_origins(JointVector(q)) : FrameOrigins{};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d tip = q_d.allFinite() ? model.tip_pose(JointVector(q_d)).position : Eigen::Vector3d::Constant(nan);
+  for (int i = 0; i < 3; ++i) out.tip_position_des[i] = tip[i];
 }
 
 }  // namespace rrr

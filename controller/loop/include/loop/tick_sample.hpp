@@ -46,6 +46,16 @@ struct TickSample {
   bool safe_stop = false;             ///< the loop's last sample: zero torque after a stop
 };
 
+/// What a viewer draws of one sample (arm_state_t's frame fields), m, in {0}:
+/// the arm's frame origins (ArmModel::frame_origins) at q_true and at the
+/// measured q, and the tool's origin at q_d. count 0: nothing to draw (a
+/// non-finite state; for `measured`, also q equal to q_true).
+struct TickFrames {
+  FrameOrigins at_true;
+  FrameOrigins measured;
+  double tip_position_des[3] = {0.0, 0.0, 0.0};  ///< tool origin at q_d, m (NaN if q_d is not finite)
+};
+
 /// Computes a sample's derived telemetry from its true state, applied torque
 /// and friction modes, with its own copy of the plant's model and options
 /// (never the loop's). Start-up builds it (allocates); fill() does not
@@ -58,6 +68,10 @@ class TickDerivation {
   /// Fills s.qdd, s.tip_position and s.tip_orientation. A non-finite state
   /// gets NaN qdd and the base frame as its tip pose.
   void fill(TickSample& s) noexcept;
+  /// The drawing's points of a sample (TickFrames), from its q_true, q and
+  /// q_d with this derivation's own model copy; kept out of TickSample so
+  /// that the loop's slot stays as small as it is. Does not allocate.
+  void frames(const TickSample& s, TickFrames& out) noexcept;
 
  private:
   PlantAccelerations acc_;
