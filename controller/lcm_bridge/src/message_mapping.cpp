@@ -1,15 +1,29 @@
 #include "lcm_bridge/message_mapping.hpp"
 
 #include <cstring>
+#include <limits>
 
 namespace rrr {
 namespace {
 
 std::vector<double> joints(const double* src, int n) { return std::vector<double>(src, src + n); }
 
+std::vector<std::vector<double>> points(const FrameOrigins& f) {
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(f.count));
+  for (int i = 0; i < f.count; ++i) out[static_cast<std::size_t>(i)] = {f.p[i].x(), f.p[i].y(), f.p[i].z()};
+  return out;
+}
+
 }  // namespace
 
 rrr_msgs::arm_state_t to_state_message(const TickSample& s) {
+  TickFrames none;
+  none.tip_position_des[0] = none.tip_position_des[1] = none.tip_position_des[2] =
+      std::numeric_limits<double>::quiet_NaN();
+  return to_state_message(s, none);
+}
+
+rrr_msgs::arm_state_t to_state_message(const TickSample& s, const TickFrames& frames) {
   rrr_msgs::arm_state_t m;
   m.utime = s.utime;
   m.tick = s.tick;
@@ -32,6 +46,11 @@ rrr_msgs::arm_state_t to_state_message(const TickSample& s) {
   m.error = joints(s.error, n);
   std::memcpy(m.tip_position, s.tip_position, sizeof m.tip_position);
   std::memcpy(m.tip_orientation, s.tip_orientation, sizeof m.tip_orientation);
+  std::memcpy(m.tip_position_des, frames.tip_position_des, sizeof m.tip_position_des);
+  m.num_frames = frames.at_true.count;
+  m.frame_origins = points(frames.at_true);
+  m.num_frames_measured = frames.measured.count;
+  m.frame_origins_measured = points(frames.measured);
   m.safe_stop = s.safe_stop;
   return m;
 }

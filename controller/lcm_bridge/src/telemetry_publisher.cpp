@@ -114,13 +114,17 @@ void TelemetryPublisher::publish_sample(TickSample& s) {
   if (publish || trace_) derive_.fill(s);
   if (trace_) trace_->write(s);
   if (!publish) return;
+  // The drawing's points (frame origins at q_true and q, the tip at q_d),
+  // only for what is published: not in the trace, not on the loop's thread.
+  TickFrames frames;
+  derive_.frames(s, frames);
   if (batch_size_ > 1) {
-    batch_.samples.push_back(to_state_message(s));
+    batch_.samples.push_back(to_state_message(s, frames));
     last_batched_ = s;
     if (static_cast<long>(batch_.samples.size()) >= batch_size_) flush_batch();
   } else {
     pace();
-    const rrr_msgs::arm_state_t state = to_state_message(s);
+    const rrr_msgs::arm_state_t state = to_state_message(s, frames);
     if (lcm_->publish(config_.lcm.state_channel, &state) != 0) counters_.publish_failures.fetch_add(1);
     publish_timing(s);
   }
