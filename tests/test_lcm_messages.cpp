@@ -82,7 +82,30 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   s.steps = 13;
   s.rhs_evals = 14;
   s.safe_stop = true;
-  const auto m = round_trip(to_state_message(s));
+  // The drawing's points: 8 at q_true and 5 at q (any counts map through), each coordinate distinct.
+  TickFrames frames;
+  frames.at_true.count = 8;
+  frames.measured.count = 5;
+  for (int k = 0; k < kMaxFrameOrigins; ++k) {
+    frames.at_true.p[k] = Eigen::Vector3d(1 + k, 10 + k, 100 + k);
+    frames.measured.p[k] = Eigen::Vector3d(-1 - k, -10 - k, -100 - k);
+  }
+  for (int i = 0; i < 3; ++i) frames.tip_position_des[i] = 0.7 + 0.01 * i;
+  const auto m = round_trip(to_state_message(s, frames));
+  REQUIRE(m.num_frames == 8);
+  REQUIRE(m.num_frames_measured == 5);
+  REQUIRE(m.frame_origins.size() == 8);
+  REQUIRE(m.frame_origins_measured.size() == 5);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 3; ++j) CHECK(m.frame_origins[k][j] == frames.at_true.p[k][j]);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 3; ++j) CHECK(m.frame_origins_measured[k][j] == frames.measured.p[k][j]);
+  for (int i = 0; i < 3; ++i) CHECK(m.tip_position_des[i] == frames.tip_position_des[i]);
+  // Without frames (the one-argument form): none, and no desired tip.
+  const auto bare = round_trip(to_state_message(s));
+  CHECK(bare.num_frames == 0);
+  CHECK(bare.num_frames_measured == 0);
+  CHECK(std::isnan(bare.tip_position_des[0]));
   CHECK(m.utime == 123456789);
   CHECK(m.tick == 7);
   CHECK(m.t == 0.007);
@@ -320,7 +343,7 @@ TEST_CASE("a trajectory for another number of joints is rejected; one for the ar
   huge[29] = 0x00;
   huge[30] = 0x10;  // num_joints = 0x00100000...
   CHECK(decode(huge, out, estop, reason) == CommandVerdict::kRejected);
-  CHECK(reason.find("outside 0..6") != std::string::npos);
+  CHECK(reason.find("outside 0.." + std::to_string(kMaxJoints)) != std::string::npos);
   // HOLD needs no joints.
   auto hold = trajectory_command(0);
   hold.kind = rrr_msgs::command_t::HOLD;

@@ -2,7 +2,10 @@
 // ring drops and counts without blocking the loop; commands change the
 // motion, bad ones are answered with a reason, an emergency stop stops.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -265,4 +268,75 @@ TEST_CASE("loop events lost to a full event ring are counted and reported", "[lc
   CHECK(loop.result().events_dropped == 1);
   const nlohmann::json s = summary_json(c, loop.result());
   CHECK(s["events_dropped"] == 1);
+}
+
+TEST_CASE("every state message carries the arm's frame origins at its q_true, batched or not", "[lcm][telemetry]") {
+  // What the viewers draw: the message's frame_origins equal the model's
+  // frame_origins at the message's own q_true (an independent copy of the
+  // plant model here), the last one is the message's tool position, and the
+  // first sample (the PUMA at rest at q = 0) is the DH table's geometry typed
+  // by hand (test_tick_derivation.cpp derives it): base, o1 = 0,
+  // o2 = (0, 0.2435, 0), o3 = (0.4318, 0.1501, 0), o4..o6 = tool = (0.4115, 0.1501, 0.4331).
+  const std::vector<std::array<double, 3>> zero_pose = {{0, 0, 0},      {0, 0, 0},
+                                                        {0, 0.2435, 0}, {0.4318, 0.1501, 0},
+                                                        {0.4115, 0.1501, 0.4331}, {0.4115, 0.1501, 0.4331},
+                                                        {0.4115, 0.1501, 0.4331}, {0.4115, 0.1501, 0.4331}};
+  for (long batch : {1L, 5L}) {
+    INFO("batch_size " << batch);
+    lcm::LCM lcm("memq://");
+    std::mutex m;
+    std::vector<rrr_msgs::arm_state_t> states;
+    struct Sink {
+      std::mutex* m;
+      std::vector<rrr_msgs::arm_state_t>* states;
+      void on_state(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::arm_state_t* s) {
+        std::lock_guard<std::mutex> g(*m);
+        states->push_back(*s);
+      }
+      void on_batch(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::arm_state_batch_t* b) {
+        std::lock_guard<std::mutex> g(*m);
+        states->insert(states->end(), b->samples.begin(), b->samples.end());
+      }
+    } sink{&m, &states};
+    lcm.subscribe("RRR_STATE", &Sink::on_state, &sink);
+    lcm.subscribe("RRR_STATE_BATCH", &Sink::on_batch, &sink);
+    LoopConfig c = test::puma_config();  // offline
+    c.duration_s = 0.6;                  // the first waypoint's motion: every joint moves
+    c.lcm.batch_size = batch;
+    c.lcm.max_messages_per_s = 1e6;
+    std::atomic<bool> stop{false};
+    ControlApp app(c, &lcm, nullptr);
+    app.start(stop);
+    const LoopResult& r = app.wait();
+    while (lcm.handleTimeout(50) > 0) {
+    }
+    std::lock_guard<std::mutex> g(m);
+    REQUIRE(static_cast<std::int64_t>(states.size()) == r.ticks);
+    const auto model = c.plant_model()->clone();
+    double worst_model = 0.0, worst_tip = 0.0, worst_des = 0.0;
+    for (const auto& s : states) {
+      REQUIRE(s.num_frames == 8);
+      REQUIRE(s.frame_origins.size() == 8u);
+      CHECK(s.num_frames_measured == 0);  // ideal sensors: q is q_true
+      JointVector q(6), q_des(6);
+      for (int i = 0; i < 6; ++i) q[i] = s.q_true[i], q_des[i] = s.q_des[i];
+      const FrameOrigins f = model->frame_origins(q);
+      for (int k = 0; k < 8; ++k)
+        for (int j = 0; j < 3; ++j) worst_model = std::max(worst_model, std::abs(s.frame_origins[k][j] - f.p[k][j]));
+      const Eigen::Vector3d des = model->tip_pose(q_des).position;
+      for (int j = 0; j < 3; ++j) {
+        worst_tip = std::max(worst_tip, std::abs(s.frame_origins[7][j] - s.tip_position[j]));
+        worst_des = std::max(worst_des, std::abs(s.tip_position_des[j] - des[j]));
+      }
+    }
+    CHECK(worst_model == 0.0);  // the same computation on the same q_true
+    CHECK(worst_tip < 1e-15);
+    CHECK(worst_des == 0.0);
+    double worst_typed = 0.0;
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 3; ++j) worst_typed = std::max(worst_typed, std::abs(states[0].frame_origins[k][j] - zero_pose[k][j]));
+    CHECK(worst_typed < 1e-12);
+    // The arm moved: the last sample's frames are not the zero pose's.
+    CHECK(std::abs(states.back().frame_origins[7][0] - zero_pose[7][0]) > 1e-3);
+  }
 }

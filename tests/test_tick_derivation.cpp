@@ -10,7 +10,9 @@
 // tick where the joint comes to rest inside [t_k, t_k+1) it is still sliding.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "loop_fixtures.hpp"
@@ -93,4 +95,86 @@ TEST_CASE("qdd on stick-slip event ticks is the closed form at x(t_k) with the m
     CHECK(breakaways >= 2);
     CHECK(came_to_rest >= 2);
   }
+}
+
+// The drawing's points (TickDerivation::frames, published in arm_state_t's
+// frame fields) against positions typed from each arm's geometry, not from
+// the model's code.
+namespace {
+
+TickSample sample_at(int n, const std::vector<double>& q_true, const std::vector<double>& q,
+                     const std::vector<double>& q_d) {
+  TickSample s{};
+  s.joints = n;
+  for (int i = 0; i < n; ++i) {
+    s.q_true[i] = q_true[static_cast<std::size_t>(i)];
+    s.q[i] = q[static_cast<std::size_t>(i)];
+    s.q_d[i] = q_d[static_cast<std::size_t>(i)];
+  }
+  return s;
+}
+
+double distance(const FrameOrigins& f, const std::vector<Eigen::Vector3d>& want) {
+  if (f.count != static_cast<int>(want.size())) return 1e9;
+  double worst = 0.0;
+  for (int i = 0; i < f.count; ++i) worst = std::max(worst, (f.p[i] - want[static_cast<std::size_t>(i)]).norm());
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("frame origins of the PUMA 560 at q = 0 and with the waist at 90 degrees are the DH table's geometry",
+          "[loop][telemetry][frames]") {
+  const LoopConfig c = test::puma_config();
+  TickDerivation derive(*c.plant_model(), c.plant_options);
+  // By hand from the seed's table (alpha_{i-1}, a_{i-1}, d_i; m) at theta = 0,
+  // R0_2 = Rx(-90) maps (x, y, z) -> (x, z, -y):
+  //   base and o1 at 0; o2 = (0, d2, 0) = (0, 0.2435, 0);
+  //   o3 = o2 + (a2, d3, 0) = (0.4318, 0.1501, 0);
+  //   o4 = o3 + (a3, 0, d4) = (0.4115, 0.1501, 0.4331) = o5 = o6 = the tool.
+  const Eigen::Vector3d o2(0, 0.2435, 0), o3(0.4318, 0.1501, 0), o4(0.4115, 0.1501, 0.4331);
+  const std::vector<Eigen::Vector3d> zero_pose = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), o2, o3, o4, o4, o4,
+                                                  o4};
+  // The waist at 90 degrees turns the whole zero pose about z0: (x, y, z) -> (-y, x, z).
+  std::vector<Eigen::Vector3d> waist = zero_pose;
+  for (auto& p : waist) p = Eigen::Vector3d(-p.y(), p.x(), p.z());
+  const double q1 = std::acos(-1.0) / 2;
+  const std::vector<double> zero(6, 0.0), turned = {q1, 0, 0, 0, 0, 0};
+  TickFrames f;
+  derive.frames(sample_at(6, zero, zero, turned), f);
+  CHECK(distance(f.at_true, zero_pose) < 1e-12);
+  CHECK(f.measured.count == 0);  // q equals q_true: nothing more to draw
+  CHECK((Eigen::Vector3d(f.tip_position_des[0], f.tip_position_des[1], f.tip_position_des[2]) - waist.back()).norm() <
+        1e-12);
+  derive.frames(sample_at(6, zero, turned, zero), f);  // measured q with the waist turned
+  CHECK(distance(f.at_true, zero_pose) < 1e-12);
+  CHECK(distance(f.measured, waist) < 1e-12);
+}
+
+TEST_CASE("frame origins of the RRR arm are the shoulder, elbow and tip from L2, L3 and the absolute angles",
+          "[loop][telemetry][frames]") {
+  const LoopConfig c = test::default_config();
+  TickDerivation derive(*c.plant_model(), c.plant_options);
+  const double L2 = c.plant.L2, L3 = c.plant.L3;
+  REQUIRE(L2 > 0.1);
+  REQUIRE(L3 > 0.1);
+  // q1, q2 absolute from the horizontal in the x-y plane (y up); q3 rolls the tool and moves no point.
+  const std::vector<double> q_true = {0.3, 1.1, 0.5}, q = {-0.4, 2.0, -1.0};
+  auto arm = [&](const std::vector<double>& a) {
+    const Eigen::Vector3d elbow(L2 * std::cos(a[0]), L2 * std::sin(a[0]), 0.0);
+    return std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero(), elbow,
+                                        elbow + Eigen::Vector3d(L3 * std::cos(a[1]), L3 * std::sin(a[1]), 0.0)};
+  };
+  TickFrames f;
+  derive.frames(sample_at(3, q_true, q, q), f);
+  CHECK(distance(f.at_true, arm(q_true)) < 1e-15);
+  CHECK(distance(f.measured, arm(q)) < 1e-15);
+  CHECK((Eigen::Vector3d(f.tip_position_des[0], f.tip_position_des[1], f.tip_position_des[2]) - arm(q)[2]).norm() <
+        1e-15);
+  // A non-finite state has nothing to draw; a non-finite q_d no desired tip.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  derive.frames(sample_at(3, {nan, 0, 0}, {0, 0, 0}, {0, nan, 0}), f);
+  CHECK(f.at_true.count == 0);
+  CHECK(f.measured.count == 3);
+  CHECK(std::isnan(f.tip_position_des[0]));
 }
