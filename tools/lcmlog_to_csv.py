@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Converts an .lcmlog of rrr_control into CSV files, one per channel, each with
-a header naming every column and its unit. State batches (RRR_STATE_BATCH) are
+a header naming every column and its unit (the state's frame origins, at
+q_true and at the measured q, as frame{k}_{x,y,z}_m and
+frame{k}_measured_{x,y,z}_m). State batches (RRR_STATE_BATCH) are
 expanded into one row per tick; commands (RRR_COMMAND) get a row each.
 Messages of unknown types and undecodable ones are counted and skipped (listed
 at the end, per channel); nothing already converted is lost. Ticks missing from
@@ -24,6 +26,7 @@ def convert(log_path, out_dir, rrr_msgs):
     os.makedirs(out_dir, exist_ok=True)
     writers, files, counts, unknown, malformed = {}, {}, {}, {}, {}
     joints = {}  # state channel -> the joint count of its CSV header
+    frames = {}  # state channel -> the frame origins of its CSV header (the arm's, from its first sample)
     gaps = {}  # state channel -> the ticks seen on it, in log order
 
     def writer(channel, header):
@@ -58,16 +61,18 @@ def convert(log_path, out_dir, rrr_msgs):
                 # One table per channel: a message for an arm of another size does not fit it.
                 malformed[event.channel] = malformed.get(event.channel, 0) + 1
                 continue
+            if samples:
+                nf = frames.setdefault(event.channel, samples[0].num_frames)
             if kind == "state":
-                columns = common.state_columns(msg.num_joints, msg.num_motors)
-                writer(event.channel, columns).writerow(common.state_row(msg))
+                columns = common.state_columns(msg.num_joints, msg.num_motors, nf)
+                writer(event.channel, columns).writerow(common.state_row(msg, nf))
                 note_tick(gaps, event.channel, msg.tick)
             elif kind == "state_batch":
                 if not samples:
                     continue
-                w = writer(event.channel, common.state_columns(samples[0].num_joints, samples[0].num_motors))
+                w = writer(event.channel, common.state_columns(samples[0].num_joints, samples[0].num_motors, nf))
                 for s in msg.samples:
-                    w.writerow(common.state_row(s))
+                    w.writerow(common.state_row(s, nf))
                     note_tick(gaps, event.channel, s.tick)
                     counts[event.channel] += 1
                 continue

@@ -1,7 +1,7 @@
 """The Python side of rrr_control: what the tools in tools/ share.
 
   common    finding the generated LCM types, decoding our channels, CSV
-            columns with units, the PUMA 560's kinematics for drawing
+            columns with units, the arm's drawn points as the messages give them
   lcm_json  JSON Schemas derived from the LCM types (units from the .lcm
             comments) and the JSON form of a message (MCAP, Foxglove)
 

@@ -1,7 +1,6 @@
 """Shared helpers of the Python tools: finding the generated LCM types and
 decoding our channels. The tools read messages; they know nothing of the loop."""
 import json
-import math
 import os
 import sys
 
@@ -67,54 +66,59 @@ JOINT_FIELDS = [("q", "rad"), ("qd", "rad_s"), ("q_true", "rad"), ("qd_true", "r
 MOTOR_FIELDS = [("theta", "rad"), ("thetad", "rad_s")]
 
 
-def state_columns(n, motors=0):
+XYZ = ("x", "y", "z")
+
+
+def state_columns(n, motors=0, frames=0):
+    """The state CSV's header for n joints, `motors` motors and `frames`
+    frame origins (arm_state_t.num_frames): the frames at q_true as
+    frame{k}_{x,y,z}_m and at the measured q as frame{k}_measured_{x,y,z}_m
+    (empty while q equals q_true), k = 0 the base, last the tool."""
     cols = ["utime_us", "tick", "t_s", "num_joints"]
     for name, unit in JOINT_FIELDS:
         cols += [f"{name}{i}_{unit}" for i in range(1, n + 1)]
     cols += ["num_motors"]
     for name, unit in MOTOR_FIELDS:
         cols += [f"{name}{i}_{unit}" for i in range(1, motors + 1)]
-    cols += ["tip_x_m", "tip_y_m", "tip_z_m", "tip_qw", "tip_qx", "tip_qy", "tip_qz", "safe_stop"]
-    return cols
+    cols += ["tip_x_m", "tip_y_m", "tip_z_m", "tip_qw", "tip_qx", "tip_qy", "tip_qz"]
+    cols += ["tip_des_x_m", "tip_des_y_m", "tip_des_z_m", "num_frames"]
+    cols += [f"frame{k}_{c}_m" for k in range(frames) for c in XYZ]
+    cols += ["num_frames_measured"]
+    cols += [f"frame{k}_measured_{c}_m" for k in range(frames) for c in XYZ]
+    return [*cols, "safe_stop"]
 
 
-def state_row(m):
+def frame_cells(points, frames):
+    """`frames` points as 3 * frames cells; absent ones (a non-finite state has
+    none, an ideal sensor no measured ones) empty."""
+    cells = [repr(x) for p in points[:frames] for x in p]
+    return cells + [""] * (3 * frames - len(cells))
+
+
+def state_row(m, frames=0):
     row = [m.utime, m.tick, repr(m.t), m.num_joints]
     for name, _ in JOINT_FIELDS:
         row += [repr(x) for x in getattr(m, name)]
     row += [m.num_motors]
     for name, _ in MOTOR_FIELDS:
         row += [repr(x) for x in getattr(m, name)]
-    row += [repr(x) for x in m.tip_position] + [repr(x) for x in m.tip_orientation] + [int(m.safe_stop)]
-    return row
+    row += [repr(x) for x in m.tip_position] + [repr(x) for x in m.tip_orientation]
+    row += [*(repr(x) for x in m.tip_position_des), m.num_frames, *frame_cells(m.frame_origins, frames)]
+    row += [m.num_frames_measured, *frame_cells(m.frame_origins_measured, frames)]
+    return [*row, int(m.safe_stop)]
 
 
-# The PUMA 560's modified-DH table (the seed's, in m and rad): alpha_{i-1},
-# a_{i-1}, d_i. The tools draw the arm from it; they compute nothing else.
-PUMA560_DH = [(0.0, 0.0, 0.0), (-math.pi / 2, 0.0, 0.2435), (0.0, 0.4318, -0.0934),
-              (math.pi / 2, -0.0203, 0.4331), (-math.pi / 2, 0.0, 0.0), (math.pi / 2, 0.0, 0.0)]
+def arm_points(m, measured=False):
+    """The points a viewer draws the arm through, base to tool, in {0}, m:
+    the message's own frame origins (at q_true, or at the measured q), as the
+    loop's model computed them. No tool computes kinematics."""
+    return [list(p) for p in (m.frame_origins_measured if measured else m.frame_origins)]
 
 
-def puma560_points(q):
-    """Origins of frames {0}..{6} of the PUMA 560 at q (rad), m, with the
-    point between {3} and {4} where the forearm bends, for drawing:
-    T_i = T_{i-1} Rx(alpha) Dx(a) Rz(theta) Dz(d)."""
-    R = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-    p = [0.0, 0.0, 0.0]
-    pts = [list(p)]
-    for (alpha, a, d), theta in zip(PUMA560_DH, q, strict=False):
-        ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
-        Rl = [[ct, -st, 0.0], [st * ca, ct * ca, -sa], [st * sa, ct * sa, ca]]
-        Pl = [a, -sa * d, ca * d]
-        # The a_{i-1} offset first (along x_{i-1}), then d_i along z_i: draw both.
-        p_a = [p[r] + R[r][0] * a for r in range(3)]
-        if a:
-            pts.append(p_a)
-        p = [p[r] + sum(R[r][c] * Pl[c] for c in range(3)) for r in range(3)]
-        R = [[sum(R[r][k] * Rl[k][c] for k in range(3)) for c in range(3)] for r in range(3)]
-        if pts[-1] != p:
-            pts.append(list(p))
-    return pts
+def is_planar(points_per_sample):
+    """True when every point of every sample lies in z = 0 (the RRR arm in its
+    vertical x-y plane): drawn in 2-D, else in 3-D."""
+    return all(p[2] == 0.0 for pts in points_per_sample for p in pts)
 
 
 TIMING_COLUMNS = ["utime_us", "tick", "period_us", "wake_latency_us", "compute_us", "overruns", "telemetry_dropped",
