@@ -8,20 +8,22 @@ of joints (the messages' num_joints):
   torques.png         commanded and applied torque, and |applied| / limit per
                       joint (how close each comes to its limit)
   tip_path.png        the tip's path, desired over actual, each waypoint reached
-                      marked, the arm drawn at six instants: in its vertical
-                      plane for the RRR arm, in 3-D for the PUMA 560
+                      marked, the arm drawn at six instants from the
+                      messages' frame origins: in its plane (2-D) when every
+                      origin lies in z = 0 (the RRR arm), else in 3-D
   timing.png          histograms of wake latency and compute time, deadline marked,
                       p99 as the summary defines it (its 2 % bin)
-  arm.gif             (with --gif) an animation of the arm from its true angles:
-                      25 frames/s, 500 px for the RRR; 12.5 frames/s, 320 px
-                      for the PUMA (3-D)
+  arm.gif             (with --gif) an animation of the arm at its true angles
+                      (the messages' frame origins): 25 frames/s, 500 px in
+                      2-D; 12.5 frames/s, 320 px in 3-D
 
   plot_run.py LOG [--out DIR] [--summary rrr_control_summary.json] [--format png|svg] [--gif]
   plot_run.py --live [--window 5] [--duration S] [--until-stop] [--out DIR]   (LCM_DEFAULT_URL or --lcm-url)
 
-The robot, link lengths and torque limits come from the run's summary JSON
-when given (defaults: the RRR arm for 3 joints, L2 0.4 m, L3 0.35 m, limits
-20, 10, 2 N m; the PUMA 560 for 6 joints, limits unknown). In live mode
+The robot's name and torque limits come from the run's summary JSON when
+given (defaults: the RRR arm for 3 joints, limits 20, 10, 2 N m; else
+limits unknown). The arm's geometry comes from the messages alone (their
+frame_origins and tip_position_des): this tool computes no kinematics. In live mode
 without a display, the rolling window is written to DIR/live.png every redraw.
 """
 import argparse
@@ -47,7 +49,7 @@ STATE_FIELDS = ["q", "qd", "q_true", "tau_cmd", "tau", "q_des", "qd_des", "error
 def read_log(path, rrr_msgs):
     import lcm
     dec = common.decoders(rrr_msgs)
-    rows = {k: [] for k in [*STATE_FIELDS, "t", "tick", "tip"]}
+    rows = {k: [] for k in [*STATE_FIELDS, "t", "tick", "tip", "tip_des", "frames"]}
     lat, comp, period = [], [], None
     skipped = 0
 
@@ -55,6 +57,8 @@ def read_log(path, rrr_msgs):
         rows["t"].append(m.t)
         rows["tick"].append(m.tick)
         rows["tip"].append(list(m.tip_position))
+        rows["tip_des"].append(list(m.tip_position_des))
+        rows["frames"].append(common.arm_points(m))  # the arm as the loop's model placed it at q_true
         for k in STATE_FIELDS:
             rows[k].append(list(getattr(m, k)))
 
@@ -83,14 +87,21 @@ def read_log(path, rrr_msgs):
     sizes = {len(q) for q in rows["q"]}
     if len(sizes) != 1:
         sys.exit(f"error: {path} mixes arms of {sorted(sizes)} joints; plot one run at a time")
-    data = {k: np.asarray(v) for k, v in rows.items()}
+    data = {k: np.asarray(v) for k, v in rows.items() if k != "frames"}
+    data["frames"] = rows["frames"]  # per sample: a list of points (none for a non-finite state)
+    data["planar"] = common.is_planar(rows["frames"])
+    # How far the arm can reach: the sum of its drawn links' lengths (for the
+    # RRR, L2 + L3: its workspace circle); how far it went: the farthest point.
+    drawn = [np.asarray(pts, dtype=float) for pts in rows["frames"] if len(pts) > 1]
+    data["reach"] = max(float(np.linalg.norm(np.diff(drawn[0], axis=0), axis=1).sum()) if drawn else 0.0, 1e-3)
+    data["extent"] = max([float(np.linalg.norm(p, axis=1).max()) for p in drawn] + [1e-3])
     data["joints"] = sizes.pop()
     data["latency_us"], data["compute_us"], data["period_us"] = np.asarray(lat), np.asarray(comp), period
     return data
 
 
 def settings(summary_path, joints):
-    s = {"robot": "rrr" if joints == 3 else "puma560", "L2": 0.4, "L3": 0.35,
+    s = {"robot": "rrr" if joints == 3 else None,
          "limits": [20.0, 10.0, 2.0] if joints == 3 else None, "summary": None}
     if summary_path:
         with open(summary_path) as f:
@@ -98,8 +109,6 @@ def settings(summary_path, joints):
         s["summary"] = j
         s["robot"] = j.get("robot", s["robot"])
         s["limits"] = j.get("torque_limit_nm", s["limits"])
-        p = j.get("plant_parameters", {})
-        s["L2"], s["L3"] = p.get("L2", s["L2"]), p.get("L3", s["L3"])
     if s["limits"] is not None and len(s["limits"]) != joints:
         sys.exit(f"error: the summary has {len(s['limits'])} torque limits for a log of {joints} joints")
     return s
@@ -216,14 +225,10 @@ def plot_torques(d, out, fmt, limits):
     return save(fig, out, "torques", fmt)
 
 
-def arm_points(q, L2, L3):
-    elbow = np.array([L2 * np.cos(q[0]), L2 * np.sin(q[0])])
-    tip = elbow + np.array([L3 * np.cos(q[1]), L3 * np.sin(q[1])])
-    return np.array([[0.0, 0.0], elbow, tip])
-
-
-def arm_points_3d(q):
-    return np.asarray(common.puma560_points(q))
+def arm_points(d, k):
+    """The arm drawn at sample k: the message's frame origins at q_true (base,
+    frames, tool; m, in {0}), as a (points, 3) array. No kinematics here."""
+    return np.asarray(d["frames"][k], dtype=float).reshape(-1, 3)
 
 
 def waypoint_ticks(qd_des):
@@ -256,6 +261,7 @@ def snapshot_ticks(d):
 
 
 def setup_3d(ax, reach=0.9):
+    reach = 1.1 * reach
     # The pedestal under frame {0} (which sits at the shoulder), for orientation.
     ax.plot([0, 0], [0, 0], [-0.3, 0], color="0.45", lw=6, solid_capstyle="butt")
     ax.set_xlim(-reach, reach)
@@ -268,23 +274,23 @@ def setup_3d(ax, reach=0.9):
     ax.set_zlabel("z0 (m, up)")
 
 
-def tip_paths(d, points):
-    """The desired tip (the drawing's kinematics at q_des) and the actual one."""
-    des = np.array([points(q)[-1] for q in d["q_des"]])
-    return des, d["tip"]
+def tip_paths(d):
+    """The desired tip (the message's tip_position_des: the loop's model at
+    q_des) and the actual one (tip_position, at q_true)."""
+    return d["tip_des"], d["tip"]
 
 
-def draw_tip(ax, d, points, dims):
+def draw_tip(ax, d, dims):
     """Actual path under the desired one (drawn on top, dashed), the arm (its
     true angles) at six instants, coloured by time and named in the legend
     (no labels on the drawing to overlap), and each waypoint reached marked."""
-    des, tip = tip_paths(d, points)
+    des, tip = tip_paths(d)
     ax.plot(*(tip[:, i] for i in range(dims)), color="C0", lw=3.5, alpha=0.45, label="actual tip", zorder=2)
     ax.plot(*(des[:, i] for i in range(dims)), "--", color="k", lw=1.0, label="desired tip", zorder=3)
     cmap = plt.get_cmap("viridis")
     ticks = snapshot_ticks(d)
     for n, k in enumerate(ticks):
-        p = points(d["q_true"][k])
+        p = arm_points(d, k)
         ax.plot(*(p[:, i] for i in range(dims)), "-o", color=cmap(n / max(1, len(ticks) - 1)), ms=3, lw=1.5,
                 alpha=0.8, label=f"arm at t = {d['t'][k]:.1f} s", zorder=1)
     wps = waypoint_ticks(d["qd_des"])
@@ -295,25 +301,29 @@ def draw_tip(ax, d, points, dims):
             if dims == 3:
                 ax.text(*des[k], f" {n}", color="tab:red", fontsize=8, zorder=5)
             else:
-                ax.annotate(str(n), des[k], xytext=(5, 5), textcoords="offset points", color="tab:red", fontsize=8)
+                ax.annotate(str(n), des[k][:2], xytext=(5, 5), textcoords="offset points", color="tab:red", fontsize=8)
 
 
-def plot_tip_3d(d, out, fmt):
+def robot_title(s):
+    return {"rrr": "RRR arm", "puma560": "PUMA 560"}.get(s["robot"], str(s["robot"] or "Arm"))
+
+
+def plot_tip_3d(d, out, fmt, s):
     fig = plt.figure(figsize=(6.5, 6.5))
     ax = fig.add_subplot(projection="3d")
-    draw_tip(ax, d, arm_points_3d, 3)
-    setup_3d(ax)
+    draw_tip(ax, d, 3)
+    setup_3d(ax, d["extent"])
     ax.legend(loc="upper left", fontsize=7)
-    ax.set_title("PUMA 560 tip path (arm shown at 6 instants)")
+    ax.set_title(f"{robot_title(s)} tip path (arm shown at 6 instants)")
     return save(fig, out, "tip_path", fmt, tight=False)
 
 
 def plot_tip(d, out, fmt, s):
-    if s["robot"] == "puma560":
-        return plot_tip_3d(d, out, fmt)
+    if not d["planar"]:  # drawn in 2-D only when every frame origin lies in z = 0
+        return plot_tip_3d(d, out, fmt, s)
     fig, ax = plt.subplots(figsize=(6.5, 6.5))
-    draw_tip(ax, d, lambda q: arm_points(q, s["L2"], s["L3"]), 2)
-    r = s["L2"] + s["L3"]
+    draw_tip(ax, d, 2)
+    r = d["reach"]
     ax.add_patch(plt.Circle((0, 0), r, fill=False, ls=":", color="0.7"))
     ax.set_xlim(-1.1 * r, 1.1 * r)
     ax.set_ylim(-1.1 * r, 1.1 * r)
@@ -405,17 +415,17 @@ def write_gif(fig, draw, frames, path, fps, dpi=100, colors=48):
 PUMA_GIF = {"dpi": 64, "colors": 24}
 
 
-def animate_3d(d, out, fps=12.5):
+def animate_3d(d, out, s, fps=12.5):
     fig = plt.figure(figsize=(5, 5))
     ax = fig.add_subplot(projection="3d")
-    setup_3d(ax)
-    ax.set_title("PUMA 560 (true joint angles)", fontsize=10)
+    setup_3d(ax, d["extent"])
+    ax.set_title(f"{robot_title(s)} (true joint angles)", fontsize=10)
     line, = ax.plot([], [], [], "-o", lw=3, color="C1")
     trail, = ax.plot([], [], [], color="C0", lw=1)
     label = ax.text2D(0.02, 0.95, "", transform=ax.transAxes)
 
     def draw(k):
-        p = arm_points_3d(d["q_true"][k])
+        p = arm_points(d, k)
         line.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
         trail.set_data_3d(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1], d["tip"][:k + 1, 2])
         label.set_text(f"t = {d['t'][k]:.2f} s")
@@ -424,24 +434,24 @@ def animate_3d(d, out, fps=12.5):
 
 
 def animate(d, out, s, fps=25):
-    if s["robot"] == "puma560":
-        return animate_3d(d, out)
+    if not d["planar"]:
+        return animate_3d(d, out, s)
     fig, ax = plt.subplots(figsize=(5, 5))
-    r = s["L2"] + s["L3"]
+    r = d["reach"]
     ax.set_xlim(-1.1 * r, 1.1 * r)
     ax.set_ylim(-1.1 * r, 1.1 * r)
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m, up)")
-    ax.set_title("RRR arm in its vertical plane (true joint angles)", fontsize=10)
+    ax.set_title(f"{robot_title(s)} in its vertical plane (true joint angles)", fontsize=10)
     line, = ax.plot([], [], "-o", lw=3, color="C1")
     trail, = ax.plot([], [], color="C0", lw=1)
     label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
     fig.tight_layout()
 
     def draw(k):
-        p = arm_points(d["q_true"][k], s["L2"], s["L3"])
+        p = arm_points(d, k)
         line.set_data(p[:, 0], p[:, 1])
         trail.set_data(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1])
         label.set_text(f"t = {d['t'][k]:.2f} s")
