@@ -12,16 +12,18 @@ Topics, all JSON with JSON Schemas:
   /timing          every loop_timing_t (microseconds)
   /status          every status_t
   /arm             a foxglove.SceneUpdate at --scene-hz (30 by default), frame
-                   "base", by forward kinematics (the PUMA 560 from the seed's
-                   DH table, the RRR arm in its vertical plane, --l2, --l3, m):
-                   entity "arm", the true arm (q_true; its last point is the
-                   tool, the message's tip_position), a thick line strip
-                   through its joints (spheres); entity "arm_measured", the arm
-                   at the measured q, a thin blue line, while q differs from
-                   q_true (deleted while they are equal)
+                   "base", any arm, from the messages' own frame origins
+                   (arm_state_t.frame_origins: base, each joint frame, tool, as
+                   the loop's model computed them; the bridge computes no
+                   kinematics): entity "arm", the true arm (q_true; its last
+                   point is the tool, the message's tip_position), a thick
+                   line strip through its frames (spheres); entity
+                   "arm_measured", the arm at the measured q
+                   (frame_origins_measured), a thin blue line, while q differs
+                   from q_true (deleted while they are equal)
 
   foxglove_bridge.py [--lcm-url URL] [--host 127.0.0.1] [--port 8765]
-                     [--every N] [--scene-hz 30] [--duration S] [--l2 0.4 --l3 0.35]
+                     [--every N] [--scene-hz 30] [--duration S]
                      [--backlog 30000]
 
 Without --lcm-url it uses LCM_DEFAULT_URL (and refuses to start without one,
@@ -70,25 +72,17 @@ SCENE_SCHEMA = {"type": "object", "title": "foxglove.SceneUpdate", "properties":
         "lines": {"type": "array"}, "spheres": {"type": "array"}}}}}}
 
 
-def arm_points(q, l2, l3):
-    """Joint positions of the arm, base to tool, m: the PUMA 560 (6 joints)
-    from the seed's table; the RRR arm (3) in its x-y plane, q2 absolute."""
-    if len(q) == 6:
-        return common.puma560_points(q)
-    elbow = (l2 * math.cos(q[0]), l2 * math.sin(q[0]), 0.0)
-    tip = (elbow[0] + l3 * math.cos(q[1]), elbow[1] + l3 * math.sin(q[1]), 0.0)
-    return [(0.0, 0.0, 0.0), elbow, tip]
-
-
-def scene_update(state, l2, l3):
-    """The true arm (entity "arm", from q_true: its tool is the message's
-    tip_position) and, while the measured q differs from it, the arm the
-    controller sees (entity "arm_measured", from q); else a deletion of it."""
+def scene_update(state):
+    """The true arm (entity "arm": the message's frame_origins, at q_true; its
+    last point is the tool, tip_position) and, while the message has frames
+    at the measured q (it has them while q differs from q_true), the arm the
+    controller sees (entity "arm_measured": frame_origins_measured); else a
+    deletion of it. The points are the loop's model's: no kinematics here."""
     stamp = {"sec": int(state.utime // 1_000_000), "nsec": int(state.utime % 1_000_000) * 1000}
     ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
 
-    def entity(ident_name, q, what, thickness, line_rgba, sphere_rgba, sphere_size):
-        pts = [{"x": p[0], "y": p[1], "z": p[2]} for p in arm_points(q, l2, l3)]
+    def entity(ident_name, points, what, thickness, line_rgba, sphere_rgba, sphere_size):
+        pts = [{"x": p[0], "y": p[1], "z": p[2]} for p in points]
         rgba = dict(zip("rgba", line_rgba, strict=True))
         return {
             "timestamp": stamp, "frame_id": "base", "id": ident_name, "lifetime": {"sec": 0, "nsec": 0},
@@ -100,11 +94,12 @@ def scene_update(state, l2, l3):
                          "size": {"x": sphere_size, "y": sphere_size, "z": sphere_size},
                          "color": dict(zip("rgba", sphere_rgba, strict=True))} for p in pts]}
 
-    entities = [entity("arm", state.q_true, "q_true (the plant's true angles)", 0.03,
+    entities = [entity("arm", common.arm_points(state), "q_true (the plant's true angles)", 0.03,
                        (1.0, 0.5, 0.05, 1.0), (0.2, 0.4, 0.8, 1.0), 0.05)]
     deletions = []
-    if list(state.q) != list(state.q_true):
-        entities.append(entity("arm_measured", state.q, "q (measured: what the controller sees)", 0.01,
+    if state.num_frames_measured:
+        entities.append(entity("arm_measured", common.arm_points(state, measured=True),
+                               "q (measured: what the controller sees)", 0.01,
                                (0.1, 0.6, 1.0, 0.8), (0.1, 0.6, 1.0, 0.8), 0.025))
     else:
         deletions.append({"timestamp": stamp, "type": 0, "id": "arm_measured"})  # 0: MATCHING_ID
@@ -119,8 +114,6 @@ def main():
     ap.add_argument("--every", type=int, default=1, help="serve every Nth state on /joint_state, /tracking_error")
     ap.add_argument("--scene-hz", type=float, default=30.0, help="rate of /arm, Hz (> 0)")
     ap.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
-    ap.add_argument("--l2", type=float, default=0.4, help="RRR upper arm length, m")
-    ap.add_argument("--l3", type=float, default=0.35, help="RRR forearm length, m")
     ap.add_argument("--state-channel", default="RRR_STATE")
     ap.add_argument("--batch-channel", default="RRR_STATE_BATCH")
     ap.add_argument("--timing-channel", default="RRR_TIMING")
@@ -171,7 +164,7 @@ def main():
             served["tracking_error"] += 1
         if time.monotonic() - last_scene[0] >= 1.0 / a.scene_hz:  # display rate, not every tick
             last_scene[0] = time.monotonic()
-            chans["arm"].log(scene_update(s, a.l2, a.l3), log_time=now_ns)
+            chans["arm"].log(scene_update(s), log_time=now_ns)
             served["arm"] += 1
 
     def decoded(cls, data):
