@@ -83,11 +83,11 @@ def plotjuggler_layout(joints):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--joints", type=int, required=True, help="the arm's joints (3 RRR, 6 PUMA 560)")
+    ap.add_argument("--joints", type=int, required=True, help="the arm's joints (1..7: 3 RRR, 6 PUMA 560, 7 Panda)")
     ap.add_argument("--out", default=".")
     a = ap.parse_args()
-    if not 1 <= a.joints <= 6:
-        ap.error("--joints must be 1..6")
+    if not 1 <= a.joints <= 7:
+        ap.error("--joints must be 1..7")
     os.makedirs(a.out, exist_ok=True)
     fox = os.path.join(a.out, "foxglove_layout.json")
     with open(fox, "w") as f:
