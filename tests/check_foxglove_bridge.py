@@ -187,6 +187,14 @@ def check(out_path, trace_path, summary_path, bridge_out):
         if tick not in states:
             continue
         s, row = states[tick], trace[tick]
+        # The drawing is the message's own frame origins (the bridge computes no kinematics).
+        drawn = [[p["x"], p["y"], p["z"]] for p in arm["lines"][0]["points"]]
+        if drawn != s["frame_origins"]:
+            fail(f"/arm tick {tick}: drawn at {drawn}, the message's frame_origins are {s['frame_origins']}")
+        if "arm_measured" in ents and \
+                [[p["x"], p["y"], p["z"]] for p in ents["arm_measured"]["lines"][0]["points"]] != \
+                s["frame_origins_measured"]:
+            fail(f"/arm tick {tick}: the measured arm is not the message's frame_origins_measured")
         tip = arm["lines"][0]["points"][-1]
         if max(abs(tip[k] - s["tip_position"][j]) for j, k in enumerate("xyz")) > 1e-12:
             fail(f"/arm tick {tick}: tool at {tip}, the loop says {s['tip_position']}")

@@ -178,8 +178,20 @@ def puma(log, csv_dir, plot_dir, summary_path):
         fail(f"PUMA tick 0: tip at {list(states[0].tip_position)}, expected (0.4115, 0.1501, 0.4331) m")
     with open(os.path.join(csv_dir, "RRR_STATE.csv")) as f:
         header = next(csv.reader(f))
-    if "q6_rad" not in header or "tau6_nm" not in header or "q7_rad" in header or "tip_z_m" not in header:
+    if "q6_rad" not in header or "tau6_nm" not in header or "q7_rad" in header or "tip_z_m" not in header or \
+            "frame7_z_m" not in header or "frame8_x_m" in header:
         fail(f"PUMA CSV header: {header}")
+    # The frame columns are the messages' frame origins (8: base, frames {1}..{6}, tool), the last one the tool.
+    with open(os.path.join(csv_dir, "RRR_STATE.csv")) as f:
+        rows = list(csv.DictReader(f))
+    for k in (0, len(states) // 2, len(states) - 1):
+        r, m = rows[k], states[k]
+        if m.num_frames != 8 or int(r["num_frames"]) != 8 or int(r["num_frames_measured"]) != 0:
+            fail(f"PUMA tick {m.tick}: {m.num_frames} frames in the message, {r['num_frames']} in the CSV")
+        got = [[float(r[f"frame{j}_{c}_m"]) for c in "xyz"] for j in range(8)]
+        if got != [list(p) for p in m.frame_origins] or max(abs(a - b) for a, b in zip(got[-1], m.tip_position,
+                                                                                         strict=True)) > 1e-15:
+            fail(f"PUMA CSV row {k}: frames {got}, the message says {m.frame_origins} (tool {m.tip_position})")
     expected = {"joints.png": (1200, 700), "torques.png": (1200, 700), "tip_path.png": (650, 650)}
     for name, size in expected.items():
         path = os.path.join(plot_dir, name)

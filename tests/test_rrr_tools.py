@@ -1,9 +1,7 @@
-"""The shared package of the Python tools (tools/rrr_tools): the PUMA's
-drawing kinematics against the C++ model (rrr_model fk), the CSV columns,
+"""The shared package of the Python tools (tools/rrr_tools): the arm drawn
+from the messages' frame origins (plot_run, the Foxglove scene), the CSV columns,
 the gap finder, and the schema derivation. Run by CTest through pytest."""
-import json
 import os
-import random
 import subprocess
 import sys
 
@@ -17,39 +15,37 @@ import lcmlog_to_csv
 from rrr_tools import common, lcm_json
 
 rrr_msgs = common.import_types()
-RRR_MODEL = os.path.join(os.environ.get("RRR_BUILD_DIR", os.path.join(ROOT, "build")), "bin", "rrr_model")
-
-
-def test_the_puma_drawing_passes_through_every_frame_the_cpp_model_computes():
-    rng = random.Random(3)
-    for _ in range(10):
-        q = [rng.uniform(-3, 3) for _ in range(6)]
-        r = subprocess.run([RRR_MODEL, "fk", "--robot", "puma560", "--q", ",".join(repr(x) for x in q)],
-                           capture_output=True, text=True, check=True)
-        fk = json.loads(r.stdout)
-        pts = common.puma560_points(q)
-        for origin in fk["frames"]:
-            assert min(max(abs(a - b) for a, b in zip(origin, p, strict=True)) for p in pts) < 1e-12, origin
-        tool = [row[3] for row in fk["T"][:3]]
-        assert max(abs(a - b) for a, b in zip(tool, pts[-1], strict=True)) < 1e-12
 
 
 def test_state_columns_have_one_column_per_joint_and_unit():
-    for n, motors in ((3, 0), (6, 0), (3, 3)):
-        cols = common.state_columns(n, motors)
-        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + 8
+    for n, motors, frames, measured in ((3, 0, 3, 0), (6, 0, 8, 8), (3, 3, 3, 3), (7, 0, 9, 0)):
+        cols = common.state_columns(n, motors, frames)
+        # utime, tick, t, num_joints; 11 joint fields; num_motors, 2 motor fields; tip pose (7); desired tip (3);
+        # num_frames and 3 per frame, twice (at q_true, at q); safe_stop.
+        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + 7 + 3 + 2 * (1 + 3 * frames) + 1
         assert f"q{n}_rad" in cols and f"q{n + 1}_rad" not in cols and "tau_cmd1_nm" in cols
         assert "q_true1_rad" in cols and ("theta1_rad" in cols) == (motors > 0)
+        assert f"frame{frames - 1}_z_m" in cols and f"frame{frames}_x_m" not in cols and cols[-1] == "safe_stop"
         s = rrr_msgs.arm_state_t()
         s.num_joints, s.num_motors = n, motors
         for name, _ in common.JOINT_FIELDS:
             setattr(s, name, [0.5] * n)
         s.theta, s.thetad = [0.25] * motors, [0.75] * motors
         s.tip_position, s.tip_orientation = [0.0] * 3, [1.0, 0.0, 0.0, 0.0]
-        row = common.state_row(s)
+        s.tip_position_des = [0.1, 0.2, 0.3]
+        s.num_frames, s.frame_origins = frames, [[k, 10.0 * k, -1.0 * k] for k in range(frames)]
+        s.num_frames_measured = measured
+        s.frame_origins_measured = [[-k, 2.0 * k, 3.0 * k] for k in range(measured)]
+        row = common.state_row(s, frames)
         assert len(row) == len(cols)
         if motors:
             assert row[cols.index("thetad3_rad_s")] == repr(0.75)
+        last = frames - 1
+        assert [row[cols.index(f"frame{last}_{c}_m")] for c in "xyz"] == [repr(x) for x in s.frame_origins[last]]
+        assert row[cols.index("tip_des_y_m")] == repr(0.2)
+        # Measured frames: the message's, or empty cells while q equals q_true (none in the message).
+        want = [repr(x) for x in s.frame_origins_measured[last]] if measured else ["", "", ""]
+        assert [row[cols.index(f"frame{last}_measured_{c}_m")] for c in "xyz"] == want
 
 
 def test_missing_ticks_finds_gaps_on_the_publishing_grid():
@@ -206,3 +202,84 @@ def test_the_rrr_gif_has_axes_and_a_title_and_the_pumas_stays_small(rrr_run, fig
     # Measured: 0.112 MB for these 2 s (0.48 MB for the demo's 10 s, which was
     # 4.4 MB before); bound 0.15 MB, a 34 % margin.
     assert os.path.getsize(path) < 150_000, os.path.getsize(path)
+
+
+# --- The arm as the tools draw it: the messages' frame origins, nothing computed.
+
+def states_of(log):
+    import lcm
+    dec = common.decoders(rrr_msgs)
+    out = []
+    for e in lcm.EventLog(log, "r"):
+        k = dec.get(e.data[:8])
+        if k and k[0] == "state":
+            out.append(k[1](e.data))
+        elif k and k[0] == "state_batch":
+            out += list(k[1](e.data).samples)
+    return out
+
+
+@pytest.fixture(scope="module")
+def puma_run(tmp_path_factory):
+    return logged_run(tmp_path_factory.mktemp("puma_run"), "puma560.json", 1.0)
+
+
+@pytest.mark.parametrize("which", ["rrr", "puma"])
+def test_plot_run_draws_the_arm_through_the_messages_frame_origins(which, rrr_run, puma_run, figures, tmp_path):
+    plot_run, kept = figures
+    log, summary = rrr_run if which == "rrr" else puma_run
+    states = states_of(log)
+    d = plot_run.read_log(log, rrr_msgs)
+    assert len(states) == len(d["t"]) > 100
+    # The RRR's origins lie in z = 0 (its vertical plane): 2-D; the PUMA's do not: 3-D.
+    assert d["planar"] == (which == "rrr")
+    for k in (0, len(states) // 3, len(states) - 1):
+        want = [list(p) for p in states[k].frame_origins]
+        assert len(want) == (3 if which == "rrr" else 8)
+        assert plot_run.arm_points(d, k).tolist() == want
+    # The drawn tip paths are the messages' tip_position_des and tip_position.
+    des, tip = plot_run.tip_paths(d)
+    assert des.tolist() == [list(m.tip_position_des) for m in states]
+    assert tip.tolist() == [list(m.tip_position) for m in states]
+    # And the figure: the six arms drawn are the frame origins of the six snapshot ticks.
+    plot_run.plot_tip(d, str(tmp_path), "png", plot_run.settings(summary, d["joints"]))
+    ax = kept["tip_path"].axes[0]
+    arms = [ln for ln in ax.get_lines() if ln.get_label().startswith("arm at t = ")]
+    assert len(arms) == 6
+    for ln, k in zip(arms, plot_run.snapshot_ticks(d), strict=True):
+        want = np.asarray(states[k].frame_origins)
+        if which == "rrr":
+            assert np.array_equal(np.column_stack(ln.get_data()), want[:, :2])
+        else:
+            assert np.array_equal(np.column_stack(ln.get_data_3d()), want)
+
+
+def test_the_rrr_plot_circle_is_its_reach_from_the_drawn_links(rrr_run):
+    import plot_run
+    d = plot_run.read_log(rrr_run[0], rrr_msgs)
+    j = common.read_json(rrr_run[1])
+    # The summary's link lengths (the plant's parameters), not the tool's: L2 + L3.
+    p = j["plant_parameters"]
+    assert d["reach"] == pytest.approx(p["L2"] + p["L3"], rel=1e-12)
+
+
+def test_the_foxglove_scene_is_the_messages_frame_origins(rrr_run, puma_run):
+    import foxglove_bridge
+    for log in (rrr_run[0], puma_run[0]):
+        states = states_of(log)
+        for m in (states[0], states[len(states) // 2], states[-1]):
+            scene = foxglove_bridge.scene_update(m)
+            ents = {e["id"]: e for e in scene["entities"]}
+            pts = [[p["x"], p["y"], p["z"]] for p in ents["arm"]["lines"][0]["points"]]
+            assert pts == [list(p) for p in m.frame_origins]
+            assert [[s["pose"]["position"][c] for c in "xyz"] for s in ents["arm"]["spheres"]] == pts
+            # Ideal sensors: no measured frames in the message, so no measured arm, and its deletion.
+            assert m.num_frames_measured == 0 and "arm_measured" not in ents
+            assert scene["deletions"][0]["id"] == "arm_measured"
+        # A message with measured frames gets them drawn as "arm_measured".
+        m = states[-1]
+        m.num_frames_measured = m.num_frames
+        m.frame_origins_measured = [[x + 0.01 for x in p] for p in m.frame_origins]
+        ents = {e["id"]: e for e in foxglove_bridge.scene_update(m)["entities"]}
+        assert [[p["x"], p["y"], p["z"]] for p in ents["arm_measured"]["lines"][0]["points"]] == \
+            m.frame_origins_measured
