@@ -5,11 +5,13 @@
 #   Debian packages: compiler, CMake, Eigen, SUNDIALS, Catch2, nlohmann-json,
 #                    CLI11, a headless JDK (the lcm-spy jar of our types),
 #                    Python venv, iproute2 (network namespaces for LCM tests),
-#                    clang 14 with its runtime (libFuzzer)
+#                    clang 14 with its runtime (libFuzzer), liburdfdom-dev
+#                    (the URDF reader of controller/description)
 #   .venv/         : project virtualenv with pinned lcm (C++ library, CMake
 #                    config, lcm-gen, lcm-logger, Python module), numpy,
 #                    matplotlib, mcap, jsonschema, pytest, ruff, foxglove-sdk,
-#                    websockets; with --with-pinocchio also pin==4.1.0
+#                    websockets, example-robot-data (URDFs of the shipped
+#                    UR5 and Panda, ~131 MB); with --with-pinocchio also pin==4.1.0
 #                    (headers for the benchmark baseline)
 set -euo pipefail
 
@@ -19,13 +21,15 @@ LCM_VERSION="1.5.3"
 PY_PACKAGES=("lcm==${LCM_VERSION}" "numpy==2.2.6" "matplotlib==3.10.8"
              "mcap==1.6.0" "jsonschema==4.26.0" "pytest==9.2.0"  # MCAP export and its tests
              "ruff==0.17.7"  # lint of the Python tools (CTest py_ruff)
-             "foxglove-sdk==0.30.3" "websockets==17.4")  # the live Foxglove bridge and its protocol test
+             "foxglove-sdk==0.30.3" "websockets==17.4"  # the live Foxglove bridge and its protocol test
+             "example-robot-data==6.0.0")  # robots/ur_description, robots/panda_description (shipped "ur5", "panda")
 # --with-pinocchio: also Pinocchio 4.1 (PyPI pin), the baseline of bench_pinocchio only.
 if [ "${1:-}" = "--with-pinocchio" ]; then PY_PACKAGES+=("pin==4.1.0"); fi
 
 DEB_PACKAGES=(g++ make cmake pkg-config libeigen3-dev libsundials-dev catch2
               nlohmann-json3-dev libcli11-dev python3 python3-venv iproute2
               default-jdk-headless
+              liburdfdom-dev  # URDF parser (controller/description)
               clang-14 libclang-rt-14-dev libomp-14-dev)  # clang: libFuzzer targets (label "fuzz"); SUNDIALS' CMake config wants OpenMP
 
 missing=()
