@@ -184,7 +184,14 @@ RobotDescription puma560_description(bool motor_inertia) {
     j.qd_max = 10.0;  // a safety envelope, not a manufacturer figure
     j.tau_max = tau_lim[i];
     d.joints.push_back(j);
-    d.bodies.push_back(m.bodies[i]);
+    DhLinkInertia b = m.bodies[i];
+    // Armstrong et al. give link 1 only Izz (Ixx = Iyy = 0: not a physical
+    // body, which validate() refuses). Link 1 turns about the fixed base z
+    // only, so Ixx and Iyy never enter M, c or g (they multiply zero angular
+    // velocity and acceleration components); Ixx = Iyy = Izz / 2 (a flat disc)
+    // makes it physical and leaves every result unchanged.
+    if (i == 0) b.I(0, 0) = b.I(1, 1) = 0.5 * b.I(2, 2);
+    d.bodies.push_back(b);
   }
   d.gravity = m.gravity;
   d.motor_inertia = motor_inertia;
