@@ -26,6 +26,12 @@ rrr_add_test(test_rrr_parameters dynamics)
 rrr_add_test(test_rrr_dynamics dynamics)
 rrr_add_test(test_rigid_body_dynamics dynamics)
 rrr_add_test(test_arm_model dynamics)
+# The arm readers (URDF, DH JSON, shipped names); the UR5 and Panda need
+# example-robot-data (tools/install_deps.sh): without it these tests fail.
+find_package(urdfdom CONFIG REQUIRED)  # imported targets are per folder; controller/description found it first
+rrr_add_test(test_urdf_description description)
+target_link_libraries(test_urdf_description PRIVATE rrr_description urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+target_compile_definitions(test_urdf_description PRIVATE RRR_URDF_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/urdf")
 
 rrr_add_test(test_rrr_model_cli cli)
 target_link_libraries(test_rrr_model_cli PRIVATE nlohmann_json::nlohmann_json)
