@@ -187,7 +187,7 @@ RobotDescription puma560_description(bool motor_inertia) {
     j.qd_max = 10.0;  // a safety envelope, not a manufacturer figure
     j.tau_max = tau_lim[i];
     d.joints.push_back(j);
-    d.bodies.push_back(m.bodies[i]);
+    d.bodies.push_back(m.bodies[i]);  // the published table as is (validate() asks no triangle of massless link 1)
   }
   d.gravity = m.gravity;
   d.motor_inertia = motor_inertia;
