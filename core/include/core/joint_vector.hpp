@@ -13,8 +13,8 @@
 
 namespace rrr {
 
-/// The most joints any arm here has (the PUMA 560's six).
-inline constexpr int kMaxJoints = 6;
+/// The most joints an arm may have: seven, as a Franka Panda or a KUKA iiwa.
+inline constexpr int kMaxJoints = 7;
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
 using JointMatrix =
