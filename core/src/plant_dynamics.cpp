@@ -32,11 +32,15 @@ void PlantDynamics::pack(const PlantState& x, double* y) const noexcept {
 }
 
 void PlantDynamics::unpack(const double* y, PlantState& x) const noexcept {
-  x.q = Map(y, n_);
-  x.qd = Map(y + n_, n_);
+  x.q.resize(n_);
+  x.qd.resize(n_);
+  copy_joints(x.q.data(), y, n_);
+  copy_joints(x.qd.data(), y + n_, n_);
   if (flexible_) {
-    x.theta = Map(y + 2 * n_, n_);
-    x.thetad = Map(y + 3 * n_, n_);
+    x.theta.resize(n_);
+    x.thetad.resize(n_);
+    copy_joints(x.theta.data(), y + 2 * n_, n_);
+    copy_joints(x.thetad.data(), y + 3 * n_, n_);
   }
 }
 
@@ -87,24 +91,30 @@ void PlantDynamics::constrained_accelerations(const double* y, const JointVector
   }
 }
 
+JointVector PlantDynamics::rigid_accelerations(const double* y, const JointVector& q, const JointVector& qd,
+                                               const JointVector& tau_in) const noexcept {
+  if (any_stuck()) {
+    JointVector qdd;
+    constrained_accelerations(y, tau_in, qdd, nullptr);
+    return qdd;
+  }
+  if (friction_.active()) {
+    JointVector tau(n_);
+    for (int i = 0; i < n_; ++i) tau[i] = tau_in[i] - friction_torque(i, qd[i]);
+    return model_->forward_dynamics(q, qd, tau);
+  }
+  return model_->forward_dynamics(q, qd, tau_in);  // returned in place, not copied
+}
+
 bool PlantDynamics::derivative(const double* y, const JointVector& tau_in, double* ydot) const noexcept {
   const int n = n_;
-  const JointVector q = Map(y, n), qd = Map(y + n, n);
+  JointVector q(n), qd(n);
+  copy_joints(q.data(), y, n);
+  copy_joints(qd.data(), y + n, n);
   if (!flexible_) {
-    JointVector qdd;
-    if (any_stuck()) {
-      constrained_accelerations(y, tau_in, qdd, nullptr);
-    } else if (friction_.active()) {
-      JointVector tau = tau_in;
-      for (int i = 0; i < n; ++i) tau[i] -= friction_torque(i, qd[i]);
-      qdd = model_->forward_dynamics(q, qd, tau);
-    } else {
-      qdd = model_->forward_dynamics(q, qd, tau_in);
-    }
-    for (int i = 0; i < n; ++i) {
-      ydot[i] = qd[i];
-      ydot[n + i] = qdd[i];
-    }
+    const JointVector qdd = rigid_accelerations(y, q, qd, tau_in);
+    copy_joints(ydot, qd.data(), n);
+    copy_joints(ydot + n, qdd.data(), n);
     return qd.allFinite() && qdd.allFinite();
   }
   const JointVector theta = Map(y + 2 * n, n), thetad = Map(y + 3 * n, n);

@@ -26,6 +26,29 @@ namespace rrr {
 /// Up to 4 kMaxJoints entries (flexible joints), stored inline.
 using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 4 * kMaxJoints, 1>;
 
+/// dst[i] = src[i] for i < n <= kMaxJoints, as straight-line moves. A loop
+/// (or an Eigen assignment) of a few doubles with a run-time count becomes a
+/// call to memcpy, twice for Eigen's packets and tail, which costs more than
+/// the copy: measured 10 % of the RRR's RK4 tick (perf, bench_loop).
+inline void copy_joints(double* dst, const double* src, int n) noexcept {
+  static_assert(kMaxJoints <= 7, "copy_joints: add the cases for more joints");
+  switch (n) {
+    case 7: dst[6] = src[6]; [[fallthrough]];
+    case 6: dst[5] = src[5]; [[fallthrough]];
+    case 5: dst[4] = src[4]; [[fallthrough]];
+    case 4: dst[3] = src[3]; [[fallthrough]];
+    case 3: dst[2] = src[2]; [[fallthrough]];
+    case 2: dst[1] = src[1]; [[fallthrough]];
+    case 1: dst[0] = src[0]; [[fallthrough]];
+    default: break;
+  }
+}
+/// dst = src without a call to memcpy (copy_joints).
+inline void assign_joints(JointVector& dst, const JointVector& src) noexcept {
+  dst.resize(src.size());
+  copy_joints(dst.data(), src.data(), static_cast<int>(src.size()));
+}
+
 class PlantDynamics {
  public:
   PlantDynamics(const ArmModel& model, const PlantOptions& options);
@@ -40,7 +63,7 @@ class PlantDynamics {
   void unpack(const double* y, PlantState& x) const noexcept;
 
   /// The torque held over the current interval, N m.
-  void set_torque(const JointVector& tau) noexcept { tau_ = tau; }
+  void set_torque(const JointVector& tau) noexcept { assign_joints(tau_, tau); }
 
   /// y' = f(y) with the current modes. False if it is not finite.
   bool derivative(const double* y, double* ydot) const noexcept { return derivative(y, tau_, ydot); }
@@ -110,6 +133,9 @@ class PlantDynamics {
   // system M_FF qdd_F = r_F; qdd_S = 0. Also hold_S = r_S - M_SF qdd_F.
   void constrained_accelerations(const double* y, const JointVector& tau, JointVector& qdd,
                                  JointVector* hold) const noexcept;
+  // qdd of a rigid arm at y under tau_in (q, qd: y's first two blocks).
+  JointVector rigid_accelerations(const double* y, const JointVector& q, const JointVector& qd,
+                                  const JointVector& tau_in) const noexcept;
   // f(v) on joint i with the current mode (0 when stuck: the constraint holds it).
   double friction_torque(int i, double v) const noexcept;
   bool any_stuck() const noexcept;

@@ -43,8 +43,9 @@ class Rk4Plant final : public Plant {
       finite = dyn_.derivative(yt.data(), k3.data()) && finite;
       yt = y_ + h * k3;
       finite = dyn_.derivative(yt.data(), k4.data()) && finite;
-      yt = y_ + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-      finite = finite && yt.allFinite();
+      // In place: a failed step restores y_ from x_ below, so no copy of y is kept.
+      y_ += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      finite = finite && y_.allFinite();
       if (!finite) break;
       t += h;
       if (dyn_.stick_slip()) {
@@ -53,12 +54,11 @@ class Rk4Plant final : public Plant {
         bool any = false;
         for (int i = 0; i < n; ++i) {
           const int mode = dyn_.mode(i);
-          came_to_rest[i] = mode != 0 && yt[dyn_.velocity_index(i)] * mode <= 0.0;
+          came_to_rest[i] = mode != 0 && y_[dyn_.velocity_index(i)] * mode <= 0.0;
           any = any || came_to_rest[i];
         }
-        dyn_.update_modes(yt.data(), any ? came_to_rest.data() : nullptr, t, r.stats);
+        dyn_.update_modes(y_.data(), any ? came_to_rest.data() : nullptr, t, r.stats);
       }
-      y_ = yt;
     }
     r.stats.steps = substeps_;
     r.stats.rhs_evals = 4L * substeps_;
