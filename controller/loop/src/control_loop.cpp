@@ -45,8 +45,36 @@ bool all_finite(const PlantState& x) noexcept {
   return x.q.allFinite() && x.qd.allFinite() && x.theta.allFinite() && x.thetad.allFinite();
 }
 
-void copy_joints(double* dst, const JointVector& v) noexcept {
-  for (Eigen::Index i = 0; i < v.size(); ++i) dst[i] = v[i];
+// dst[i] = src[i] for i < n <= kMaxJoints, as straight-line moves: a loop
+// (or an Eigen assignment) of a few doubles with a run-time count becomes one
+// or two calls to memcpy, which cost more than the copy (perf: 7 % of the
+// RRR's tick in fill_motion alone).
+void copy_n(double* dst, const double* src, Eigen::Index n) noexcept {
+  static_assert(kMaxJoints <= 7, "copy_n: add the cases for more joints");
+  switch (n) {
+    case 7: dst[6] = src[6]; [[fallthrough]];
+    case 6: dst[5] = src[5]; [[fallthrough]];
+    case 5: dst[4] = src[4]; [[fallthrough]];
+    case 4: dst[3] = src[3]; [[fallthrough]];
+    case 3: dst[2] = src[2]; [[fallthrough]];
+    case 2: dst[1] = src[1]; [[fallthrough]];
+    case 1: dst[0] = src[0]; [[fallthrough]];
+    default: break;
+  }
+}
+
+void copy_joints(double* dst, const JointVector& v) noexcept { copy_n(dst, v.data(), v.size()); }
+
+// dst = src, without memcpy (copy_n).
+void assign(JointVector& dst, const JointVector& src) noexcept {
+  dst.resize(src.size());
+  copy_n(dst.data(), src.data(), src.size());
+}
+void assign(PlantState& dst, const PlantState& src) noexcept {
+  assign(dst.q, src.q);
+  assign(dst.qd, src.qd);
+  assign(dst.theta, src.theta);
+  assign(dst.thetad, src.thetad);
 }
 
 using FrictionModes = std::array<std::int8_t, kMaxJoints>;
@@ -59,11 +87,11 @@ void read_modes(const Plant& plant, int n, bool stick_slip, FrictionModes& modes
 
 // The motion part of a sample: the measured and the true state at t_k, the
 // friction modes before the step, the desired motion, both torques and the
-// error q_d - q_true. The derived quantities (qdd, tip pose) are computed
+// error e = q_d - q_true. The derived quantities (qdd, tip pose) are computed
 // from these off the loop's thread (TickDerivation::fill).
 void fill_motion(TickSample& s, int n, std::int64_t k, double t, std::int64_t utime, const PlantState& x,
                  const PlantState& measured, const FrictionModes& modes, const DesiredState& d,
-                 const JointVector& tau_cmd, const JointVector& tau) noexcept {
+                 const JointVector& tau_cmd, const JointVector& tau, const JointVector& e) noexcept {
   s.tick = k;
   s.t = t;
   s.utime = utime;
@@ -83,7 +111,7 @@ void fill_motion(TickSample& s, int n, std::int64_t k, double t, std::int64_t ut
   copy_joints(s.qdd_d, d.qdd);
   copy_joints(s.tau_cmd, tau_cmd);
   copy_joints(s.tau, tau);
-  copy_joints(s.error, d.q - x.q);
+  copy_joints(s.error, e);
 }
 
 }  // namespace
@@ -111,6 +139,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
       delayed_torque_(JointVector::Zero(config.dof())) {
   validate_loop_config(config_);
   stick_slip_ = config_.plant_options.friction.model == FrictionModel::kStickSlip;
+  ideal_sensors_ = config_.sensing.ideal();
   plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
   if (config_.controller == ControllerType::kComputedTorque) {
@@ -201,13 +230,16 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
 
     // --- control ---------------------------------------------------------
     const double t = static_cast<double>(k) * period;
-    PlantState truth = plant_->state();
+    PlantState& truth = truth_;
+    assign(truth, plant_->state());
     if (k == c.faults.nan_state_tick) {
       truth.q[0] = std::numeric_limits<double>::quiet_NaN();
       plant_->set_state(truth);
     }
-    // The controller sees the sensors' reading, never the true state.
-    const PlantState x = sensors_.measure(truth);
+    // The controller sees the sensors' reading, never the true state (ideal
+    // sensors read it exactly: no copy).
+    if (!ideal_sensors_) measured_ = sensors_.measure(truth);
+    const PlantState& x = ideal_sensors_ ? truth : measured_;
     if (channels_.emergency_stop) {
       const std::int64_t estop = channels_.emergency_stop->load(std::memory_order_acquire);
       if (estop >= 0) {
@@ -259,11 +291,12 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     }
     const TorqueSaturation sat = saturate(tau_cmd, c.limits);
     // With a one-tick delay the arm gets last tick's torque (zero at tick 0).
-    JointVector applied = sat.applied;
+    JointVector delayed;
     if (c.torque_delay_ticks == 1) {
-      applied = delayed_torque_;
-      delayed_torque_ = sat.applied;
+      assign(delayed, delayed_torque_);
+      assign(delayed_torque_, sat.applied);
     }
+    const JointVector& applied = c.torque_delay_ticks == 1 ? delayed : sat.applied;
     FrictionModes modes_before;
     if (telemetry_) read_modes(*plant_, c.dof(), stick_slip_, modes_before);
     const std::int64_t plant_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
@@ -277,7 +310,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const JointVector e = d.q - truth.q;  // the true tracking error, not what the sensors say
     r.err_sq_sum += e.cwiseProduct(e);
     r.err_max = r.err_max.cwiseMax(e.cwiseAbs());
-    r.final_error = e;
+    assign(r.final_error, e);
     r.peak_torque = r.peak_torque.cwiseMax(applied.cwiseAbs());
     r.saturation_count += sat.saturated_joints;
     if (sat.saturated_joints) ++r.saturated_ticks;
@@ -285,7 +318,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     r.rhs_evals += step.stats.rhs_evals;
     if (step.stats.steps > r.max_steps_tick) r.max_steps_tick = step.stats.steps;
     if (step.stats.rhs_evals > r.max_rhs_tick) r.max_rhs_tick = step.stats.rhs_evals;
-    r.final_torque = applied;
+    assign(r.final_torque, applied);
     r.friction_events += step.stats.events;
 
     const std::int64_t done = now_ns(CLOCK_MONOTONIC);
@@ -308,7 +341,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       TickSample* slot = claim_sample(c.offline);
       if (slot) {
         TickSample& s = *slot;
-        fill_motion(s, c.dof(), k, t, (wake / 1000) + epoch_offset_us, truth, x, modes_before, d, tau_cmd, applied);
+        fill_motion(s, c.dof(), k, t, (wake / 1000) + epoch_offset_us, truth, x, modes_before, d, tau_cmd, applied, e);
         s.wake_latency_ns = latency_ns;
         s.compute_ns = compute_ns;
         s.overruns = r.overruns;
@@ -408,7 +441,7 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   }
   TickSample& s = *slot;
   fill_motion(s, config_.dof(), k, t, (wake / 1000) + epoch_offset_us, x, sensors_.measure(x), modes_before, d, zero,
-              zero);
+              zero, d.q - x.q);
   s.wake_latency_ns = 0.0;
   s.compute_ns = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wake);
   s.overruns = r.overruns;

@@ -73,6 +73,8 @@ class ControlLoop {
   LoopCommand command_scratch_;  // a member: no 2 kB to construct per tick
   std::int64_t fault_tick_ = -1;
   bool stick_slip_ = false;  // the plant has friction modes for the samples to carry
+  bool ideal_sensors_ = false;  // the sensors read the true state exactly (JointSensors::measure copies it)
+  PlantState truth_, measured_;  // this tick's true and measured state (members: assigned, not built, per tick)
 };
 
 }  // namespace rrr
