@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -121,4 +122,32 @@ TEST_CASE("a percentile's range is its 2 % bin: it holds the exact value and tel
   DurationHistogram empty;
   CHECK(empty.percentile_range_ns(50).lo == 0.0);
   CHECK(empty.percentile_range_ns(50).hi == 0.0);
+}
+
+TEST_CASE("every duration lands in the bin whose range holds it, at both edges of every bin", "[histogram]") {
+  // Bin b >= 1 is [10 ns 1.02^(b-1), 10 ns 1.02^b) by definition (the header's
+  // comment); record() finds it without a logarithm, so check it at each
+  // bin's lower edge, just below its upper edge and in its geometric middle.
+  long wrong = 0;
+  for (int b = 1; b < DurationHistogram::kBins - 1; ++b) {
+    const double lo = 10.0 * std::pow(1.02, b - 1), hi = 10.0 * std::pow(1.02, b);
+    for (double x : {lo, std::nextafter(hi, 0.0), std::sqrt(lo * hi)}) {
+      if (x <= 10.0) continue;  // 10 ns itself is in bin 0, [0, 10 ns]
+      DurationHistogram h;
+      h.record(x);
+      const DurationHistogram::Range r = h.percentile_range_ns(50);
+      if (r.lo != lo) {
+        ++wrong;
+        INFO("bin " << b << ": " << x << " ns reported in [" << r.lo << ", " << r.hi << "]");
+        CHECK(r.lo == lo);
+      }
+    }
+  }
+  CHECK(wrong == 0);
+  DurationHistogram ten;
+  ten.record(10.0);
+  CHECK(ten.percentile_range_ns(50).lo == 0.0);
+  DurationHistogram inf;  // an infinite duration goes to the last bin, not to an overflowed index
+  inf.record(std::numeric_limits<double>::infinity());
+  CHECK(inf.percentile_range_ns(50).lo == Approx(10.0 * std::pow(1.02, DurationHistogram::kBins - 2)));
 }

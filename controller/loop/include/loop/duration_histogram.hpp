@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace rrr {
 
@@ -22,10 +23,7 @@ class DurationHistogram {
   void record(double ns) noexcept {
     if (!(ns >= 0)) ns = 0;  // NaN or negative (clock never goes back, but be safe)
     int bin = 0;
-    if (ns > kFirstNs) {
-      bin = 1 + static_cast<int>(std::log(ns / kFirstNs) * kInvLogRatio);
-      if (bin >= kBins) bin = kBins - 1;
-    }
+    if (ns > kFirstNs) bin = bin_above_first(ns);
     ++bins_[bin];
     ++count_;
     sum_ += ns;
@@ -65,9 +63,9 @@ class DurationHistogram {
     for (int b = 0; b < kBins; ++b) {
       seen += bins_[b];
       if (static_cast<double>(seen) >= target) {
-        const double lower = b == 0 ? 0.0 : kFirstNs * std::pow(kRatio, b - 1);
+        const double lower = b == 0 ? 0.0 : kEdges[b - 1];
         if (b == kBins - 1) return {lower, max_};  // no upper edge of its own
-        const double upper = kFirstNs * std::pow(kRatio, b);
+        const double upper = kEdges[b];
         return {lower, upper < max_ ? upper : max_};
       }
     }
@@ -75,7 +73,35 @@ class DurationHistogram {
   }
 
  private:
-  static inline const double kInvLogRatio = 1.0 / std::log(kRatio);
+  // kEdges[b] = 10 ns 1.02^b, the upper edge of bin b (b < kBins - 1).
+  static std::array<double, kBins> edges() noexcept {
+    std::array<double, kBins> e{};
+    for (int b = 0; b < kBins; ++b) e[b] = kFirstNs * std::pow(kRatio, b);
+    return e;
+  }
+  static inline const std::array<double, kBins> kEdges = edges();
+
+  // The bin b >= 1 with kEdges[b - 1] <= ns < kEdges[b] (ns > 10 ns), without
+  // std::log (a tenth of the RRR's whole tick went to it and its call, perf):
+  // b from log2(ns / 10 ns) = e + log2(1 + t) with ns / 10 ns = 2^e (1 + t),
+  // 0 <= t < 1, log2(1 + t) ~ t (1.3466 - 0.3466 t) (its error at most 0.0077,
+  // 0.27 of a bin's 0.0286), then set exactly by the edges (one step at most).
+  static int bin_above_first(double ns) noexcept {
+    static constexpr double kInvLog2Ratio = 35.0027887811465;  // 1 / log2(1.02)
+    std::uint64_t bits;
+    const double x = ns / kFirstNs;
+    std::memcpy(&bits, &x, sizeof bits);
+    const int e = static_cast<int>(bits >> 52) - 1023;  // x > 1: positive, normal or infinite
+    bits = (bits & ((std::uint64_t{1} << 52) - 1)) | (std::uint64_t{1023} << 52);
+    double m;
+    std::memcpy(&m, &bits, sizeof m);  // 1 <= m < 2
+    const double t = m - 1.0;
+    int b = 1 + static_cast<int>((e + t * (1.3466 - 0.3466 * t)) * kInvLog2Ratio);
+    if (b > kBins - 1) b = kBins - 1;
+    while (b > 1 && ns < kEdges[b - 1]) --b;
+    while (b < kBins - 1 && ns >= kEdges[b]) ++b;
+    return b;
+  }
   std::array<std::uint64_t, kBins> bins_{};
   std::uint64_t count_ = 0;
   double sum_ = 0.0;
