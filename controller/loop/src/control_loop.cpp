@@ -228,6 +228,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       wake = now_ns(CLOCK_MONOTONIC);
     }
 
+    // The sample's slot, written at the tick's end: its ~14 cache lines are
+    // fetched meanwhile (measured: 0.42 -> 0.39 us/tick of CPU for the RRR's RK4).
+    if (telemetry_) telemetry_->prefetch_next();
+
     // --- control ---------------------------------------------------------
     const double t = static_cast<double>(k) * period;
     PlantState& truth = truth_;

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -54,6 +55,17 @@ class SpscRing {
     return &slots_[head & mask_];
   }
   void commit() noexcept { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
+  /// Producer only: a hint to the cache to fetch the next slot's lines for
+  /// writing, issued some time before the slot is filled, so that filling it
+  /// does not wait for them. Changes nothing in the ring.
+  void prefetch_next() const noexcept {
+    const auto* first = reinterpret_cast<const char*>(&slots_[head_.load(std::memory_order_relaxed) & mask_]);
+    const auto line = reinterpret_cast<std::uintptr_t>(first) & ~std::uintptr_t{kLine - 1};
+    for (std::uintptr_t a = line; a < reinterpret_cast<std::uintptr_t>(first) + sizeof(T); a += kLine) {
+      __builtin_prefetch(reinterpret_cast<const void*>(a), 1);
+    }
+  }
 
   /// Consumer only. False when empty.
   bool try_pop(T& out) noexcept {
