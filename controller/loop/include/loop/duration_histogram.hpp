@@ -82,25 +82,25 @@ class DurationHistogram {
   static inline const std::array<double, kBins> kEdges = edges();
 
   // The bin b >= 1 with kEdges[b - 1] <= ns < kEdges[b] (ns > 10 ns), without
-  // std::log (a tenth of the RRR's whole tick went to it and its call, perf):
-  // b from log2(ns / 10 ns) = e + log2(1 + t) with ns / 10 ns = 2^e (1 + t),
-  // 0 <= t < 1, log2(1 + t) ~ t (1.3466 - 0.3466 t) (its error at most 0.0077,
-  // 0.27 of a bin's 0.0286), then set exactly by the edges (one step at most).
+  // std::log: b from log2(ns / 10 ns) = e + log2(1 + t) - log2(10) with ns =
+  // 2^e (1 + t), 0 <= t < 1, log2(1 + t) ~ t (1.3466 - 0.3466 t) (its error at
+  // most 0.0077, 0.27 of a bin's 0.0286: the estimate is the bin or a
+  // neighbour), then set exactly by the edges, one step either way.
   static int bin_above_first(double ns) noexcept {
     static constexpr double kInvLog2Ratio = 35.0027887811465;  // 1 / log2(1.02)
+    static constexpr double kLog2First = 3.321928094887362;    // log2(10)
     std::uint64_t bits;
-    const double x = ns / kFirstNs;
-    std::memcpy(&bits, &x, sizeof bits);
-    const int e = static_cast<int>(bits >> 52) - 1023;  // x > 1: positive, normal or infinite
+    std::memcpy(&bits, &ns, sizeof bits);
+    const int e = static_cast<int>(bits >> 52) - 1023;  // ns > 10: positive, normal or infinite
     bits = (bits & ((std::uint64_t{1} << 52) - 1)) | (std::uint64_t{1023} << 52);
     double m;
     std::memcpy(&m, &bits, sizeof m);  // 1 <= m < 2
     const double t = m - 1.0;
-    int b = 1 + static_cast<int>((e + t * (1.3466 - 0.3466 * t)) * kInvLog2Ratio);
+    int b = 1 + static_cast<int>((e - kLog2First + t * (1.3466 - 0.3466 * t)) * kInvLog2Ratio);
     if (b > kBins - 1) b = kBins - 1;
-    while (b > 1 && ns < kEdges[b - 1]) --b;
-    while (b < kBins - 1 && ns >= kEdges[b]) ++b;
-    return b;
+    b -= ns < kEdges[b - 1];
+    b += ns >= kEdges[b];
+    return b < kBins - 1 ? b : kBins - 1;
   }
   std::array<std::uint64_t, kBins> bins_{};
   std::uint64_t count_ = 0;
