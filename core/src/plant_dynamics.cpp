@@ -98,6 +98,11 @@ JointVector PlantDynamics::rigid_accelerations(const double* y, const JointVecto
     constrained_accelerations(y, tau_in, qdd, nullptr);
     return qdd;
   }
+  return free_accelerations(q, qd, tau_in);
+}
+
+JointVector PlantDynamics::free_accelerations(const JointVector& q, const JointVector& qd,
+                                              const JointVector& tau_in) const noexcept {
   if (friction_.active()) {
     JointVector tau(n_);
     for (int i = 0; i < n_; ++i) tau[i] = tau_in[i] - friction_torque(i, qd[i]);

@@ -69,6 +69,9 @@ class PlantDynamics {
   bool derivative(const double* y, double* ydot) const noexcept { return derivative(y, tau_, ydot); }
   /// The same under another torque (telemetry).
   bool derivative(const double* y, const JointVector& tau, double* ydot) const noexcept;
+  /// qdd = FD(q, qd, tau - f(qd)) of a rigid arm with no joint stuck (the
+  /// right-hand side's second half, without y: RK4's rigid fast path).
+  JointVector free_accelerations(const JointVector& q, const JointVector& qd, const JointVector& tau) const noexcept;
   /// qdd at x under tau, with the current modes.
   JointVector acceleration(const PlantState& x, const JointVector& tau) const noexcept {
     StateVector y(size()), ydot(size());

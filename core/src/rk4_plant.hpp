@@ -25,6 +25,7 @@ class Rk4Plant final : public Plant {
   }
 
   StepResult step_to(const JointVector& tau, double t_next) noexcept override {
+    if (!dyn_.flexible() && !dyn_.stick_slip()) return step_rigid(tau, t_next);
     StepResult r;
     const double h = (t_next - t_) / substeps_;
     const int m = dyn_.size(), n = dyn_.dof();
@@ -75,6 +76,52 @@ class Rk4Plant final : public Plant {
     }
     t_ = t_next;
     dyn_.unpack(y_.data(), x_);
+    return r;
+  }
+
+  // The rigid arm without stick-slip (no modes, no events): the same RK4 on
+  // q and qd directly, the stages as JointVectors, with no y to pack and no
+  // copies in and out of the right-hand side. Element by element the same
+  // operations in the same order as the general path (k1 = [qd; a1], y + h/2
+  // k1 = [q + h/2 qd; qd + h/2 a1], ...), so the same bits.
+  StepResult step_rigid(const JointVector& tau, double t_next) noexcept {
+    StepResult r;
+    const double h = (t_next - t_) / substeps_;
+    dyn_.set_torque(tau);
+    JointVector q, qd;
+    assign_joints(q, x_.q);
+    assign_joints(qd, x_.qd);
+    double t = t_;
+    bool finite = true;
+    for (int s = 0; s < substeps_ && finite; ++s) {
+      const JointVector a1 = dyn_.free_accelerations(q, qd, tau);
+      finite = qd.allFinite() && a1.allFinite();
+      const JointVector q2 = q + 0.5 * h * qd, v2 = qd + 0.5 * h * a1;
+      const JointVector a2 = dyn_.free_accelerations(q2, v2, tau);
+      finite = v2.allFinite() && a2.allFinite() && finite;
+      const JointVector q3 = q + 0.5 * h * v2, v3 = qd + 0.5 * h * a2;
+      const JointVector a3 = dyn_.free_accelerations(q3, v3, tau);
+      finite = v3.allFinite() && a3.allFinite() && finite;
+      const JointVector q4 = q + h * v3, v4 = qd + h * a3;
+      const JointVector a4 = dyn_.free_accelerations(q4, v4, tau);
+      finite = v4.allFinite() && a4.allFinite() && finite;
+      q += h / 6.0 * (qd + 2.0 * v2 + 2.0 * v3 + v4);
+      qd += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+      finite = finite && q.allFinite() && qd.allFinite();
+      if (finite) t += h;
+    }
+    r.stats.steps = substeps_;
+    r.stats.rhs_evals = 4L * substeps_;
+    r.stats.last_step = h;
+    r.stats.reached = t;
+    if (!finite) {  // the state stays at the last good sample, as in step_to
+      r.ok = false;
+      r.flag = kNonFiniteState;
+      return r;
+    }
+    t_ = t_next;
+    assign_joints(x_.q, q);
+    assign_joints(x_.qd, qd);  // y_ is the general path's alone: not kept here
     return r;
   }
 
