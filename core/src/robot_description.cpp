@@ -41,7 +41,10 @@ std::optional<std::string> body_problem(const DhLinkInertia& b) {
     return "inertia about the centre of mass is not positive semi-definite (principal moments " + num(l[0]) + ", " +
            num(l[1]) + ", " + num(l[2]) + " kg m^2)";
   }
-  for (int a = 0; a < 3; ++a) {
+  // A massless body's inertia may be a lumped figure rather than a rigid
+  // body's (the PUMA's link 1: Armstrong gives Izz = 0.35 kg m^2 alone), so
+  // the triangle inequality is asked of bodies with mass.
+  for (int a = 0; b.m > 0 && a < 3; ++a) {
     if (l[a] > l[(a + 1) % 3] + l[(a + 2) % 3] + tol) {
       return "inertia is not physical: principal moment " + num(l[a]) + " kg m^2 exceeds the sum of the other two";
     }
