@@ -17,8 +17,9 @@ std::optional<std::string> validate(const JointLimits& l) {
     const int j = i + 1;
     if (!(std::isfinite(l.tau_max[i]) && l.tau_max[i] > 0)) {
       os << "torque[" << i << "] (joint " << j << ") must be finite and > 0 (got " << l.tau_max[i] << ")";
-    } else if (!std::isfinite(l.q_min[i]) || !std::isfinite(l.q_max[i]) || !(l.q_min[i] < l.q_max[i])) {
-      os << "q_min[" << i << "] < q_max[" << i << "] (joint " << j << ") must hold with finite values (got "
+    } else if (l.q_min[i] == HUGE_VAL || l.q_max[i] == -HUGE_VAL || !(l.q_min[i] < l.q_max[i])) {
+      // Infinite bounds are a continuous joint's (no position limit); NaN fails q_min < q_max.
+      os << "q_min[" << i << "] < q_max[" << i << "] (joint " << j << ") must hold, q_min < +inf, q_max > -inf (got "
          << l.q_min[i] << ", " << l.q_max[i] << ")";
     } else if (!(std::isfinite(l.qd_max[i]) && l.qd_max[i] > 0)) {
       os << "qd_max[" << i << "] (joint " << j << ") must be finite and > 0 (got " << l.qd_max[i] << ")";

@@ -21,7 +21,8 @@ struct JointLimits {
   JointVector qd_max = JointVector::Constant(3, 20.0);       ///< |qd_i| <= qd_max_i, rad/s
 };
 
-/// Checks tau_max > 0, q_min < q_max, qd_max > 0, all finite, and that every
+/// Checks tau_max > 0 and qd_max > 0 finite, q_min < q_max (either may be
+/// infinite: a continuous joint has no position limit), and that every
 /// vector has the same number of joints. Names the field.
 std::optional<std::string> validate(const JointLimits& l);
 
