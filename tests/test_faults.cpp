@@ -138,7 +138,7 @@ TEST_CASE("a safe stop ends with a zero-torque sample and the state one period a
   c.limits.q_max[0] = 0.3;
   c.trajectory[0].q[0] = 0.29;  // the goal itself is inside the limit ...
   c.trajectory[1].q = Vector3(0.29, 0.2, 1.5);
-  c.controller_model.m2 *= 1.5;  // ... but a wrong model overshoots it
+  c.controller_robot.rrr_closed_form->m2 *= 1.5;  // ... but a wrong model overshoots it
   c.trajectory.resize(2);
   SpscRing<TickSample> ring(1 << 14);
   const LoopResult r = test::run_loop(c, &ring);

@@ -48,7 +48,7 @@ TEST_CASE("qdd on stick-slip event ticks is the closed form at x(t_k) with the m
   f.coulomb_positive = JointVector::Constant(3, 0.2);          // N m
   f.coulomb_negative = JointVector::Constant(3, 0.12);         // N m: asymmetric, so the direction matters
   f.static_ratio = 1.3;
-  const double I3 = c.plant.I3, b3 = c.plant.b3 + f.viscous[2];
+  const double I3 = c.robot.rrr_closed_form->I3, b3 = c.robot.rrr_closed_form->b3 + f.viscous[2];
   for (IntegratorMethod m : {IntegratorMethod::kCvodeAdams, IntegratorMethod::kRk4}) {
     INFO(integrator_method_name(m));
     c.integrator.method = m;

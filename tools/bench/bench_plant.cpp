@@ -60,7 +60,7 @@ struct OpenLoop {
 OpenLoop run_open_loop(const rrr::LoopConfig& c, const rrr::IntegratorSettings& s) {
   rrr::PlantState x0(3);
   x0.q = rrr::Vector3(-1.2, -2.0, 0.0);
-  auto plant = rrr::make_plant(c.plant, s, 0.0, x0);
+  auto plant = rrr::make_plant(*c.robot.rrr_closed_form, s, 0.0, x0);
   OpenLoop out;
   const long n = c.ticks();
   const auto t0 = std::chrono::steady_clock::now();

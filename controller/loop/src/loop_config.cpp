@@ -1,13 +1,15 @@
 #include "loop/loop_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "core/motor_inertia_arm.hpp"
-#include "core/puma560_dynamics.hpp"
-#include "core/rrr_arm_model.hpp"
+#include "core/rigid_body/payload.hpp"
+#include "description/load_robot.hpp"
 #include "json_section.hpp"
 #include "loop/parameters_json.hpp"
 #include "trajectory_config.hpp"
@@ -19,8 +21,75 @@ using namespace config;
 
 using nlohmann::json;
 
-// "plant.puma560" and "controller.model" for the PUMA: over `o`.
-Puma560Options puma_options_from_json(const json& j, const std::string& where, Puma560Options o) {
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+std::string joint_label(const RobotDescription& d, int i) {
+  return "joint " + std::to_string(i + 1) + " (" + quoted(d.joints[i].name) + ")";
+}
+
+// The robot's sourced friction table, where one exists: only the shipped
+// PUMA's (Armstrong, Khatib and Burdick; joint_friction.hpp). The one
+// robot-specific lookup of the plant's friction.
+std::optional<JointFriction> sourced_friction(const RobotDescription& d, FrictionModel m) {
+  if (d.name == "puma560" && d.source == "built-in") return puma560_friction(m);
+  return std::nullopt;
+}
+
+// A reader's or core's message as a ConfigError under "robot" (the readers'
+// own messages may already name the key path robot.dh[...]).
+ConfigError robot_error(const std::string& what) {
+  return ConfigError(what.rfind("robot", 0) == 0 ? what : "robot: " + what);
+}
+
+// The arm's model, or a ConfigError under "robot" (validate(), M(0) positive definite).
+std::unique_ptr<ArmModel> checked_arm_model(const RobotDescription& d) {
+  try {
+    return make_arm_model(d);
+  } catch (const std::invalid_argument& e) {
+    throw robot_error(e.what());
+  }
+}
+
+// "robot": a shipped name, {"urdf": path, "base_link", "tip_link", "gravity"}
+// or {"dh": [...], "links": [...], ...}.
+RobotDescription robot_from_json(const json& j, const std::string& base_dir) {
+  std::string names;
+  for (const auto& n : shipped_robot_names()) names += (names.empty() ? "" : ", ") + quoted(n);
+  const std::string forms = "a shipped robot (" + names + "), {\"urdf\": path, \"base_link\": .., \"tip_link\": ..} or "
+                            "{\"dh\": [...], \"links\": [...]}";
+  try {
+    if (j.is_string()) {
+      const std::string name = j.get<std::string>();
+      const auto known = shipped_robot_names();
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        throw ConfigError("robot: unknown robot " + quoted(name) + "; give " + forms);
+      }
+      return shipped_description(name);
+    }
+    if (!j.is_object()) throw ConfigError("robot: must be " + forms);
+    if (j.contains("urdf") == j.contains("dh")) throw ConfigError("robot: give exactly one of \"urdf\" or \"dh\"");
+    if (j.contains("dh")) return dh_description_from_json(j, "robot");
+    Section s(j, "robot");
+    std::string path, base, tip;
+    for (auto [key, out] : {std::pair<const char*, std::string*>{"urdf", &path}, {"base_link", &base}, {"tip_link", &tip}}) {
+      if (!s.has(key)) throw ConfigError(s.child(key) + ": required (with robot.urdf: the chain runs from base_link to tip_link)");
+      s.string(key, *out);
+      if (out->empty()) throw ConfigError(s.child(key) + ": must not be empty");
+    }
+    const bool gravity_given = s.has("gravity");
+    Vector3 gravity = Vector3::Zero();
+    s.vec3("gravity", gravity, -1e3, 1e3);
+    if (path[0] != '/' && !base_dir.empty()) path = base_dir + "/" + path;  // relative to the configuration's folder
+    RobotDescription d = load_urdf_description(path, base, tip);
+    if (gravity_given) d.gravity = gravity;
+    return d;
+  } catch (const std::invalid_argument& e) {
+    throw robot_error(e.what());
+  }
+}
+
+// "plant.model", "plant.puma560" and "controller.model" for a chain: over `o`.
+ModelOptions model_options_from_json(const json& j, const std::string& where, ModelOptions o) {
   Section s(j, where);
   s.boolean("motor_inertia", o.motor_inertia);
   s.number("payload_kg", o.payload_kg, 0.0, 1000.0);
@@ -29,31 +98,41 @@ Puma560Options puma_options_from_json(const json& j, const std::string& where, P
   return o;
 }
 
-// The defaults that depend on the robot, set as soon as "robot" is known.
-void robot_defaults(LoopConfig& c) {
-  const int n = c.dof();
+// The defaults that depend on the robot, set as soon as "robot" is known:
+// everything from the description (limits, joint count), nothing by name.
+void set_robot(LoopConfig& c, const RobotDescription& d) {
+  const std::unique_ptr<ArmModel> arm = checked_arm_model(d);
+  c.robot = d;
+  c.controller_robot = d;
+  const int n = d.dof();
+  if (n < 1 || n > kMaxJoints) throw robot_error("1.." + std::to_string(kMaxJoints) + " joints");  // checked_arm_model did; tells the compiler too
   c.initial = PlantState(n);
   // The values of the shipped files (default.json, puma560.json), so that a
   // key left out means what the file says (test_control compares them all):
   // gains wn = 20 rad/s, zeta = 1, i.e. Kp = wn^2, Kd = 2 zeta wn.
-  c.gains = JointGains::uniform(n, 400.0, 40.0);
-  if (c.robot == Robot::kRrr) {
-    c.limits.q_min = Vector3(-3.2, -3.2, -6.3);
-    c.limits.q_max = Vector3(3.2, 3.2, 6.3);
-    c.limits.qd_max = Vector3(15.0, 15.0, 30.0);
+  c.gains.kp.setConstant(n, 400.0);  // = JointGains::uniform(n, 400, 40), without GCC 12's false memcpy-bound warning
+  c.gains.kd.setConstant(n, 40.0);
+  c.limits.tau_max.resize(n);
+  c.limits.q_min.resize(n);
+  c.limits.q_max.resize(n);
+  c.limits.qd_max.resize(n);
+  for (int i = 0; i < n; ++i) {
+    // inf where the description gives none: torque and velocity must then
+    // come from "limits" (validate_loop_config names the joint); position
+    // may stay unbounded (a continuous joint).
+    c.limits.tau_max[i] = d.joints[i].tau_max;
+    c.limits.q_min[i] = d.joints[i].q_min;
+    c.limits.q_max[i] = d.joints[i].q_max;
+    c.limits.qd_max[i] = d.joints[i].qd_max;
   }
-  if (c.robot == Robot::kPuma560) {
-    const auto q_lim = puma560_joint_limits();
-    c.limits.tau_max = puma560_torque_limits();
-    c.limits.q_min = q_lim[0];
-    c.limits.q_max = q_lim[1];
-    c.limits.qd_max = JointVector::Constant(n, 10.0);  // a safety envelope, not a manufacturer figure
-    c.integrator.analytic_jacobian = false;            // the chain has no analytic derivatives
-  }
+  ModelOptions o;
+  o.motor_inertia = d.motor_inertia;
+  c.plant_model_options = c.controller_model_options = o;
+  c.integrator.analytic_jacobian = arm->has_analytic_derivatives();
 }
 
-// "plant.friction": the model, and for the PUMA its sourced table unless
-// the values are given; the RRR has no sourced values, so they are required.
+// "plant.friction": the model, and the robot's sourced table (the PUMA's)
+// unless the values are given; a robot without one needs them.
 JointFriction friction_from_json(const json& j, const LoopConfig& c) {
   Section s(j, "plant.friction");
   std::string model = "none";
@@ -61,12 +140,14 @@ JointFriction friction_from_json(const json& j, const LoopConfig& c) {
   const auto m = parse_friction_model(model);
   if (!m) throw ConfigError("plant.friction.model: must be \"none\", \"smooth\" or \"stick_slip\" (got \"" + model + "\")");
   const int n = c.dof();
-  JointFriction f = c.robot == Robot::kPuma560 ? puma560_friction(*m) : JointFriction{};
+  const std::optional<JointFriction> sourced = sourced_friction(c.robot, *m);
+  JointFriction f = sourced.value_or(JointFriction{});
   f.model = *m;
   f = f.resized(n);
   const bool positive_given = s.has("coulomb_positive"), negative_given = s.has("coulomb_negative");
-  if (c.robot == Robot::kRrr && f.active() && !positive_given) {
-    throw ConfigError("plant.friction.coulomb_positive: required for robot \"rrr\" (it has no sourced friction values)");
+  if (!sourced && f.active() && !positive_given) {
+    throw ConfigError("plant.friction.coulomb_positive: required for robot " + quoted(c.robot.name) +
+                      " (it has no sourced friction values)");
   }
   s.joints("viscous", f.viscous, n, 0.0, 1e6);
   s.joints("coulomb_positive", f.coulomb_positive, n, 0.0, 1e6);
@@ -77,15 +158,30 @@ JointFriction friction_from_json(const json& j, const LoopConfig& c) {
   return f;
 }
 
+// Why `d` has no nominal B, for the error of a key that is then required.
+std::string no_nominal_b(const RobotDescription& d) {
+  for (int i = 0; i < d.dof(); ++i) {
+    if (!(d.bodies[i].Jm > 0)) {
+      return "robot " + quoted(d.name) + " has no nominal motor inertia: " + joint_label(d, i) +
+             " has no motor inertia Jm in its description";
+    }
+  }
+  return "robot " + quoted(d.name) + " has no nominal motor inertia";
+}
+
 // "plant.flexible": Kj required; Dj zeros unless given; B the robot's
-// nominal one (nominal_motor_inertia()) unless given.
+// nominal one (nominal_motor_inertia()) unless given, required without one.
 FlexibleJoints flexible_from_json(const json& j, const LoopConfig& c) {
   Section s(j, "plant.flexible");
   const int n = c.dof();
   FlexibleJoints f;
   f.damping = JointVector::Zero(n);
-  f.motor_inertia = nominal_motor_inertia(c.robot);
   if (!s.has("stiffness")) throw ConfigError("plant.flexible.stiffness: required (N m/rad per joint)");
+  const std::optional<JointVector> nominal = nominal_motor_inertia(c.robot);
+  if (!nominal && !s.has("motor_inertia")) {
+    throw ConfigError("plant.flexible.motor_inertia: required (kg m^2 per joint): " + no_nominal_b(c.robot));
+  }
+  if (nominal) f.motor_inertia = *nominal;
   s.joints("stiffness", f.stiffness, n, 0.0, 1e12, true);
   s.joints("damping", f.damping, n, 0.0, 1e9);
   s.joints("motor_inertia", f.motor_inertia, n, 0.0, 1e6, true);
@@ -96,11 +192,13 @@ SensorSettings sensing_from_json(const json& j, const LoopConfig& c) {
   Section s(j, "sensing");
   SensorSettings ss;
   const int n = c.dof();
-  if (c.robot == Robot::kPuma560) {
-    // The PUMA's encoders sit on its motors: |G| from the dynamic model's table.
-    const Puma560Model m = puma560_model(false);
-    ss.gear_ratio.resize(6);
-    for (int i = 0; i < 6; ++i) ss.gear_ratio[i] = std::abs(m.bodies[i].G);
+  // Encoders sit on the motors: |G| from the description's bodies (the
+  // PUMA's table); left empty (1) when every G is 1.
+  bool geared = false;
+  for (int i = 0; i < n; ++i) geared = geared || std::abs(c.robot.bodies[i].G) != 1.0;
+  if (geared) {
+    ss.gear_ratio.resize(n);
+    for (int i = 0; i < n; ++i) ss.gear_ratio[i] = std::abs(c.robot.bodies[i].G);
   }
   long counts = 0;
   s.integer("counts_per_rev", counts, 0, 1L << 31);
@@ -125,7 +223,8 @@ SensorSettings sensing_from_json(const json& j, const LoopConfig& c) {
 }
 
 // "controller.model": the controller's own arm, over the robot's nominal
-// model (never the plant's), and its own motors' B ("flexible.motor_inertia").
+// description (never the plant's): the RRR's parameters, or a chain's model
+// options; and its own motors' B ("flexible.motor_inertia").
 void controller_model_from_json(const json& j, LoopConfig& c) {
   if (!j.is_object()) throw ConfigError("controller.model: must be an object");
   json links = j;
@@ -137,10 +236,12 @@ void controller_model_from_json(const json& j, LoopConfig& c) {
     }
     links.erase("flexible");
   }
-  if (c.robot == Robot::kRrr) {
-    c.controller_model = parameters_from_json(links, "controller.model", RrrParameters{});
+  if (c.controller_robot.rrr_closed_form) {
+    const RrrParameters p = parameters_from_json(links, "controller.model", *c.controller_robot.rrr_closed_form);
+    c.controller_robot.rrr_closed_form = p;
+    c.controller_robot.gravity = Vector3(0, -p.g, 0);
   } else {
-    c.puma_controller = puma_options_from_json(links, "controller.model", Puma560Options{});
+    c.controller_model_options = model_options_from_json(links, "controller.model", c.controller_model_options);
     if (c.plant_options.flexible && links.contains("motor_inertia")) {
       c.notes.push_back("controller.model.motor_inertia is not used with plant.flexible: the controller's motors are "
                         "controller.model.flexible.motor_inertia (B)");
@@ -148,39 +249,71 @@ void controller_model_from_json(const json& j, LoopConfig& c) {
   }
 }
 
+// A chain's model with its options (the motors' G^2 Jm left out with
+// flexible joints: they are B); the RRR's closed form as it is.
+std::unique_ptr<ArmModel> links_model(const RobotDescription& d, ModelOptions o, bool flexible) {
+  if (d.rrr_closed_form) return make_arm_model(d);
+  if (flexible) o.motor_inertia = false;
+  return make_arm_model(apply_model_options(d, o));
+}
+
 }  // namespace
 
-JointVector nominal_motor_inertia(Robot r) {
-  if (r == Robot::kPuma560) return puma560_reflected_motor_inertia();
-  JointVector b(3);
-  b << 0.05, 0.02, 0.002;
+RobotDescription apply_model_options(RobotDescription d, const ModelOptions& o) {
+  if (!(std::isfinite(o.mass_scale) && o.mass_scale > 0)) throw std::invalid_argument("mass_scale: must be finite and > 0");
+  d.motor_inertia = o.motor_inertia;
+  for (auto& body : d.bodies) {
+    body.m *= o.mass_scale;
+    body.I *= o.mass_scale;
+  }
+  if (d.bodies.empty() || o.payload_kg == 0.0) {
+    if (!(std::isfinite(o.payload_kg) && o.payload_kg >= 0)) throw std::invalid_argument("payload mass must be finite and >= 0");
+    return d;
+  }
+  // The payload is given in the tool frame; the last body's parameters are in frame {N}.
+  Vector3 r = o.payload_com_m;
+  if (!d.tool.isIdentity(0.0)) r = d.tool.topLeftCorner<3, 3>() * r + d.tool.topRightCorner<3, 1>();
+  ChainModel<1> last;  // the same lumping as the PUMA's make_puma560_arm, on the last body alone
+  last.bodies[0] = d.bodies.back();
+  add_point_payload(last, 1, o.payload_kg, r);
+  d.bodies.back() = last.bodies[0];
+  return d;
+}
+
+std::optional<JointVector> nominal_motor_inertia(const RobotDescription& d) {
+  if (d.rrr_closed_form) {
+    JointVector b(3);
+    b << 0.05, 0.02, 0.002;  // no sourced motors: default.json's values
+    return b;
+  }
+  JointVector b(d.dof());
+  for (int i = 0; i < d.dof(); ++i) {
+    const DhLinkInertia& body = d.bodies[i];
+    if (!(body.Jm > 0)) return std::nullopt;
+    b[i] = body.G * body.G * body.Jm;  // reflected through the gear: B = G^2 Jm
+  }
   return b;
 }
 
 JointVector LoopConfig::controller_B() const {
-  return controller_motor_inertia.size() != 0 ? controller_motor_inertia : nominal_motor_inertia(robot);
+  if (controller_motor_inertia.size() != 0) return controller_motor_inertia;
+  return nominal_motor_inertia(controller_robot).value_or(JointVector());
 }
 
-const char* robot_name(Robot r) noexcept { return r == Robot::kRrr ? "rrr" : "puma560"; }
-
 std::unique_ptr<ArmModel> LoopConfig::plant_model() const {
-  if (robot == Robot::kRrr) return std::make_unique<RrrArmModel>(plant);
-  Puma560Options o = puma_plant;
-  if (plant_options.flexible) o.motor_inertia = false;  // the motors are the flexible model's B
-  return make_puma560_arm(o);
+  return links_model(robot, plant_model_options, plant_options.flexible);
 }
 
 std::unique_ptr<ArmModel> LoopConfig::controller_arm_model() const {
-  std::unique_ptr<ArmModel> links;
-  if (robot == Robot::kRrr) {
-    links = std::make_unique<RrrArmModel>(controller_model);
-  } else {
-    Puma560Options o = puma_controller;
-    if (plant_options.flexible) o.motor_inertia = false;
-    links = make_puma560_arm(o);
-  }
+  std::unique_ptr<ArmModel> links = links_model(controller_robot, controller_model_options, plant_options.flexible);
   if (!plant_options.flexible) return links;
   return std::make_unique<MotorInertiaArm>(*links, controller_B());
+}
+
+LoopConfig loop_config_for(const RobotDescription& d) {
+  LoopConfig c;
+  set_robot(c, d);
+  return c;
 }
 
 long LoopConfig::ticks() const noexcept { return std::lround(duration_s * rate_hz); }
@@ -195,13 +328,19 @@ void validate_loop_config(const LoopConfig& c) {
   }
   if (c.ticks() < 1) throw ConfigError("loop.duration_s: shorter than one period at loop.rate_hz");
   const int n = c.dof();
-  if (c.robot == Robot::kRrr) {
-    if (auto err = validate(c.plant)) throw ConfigError("plant.parameters." + *err);
-    if (auto err = validate(c.controller_model)) throw ConfigError("controller.model." + *err);
+  if (c.robot.rrr_closed_form) {
+    if (auto err = validate(*c.robot.rrr_closed_form)) throw ConfigError("plant.parameters." + *err);
   }
-  if (c.robot != Robot::kRrr && c.integrator.method == IntegratorMethod::kCvodeBdf && c.integrator.analytic_jacobian) {
-    throw ConfigError("integrator.jacobian: \"analytic\" is for robot \"rrr\" only (the puma560 chain has no "
-                      "analytic derivatives); use \"difference-quotient\"");
+  if (c.controller_robot.rrr_closed_form) {
+    if (auto err = validate(*c.controller_robot.rrr_closed_form)) throw ConfigError("controller.model." + *err);
+  }
+  if (auto err = validate(c.robot)) throw robot_error(*err);
+  if (c.controller_robot.dof() != n) throw ConfigError("controller.model: a different arm from the robot's");
+  if (c.integrator.method == IntegratorMethod::kCvodeBdf && c.integrator.analytic_jacobian &&
+      !checked_arm_model(c.robot)->has_analytic_derivatives()) {
+    throw ConfigError("integrator.jacobian: \"analytic\" needs a model with analytic derivatives, and robot " +
+                      quoted(c.robot.name) + "'s chain has none (only the RRR's closed form does); use "
+                      "\"difference-quotient\"");
   }
   if (auto err = validate(c.integrator)) throw ConfigError("integrator." + *err);
   if (c.controller_motor_inertia.size() != 0) {
@@ -213,6 +352,10 @@ void validate_loop_config(const LoopConfig& c) {
       throw ConfigError("controller.model.flexible.motor_inertia: every entry must be finite and > 0");
     }
   }
+  if (c.plant_options.flexible && c.controller_motor_inertia.size() == 0 && !nominal_motor_inertia(c.controller_robot)) {
+    throw ConfigError("controller.model.flexible.motor_inertia: required (kg m^2 per joint): " +
+                      no_nominal_b(c.controller_robot) + ", and the controller does not take the plant's B");
+  }
   if (auto err = validate(c.plant_options, n)) throw ConfigError("plant." + *err);
   if (auto err = validate(c.sensing, n)) throw ConfigError("sensing." + *err);
   if (c.motor_velocity_gain.size() != 0 && !c.plant_options.flexible) {
@@ -221,11 +364,24 @@ void validate_loop_config(const LoopConfig& c) {
   if (c.torque_delay_ticks < 0 || c.torque_delay_ticks > 1) {
     throw ConfigError("controller.torque_delay_ticks: must be 0 or 1");
   }
+  // A limit the description does not give (inf) must come from the
+  // configuration: saturation needs a finite torque, the velocity fault a
+  // finite rate. (Position limits may stay infinite: a continuous joint.)
+  for (int i = 0; i < n && i < c.limits.tau_max.size() && i < c.limits.qd_max.size(); ++i) {
+    for (auto [key, v, what] : {std::tuple<const char*, double, const char*>{"torque", c.limits.tau_max[i], "effort (torque)"},
+                                {"qd_max", c.limits.qd_max[i], "velocity"}}) {
+      if (std::isinf(v)) {
+        throw ConfigError(std::string("limits.") + key + ": required: " + joint_label(c.robot, i) + " of robot " +
+                          quoted(c.robot.name) + " has no " + what + " limit in its description; set limits." + key +
+                          " (one entry per joint)");
+      }
+    }
+  }
   if (auto err = validate(c.limits)) throw ConfigError("limits." + *err);
   auto joints = [&](const char* what, const JointVector& v) {
     if (v.size() != n) {
       throw ConfigError(std::string(what) + ": " + std::to_string(v.size()) + " entries for the " +
-                        robot_name(c.robot) + " arm's " + std::to_string(n) + " joints");
+                        c.robot.name + " arm's " + std::to_string(n) + " joints");
     }
   };
   joints("plant.initial_q", c.initial.q);
@@ -258,7 +414,7 @@ void validate_loop_config(const LoopConfig& c) {
   }
 }
 
-LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin) {
+LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin, const std::string& base_dir) {
   json root;
   try {
     root = json::parse(json_text, nullptr, true, /*ignore_comments=*/true);
@@ -269,15 +425,12 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
   {
     Section top(root, "");
     if (const json* j = top.take("robot")) {
-      if (!j->is_string()) throw ConfigError("robot: must be a string");
-      const std::string r = j->get<std::string>();
-      if (r == "rrr") c.robot = Robot::kRrr;
-      else if (r == "puma560") c.robot = Robot::kPuma560;
-      else throw ConfigError("robot: must be \"rrr\" or \"puma560\" (got \"" + r + "\")");
+      set_robot(c, robot_from_json(*j, base_dir));
+    } else {
+      set_robot(c, shipped_description("rrr"));
     }
-    robot_defaults(c);
     const int n = c.dof();
-    const bool rrr = c.robot == Robot::kRrr;
+    const bool rrr = c.robot.rrr_closed_form.has_value();
     if (const json* j = top.take("loop")) {
       Section s(*j, "loop");
       s.number("rate_hz", c.rate_hz, 1.0, 100000.0);
@@ -295,17 +448,27 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       }
     }
     const json* controller_json = nullptr;
-    bool puma_motor_inertia_given = false;
+    std::string options_key;  // "plant.model" or "plant.puma560", when given
+    bool plant_motor_inertia_given = false;
     if (const json* j = top.take("plant")) {
       Section s(*j, "plant");
       if (const json* p = s.take("parameters")) {
-        if (!rrr) throw ConfigError("plant.parameters: for robot \"rrr\" only; the PUMA's options are plant.puma560");
-        c.plant = parameters_from_json(*p, "plant.parameters");
+        if (!rrr) throw ConfigError("plant.parameters: for the RRR's closed form only; a chain's options are plant.model");
+        const RrrParameters params = parameters_from_json(*p, "plant.parameters");
+        c.robot.rrr_closed_form = params;
+        c.robot.gravity = Vector3(0, -params.g, 0);
       }
-      if (const json* p = s.take("puma560")) {
-        if (rrr) throw ConfigError("plant.puma560: for robot \"puma560\" only");
-        c.puma_plant = puma_options_from_json(*p, "plant.puma560", c.puma_plant);
-        puma_motor_inertia_given = p->contains("motor_inertia");
+      const json* puma = s.take("puma560");
+      const json* model = s.take("model");
+      if (puma && model) throw ConfigError("plant.puma560: the same options as plant.model; give one of them (plant.model)");
+      if (puma && c.robot.name != "puma560") {
+        throw ConfigError("plant.puma560: for robot \"puma560\" only; any chain's options are plant.model");
+      }
+      if (model && rrr) throw ConfigError("plant.model: for a chain; the RRR's closed form takes plant.parameters");
+      if (const json* p = puma ? puma : model) {
+        options_key = puma ? "plant.puma560" : "plant.model";
+        c.plant_model_options = model_options_from_json(*p, options_key, c.plant_model_options);
+        plant_motor_inertia_given = p->contains("motor_inertia");
       }
       s.joints("initial_q", c.initial.q, n, -kBig, kBig);
       s.joints("initial_qd", c.initial.qd, n, -kBig, kBig);
@@ -313,10 +476,10 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       if (const json* f = s.take("flexible")) {
         c.plant_options.flexible = true;
         c.plant_options.joints = flexible_from_json(*f, c);
-        // The PUMA's G^2 Jm leaves M whatever plant.puma560.motor_inertia says:
+        // A chain's G^2 Jm leaves M whatever plant.model.motor_inertia says:
         // with flexible joints the motors are B (plant_model()), and the summary says so.
-        if (puma_motor_inertia_given) {
-          c.notes.push_back("plant.puma560.motor_inertia is not used with plant.flexible: the motors are "
+        if (plant_motor_inertia_given) {
+          c.notes.push_back(options_key + ".motor_inertia is not used with plant.flexible: the motors are "
                             "plant.flexible.motor_inertia (B)");
         }
       }
@@ -411,7 +574,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
 
 LoopConfig load_loop_config(const std::string& path) {
   const json j = read_json_file(path);  // errors name the file
-  return parse_loop_config(j.dump(), path);
+  const auto slash = path.find_last_of('/');
+  return parse_loop_config(j.dump(), path, slash == std::string::npos ? "" : path.substr(0, slash == 0 ? 1 : slash));
 }
 
 }  // namespace rrr

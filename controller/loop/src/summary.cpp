@@ -43,13 +43,13 @@ std::string bin_range(const nlohmann::json& bin) {
   return b;
 }
 
-// One model of the arm as the summary states it: the RRR's parameters or the
-// PUMA's options, and B for flexible joints. With flexible joints the PUMA's
+// One model of the arm as the summary states it: the RRR's parameters or a
+// chain's options, and B for flexible joints. With flexible joints a chain's
 // links leave out G^2 Jm ("motor_inertia" false): the motors are B.
-nlohmann::json model_json(const LoopConfig& c, const RrrParameters& p, const Puma560Options& o, const JointVector& B) {
+nlohmann::json model_json(const LoopConfig& c, const RobotDescription& d, const ModelOptions& o, const JointVector& B) {
   nlohmann::json j;
-  if (c.robot == Robot::kRrr) {
-    j = parameters_to_json(p);
+  if (d.rrr_closed_form) {
+    j = parameters_to_json(*d.rrr_closed_form);
   } else {
     j = {{"motor_inertia", o.motor_inertia && !c.plant_options.flexible},
          {"payload_kg", o.payload_kg},
@@ -87,8 +87,11 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["mode"] = c.offline ? "offline" : "realtime";
   j["rate_hz"] = c.rate_hz;
   j["duration_s"] = c.duration_s;
-  j["robot"] = robot_name(c.robot);
+  j["robot"] = c.robot.name;
+  j["robot_source"] = c.robot.source;  // "built-in" or the file it was read from
   j["joints"] = c.dof();
+  j["joint_names"] = nlohmann::json::array();
+  for (const auto& joint : c.robot.joints) j["joint_names"].push_back(joint.name);
   j["integrator"] = integrator_method_name(c.integrator.method);
   j["controller"] = c.controller == ControllerType::kComputedTorque ? "computed_torque" : "pd_gravity";
   j["ticks"] = r.ticks;
@@ -108,8 +111,8 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["torque_limit_nm"] = vec(c.limits.tau_max);
   // The simulated arm and the controller's model of it, and where they differ
   // (the controller's is the nominal model unless controller.model says otherwise).
-  j["plant_parameters"] = model_json(c, c.plant, c.puma_plant, c.plant_options.joints.motor_inertia);
-  j["controller_model"] = model_json(c, c.controller_model, c.puma_controller, c.controller_B());
+  j["plant_parameters"] = model_json(c, c.robot, c.plant_model_options, c.plant_options.joints.motor_inertia);
+  j["controller_model"] = model_json(c, c.controller_robot, c.controller_model_options, c.controller_B());
   j["model_differences"] = model_differences(j["plant_parameters"], j["controller_model"]);
   j["notes"] = c.notes;
   // What made the plant realistic, so a study's table can name each run's conditions.
@@ -176,6 +179,13 @@ std::string summary_text(const nlohmann::json& j) {
                 j["simulated_s"].get<double>(), j["wall_s"].get<double>(), j["real_time_factor"].get<double>(),
                 j["overruns"].get<long long>(), j["max_consecutive_overruns"].get<long long>());
   os << buf;
+  if (j.contains("joint_names")) {
+    // Which arm, from where, and its joints in order (the CSV's and telemetry's joint 1..N).
+    std::string names;
+    for (const auto& name : j["joint_names"]) names += (names.empty() ? "" : " ") + name.get<std::string>();
+    os << "  robot              " << j.value("robot", std::string("?")) << " (" << j.value("robot_source", std::string("?"))
+       << "), " << j["joint_names"].size() << " joints: " << names << "\n";
+  }
   if (j.contains("plant_parameters") && j.contains("controller_model")) {
     // Both models, then each parameter in which they differ.
     auto model = [](const nlohmann::json& m) {

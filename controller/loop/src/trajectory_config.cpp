@@ -24,7 +24,7 @@ JointVector rrr_tip_goal(Section& w, const std::string& where, const LoopConfig&
   w.string("elbow", elbow);
   if (elbow != "up" && elbow != "down") throw ConfigError(where + ".elbow: must be \"up\" or \"down\"");
   goal.elbow = elbow == "up" ? Elbow::kUp : Elbow::kDown;
-  const IkResult ik = tip_inverse_kinematics(c.controller_model, goal);
+  const IkResult ik = tip_inverse_kinematics(*c.controller_robot.rrr_closed_form, goal);
   if (!ik.q) throw ConfigError(where + ".tip: " + ik.error);
   return *ik.q;
 }
@@ -54,6 +54,15 @@ JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfi
   return *ik.q;
 }
 
+// The task-space goal a robot's waypoints take: the one robot-specific lookup
+// of the trajectory. "tip" for the RRR's closed form (planar IK with its own
+// parameters), "pose" for the shipped PUMA (closed-form IK); none otherwise.
+const char* task_goal_key(const RobotDescription& d) {
+  if (d.rrr_closed_form) return "tip";
+  if (d.name == "puma560" && d.source == "built-in") return "pose";
+  return nullptr;
+}
+
 }  // namespace
 
 void read_trajectory(const json& j, LoopConfig& c) {
@@ -63,8 +72,8 @@ void read_trajectory(const json& j, LoopConfig& c) {
                       std::to_string(j.size()) + ")");
   }
   const int n = c.dof();
-  const bool rrr = c.robot == Robot::kRrr;
-  const char* task_key = rrr ? "tip" : "pose";
+  const char* task_key = task_goal_key(c.robot);
+  const bool rrr = task_key && std::string(task_key) == "tip";
   c.trajectory.clear();
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string where = "trajectory[" + std::to_string(i) + "]";
@@ -72,14 +81,19 @@ void read_trajectory(const json& j, LoopConfig& c) {
     Waypoint wp;
     if (!w.has("duration")) throw ConfigError(where + ".duration: required");
     w.number("duration", wp.duration, 0.0, kBig, /*lo_open=*/true);
-    if (w.has(rrr ? "pose" : "tip")) {
-      throw ConfigError(where + "." + (rrr ? "pose" : "tip") + ": a task-space goal of the " +
-                        (rrr ? "puma560" : "rrr") + " robot; for " + robot_name(c.robot) + " give \"" + task_key +
-                        "\"");
+    for (const char* other : {"tip", "pose"}) {
+      if (!w.has(other) || (task_key && std::string(task_key) == other)) continue;
+      if (!task_key) {
+        throw ConfigError(where + "." + other + ": robot \"" + c.robot.name +
+                          "\" has no inverse kinematics here; give a joint goal \"q\"");
+      }
+      throw ConfigError(where + "." + other + ": a task-space goal of the " + (rrr ? "puma560" : "rrr") +
+                        " robot; for " + c.robot.name + " give \"" + task_key + "\"");
     }
-    const bool joint = w.has("q"), task = w.has(task_key);
+    const bool joint = w.has("q"), task = task_key && w.has(task_key);
     if (joint == task) {
-      throw ConfigError(where + ": give exactly one of \"q\" (joint goal) or \"" + task_key + "\" (task-space goal)");
+      throw ConfigError(where + ": give exactly one of \"q\" (joint goal)" +
+                        (task_key ? std::string(" or \"") + task_key + "\" (task-space goal)" : std::string()));
     }
     if (joint) {
       w.joints("q", wp.q, n, -kBig, kBig);

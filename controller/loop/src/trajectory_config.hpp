@@ -8,7 +8,7 @@
 
 namespace rrr::config {
 
-/// Reads `j` into c.trajectory (c.controller_model must be set). Throws ConfigError.
+/// Reads `j` into c.trajectory (c.controller_robot must be set). Throws ConfigError.
 void read_trajectory(const nlohmann::json& j, LoopConfig& c);
 
 }  // namespace rrr::config

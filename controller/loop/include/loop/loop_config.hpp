@@ -5,6 +5,7 @@
 /// documented default. Units SI; rates Hz; times s unless a name says _us / _ns.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,7 @@
 #include "controller/trajectory.hpp"
 #include "core/joint_sensors.hpp"
 #include "core/plant.hpp"
-#include "core/puma560_arm.hpp"
+#include "core/robot_description.hpp"
 #include "loop/config_error.hpp"
 #include "loop/realtime_settings.hpp"
 
@@ -22,12 +23,21 @@ namespace rrr {
 
 enum class ControllerType { kComputedTorque, kPdGravity };
 
-/// The arm being controlled ("robot" key).
-enum class Robot {
-  kRrr,      ///< the seed's RRR arm, closed form (3 joints)
-  kPuma560,  ///< the PUMA 560, rigid-body algorithms (6 joints)
+/// Changes to a chain's description for one model of it ("plant.model",
+/// "controller.model"; "plant.puma560" is the same for robot "puma560"):
+/// mismatch studies and a carried load. Not for the RRR's closed form, whose
+/// parameters are "plant.parameters".
+struct ModelOptions {
+  bool motor_inertia = true;                    ///< add G^2 Jm to M's diagonal (default: the description's)
+  double payload_kg = 0.0;                      ///< point mass carried by the last link, kg (>= 0)
+  Vector3 payload_com_m = Vector3(0, 0, 0.1);   ///< its position in the tool frame, m
+  /// Every link's mass and inertia times this (not the motors').
+  double mass_scale = 1.0;
 };
-const char* robot_name(Robot r) noexcept;
+
+/// `d` with `o` applied: each body's m and I times mass_scale, then the
+/// payload lumped into the last body (core/rigid_body/payload.hpp). Start-up only.
+RobotDescription apply_model_options(RobotDescription d, const ModelOptions& o);
 
 /// Fault injection for the tests, set in code only: the configuration file
 /// has no key for it, so a production run cannot switch it on. All off by default.
@@ -79,23 +89,24 @@ struct LoopConfig {
   long stop_after_consecutive_overruns = 0;  ///< 0 = count and continue
   bool profile_plant = false;  ///< time the plant alone each tick (two more clock reads; summary "plant_us")
 
-  Robot robot = Robot::kRrr;
-  RrrParameters plant;         ///< the simulated arm (robot rrr)
-  Puma560Options puma_plant;   ///< the simulated arm (robot puma560)
+  /// The simulated arm ("robot"): a shipped description, a URDF's chain or a
+  /// DH table, with plant.parameters applied when it is the RRR's closed form.
+  RobotDescription robot = rrr_description();
+  ModelOptions plant_model_options;  ///< "plant.model" ("plant.puma560"): chains only
   PlantState initial{3};       ///< initial q (rad), qd (rad/s), one per joint
   IntegratorSettings integrator;
   /// Friction and flexible joints of the simulated arm ("plant.friction",
-  /// "plant.flexible"); for the PUMA with flexible joints its link model
-  /// leaves out the motor inertia, which is B (default G^2 Jm).
+  /// "plant.flexible"); with flexible joints a chain's link model leaves out
+  /// the motor inertia, which is B (default the nominal G^2 Jm).
   PlantOptions plant_options;
   SensorSettings sensing;      ///< what the controller sees ("sensing"); ideal by default
 
   ControllerType controller = ControllerType::kComputedTorque;
-  /// The controller's own estimate of the arm: the robot's nominal model (the
-  /// shipped parameters, RrrParameters{} / Puma560Options{}) unless
+  /// The controller's own estimate of the arm: the description as shipped or
+  /// loaded (the RRR's closed form with its shipped parameters) unless
   /// "controller.model" says otherwise. Nothing under "plant" reaches it.
-  RrrParameters controller_model;  ///< robot rrr
-  Puma560Options puma_controller;  ///< robot puma560
+  RobotDescription controller_robot = rrr_description();
+  ModelOptions controller_model_options;  ///< "controller.model" for a chain
   /// Flexible joints: the controller's estimate of the motors' inertia B,
   /// kg m^2 per joint ("controller.model.flexible.motor_inertia"); default
   /// the nominal B (nominal_motor_inertia()), whatever plant.flexible says.
@@ -123,7 +134,7 @@ struct LoopConfig {
   LcmSettings lcm;
   FaultInjection faults;
 
-  int dof() const noexcept { return robot == Robot::kRrr ? 3 : 6; }  ///< joints of the robot
+  int dof() const noexcept { return robot.dof(); }  ///< joints of the robot
   /// The plant's and the controller's models of the arm. For flexible joints
   /// the plant's is the links alone and the controller's adds the motors'
   /// inertia B (MotorInertiaArm): the rigid limit it was designed for.
@@ -138,16 +149,30 @@ struct LoopConfig {
 };
 
 /// The robot's nominal motor inertia B for flexible joints, kg m^2 per joint:
-/// the PUMA's G^2 Jm (Armstrong, Khatib and Burdick); for the RRR, which has
-/// no sourced motors, (0.05, 0.02, 0.002), as in default.json.
-JointVector nominal_motor_inertia(Robot r);
+/// G^2 Jm from the description's bodies (the PUMA's: Armstrong, Khatib and
+/// Burdick) when every joint has Jm > 0; for the RRR's closed form, which has
+/// no sourced motors, (0.05, 0.02, 0.002), as in default.json; otherwise none
+/// (plant.flexible.motor_inertia is then required).
+std::optional<JointVector> nominal_motor_inertia(const RobotDescription& d);
+
+/// A configuration for robot `d` with every other setting at its default
+/// (what parse_loop_config gives for {"robot": ...}): limits from the
+/// description, initial state zero, gains wn = 20 rad/s, zeta = 1. A joint
+/// whose description gives no torque or velocity limit (inf) is a ConfigError
+/// naming the joint and the key to set, by validate_loop_config (set
+/// c.limits first). For tests and tools building a configuration in code.
+/// Throws ConfigError when the description is invalid.
+LoopConfig loop_config_for(const RobotDescription& d);
 
 /// Reads and validates a configuration file. Throws ConfigError whose
 /// message names the key path and the rule ("limits.torque[1]: must be > 0").
 LoopConfig load_loop_config(const std::string& path);
 
 /// Same, from JSON text (for tests); `origin` names the source in errors.
-LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin);
+/// A relative "robot.urdf" path is relative to `base_dir` ("": the working
+/// directory); load_loop_config passes the file's folder.
+LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin,
+                             const std::string& base_dir = "");
 
 /// Re-checks the cross-field rules after command-line overrides
 /// (rate, duration). Throws ConfigError.
