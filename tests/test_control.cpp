@@ -7,6 +7,7 @@
 #include "core/puma560.hpp"
 #include "core/rotation.hpp"
 #include "loop/parameters_json.hpp"
+#include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
 
 #include <sstream>
@@ -28,8 +29,8 @@ TEST_CASE("with a perfect model computed torque converges below 1e-6 rad once th
 
 TEST_CASE("with 20 % mass mismatch the tracking error stays bounded", "[control]") {
   LoopConfig c = test::default_config();
-  c.controller_model.m2 *= 1.2;
-  c.controller_model.m3 *= 1.2;
+  c.controller_robot.rrr_closed_form->m2 *= 1.2;
+  c.controller_robot.rrr_closed_form->m3 *= 1.2;
   const LoopResult r = test::run_loop(c);
   REQUIRE(r.reason == StopReason::kCompleted);
   // Measured: max 1.3e-2 rad (joint 2) and a steady 1.2e-2 rad offset on joint 1 from the
@@ -120,7 +121,7 @@ TEST_CASE("leaving a position limit, above and below, is a fault naming the join
   LoopConfig c = test::default_config();
   c.limits.q_max[1] = 0.15;
   c.trajectory[0].q[1] = 0.149;
-  c.controller_model.m3 *= 2.0;  // overshoots
+  c.controller_robot.rrr_closed_form->m3 *= 2.0;  // overshoots
   LoopResult r = test::run_loop(c);
   CHECK(r.reason == StopReason::kFault);
   CHECK(r.fault.find("joint 2 position above q_max") != std::string::npos);
@@ -129,7 +130,7 @@ TEST_CASE("leaving a position limit, above and below, is a fault naming the join
   c = test::default_config();
   c.limits.q_min[1] = -1.1;
   c.trajectory[2].q[1] = -1.099;
-  c.controller_model.m3 *= 0.5;
+  c.controller_robot.rrr_closed_form->m3 *= 0.5;
   r = test::run_loop(c);
   CHECK(r.reason == StopReason::kFault);
   CHECK(r.fault.find("joint 2 position below q_min") != std::string::npos);
@@ -225,10 +226,10 @@ TEST_CASE("an unreachable or out-of-limits PUMA pose is rejected with the reason
 TEST_CASE("a payload on link 6 that the PUMA's controller does not know degrades tracking; knowing it restores it",
           "[control]") {
   LoopConfig unknown = test::puma_config();
-  unknown.puma_plant.payload_kg = 2.0;  // the plant carries 2 kg; the controller's model has none
+  unknown.plant_model_options.payload_kg = 2.0;  // the plant carries 2 kg; the controller's model has none
   const LoopResult r_unknown = test::run_loop(unknown);
   LoopConfig known = unknown;
-  known.puma_controller.payload_kg = 2.0;  // now the controller knows it
+  known.controller_model_options.payload_kg = 2.0;  // now the controller knows it
   const LoopResult r_known = test::run_loop(known);
   const LoopResult perfect = test::run_loop(test::puma_config());
   REQUIRE(r_unknown.reason == StopReason::kCompleted);
@@ -257,12 +258,19 @@ std::string settings_text(const LoopConfig& c) {
   };
   const IntegratorSettings& in = c.integrator;
   const RealtimeSettings& rt = c.realtime;
-  os << "robot " << robot_name(c.robot) << "\nrate_hz " << c.rate_hz << "\nduration_s " << c.duration_s << "\noffline "
-     << c.offline << "\nstop_after_consecutive_overruns " << c.stop_after_consecutive_overruns << "\nprofile_plant "
-     << c.profile_plant << "\nrealtime " << rt.fifo_priority << " " << rt.lock_memory << " " << rt.cpu << " "
-     << rt.spin_margin_us << " " << rt.low_timer_slack << "\nplant.parameters " << parameters_to_json(c.plant).dump()
-     << "\nplant.puma560 " << c.puma_plant.motor_inertia << " " << c.puma_plant.payload_kg << " "
-     << c.puma_plant.payload_com_m.transpose() << " " << c.puma_plant.mass_scale << "\n";
+  // The RRR's closed-form parameters (plant.parameters, controller.model), or "none" for a chain.
+  auto rrr = [](const RobotDescription& d) { return d.rrr_closed_form ? parameters_to_json(*d.rrr_closed_form).dump() : "none"; };
+  auto options = [](const ModelOptions& o) {
+    std::ostringstream s;
+    s.precision(17);
+    s << o.motor_inertia << " " << o.payload_kg << " " << o.payload_com_m.transpose() << " " << o.mass_scale;
+    return s.str();
+  };
+  os << "robot " << c.robot.name << " " << c.robot.source << " " << c.robot.dof() << "\nrate_hz " << c.rate_hz
+     << "\nduration_s " << c.duration_s << "\noffline " << c.offline << "\nstop_after_consecutive_overruns "
+     << c.stop_after_consecutive_overruns << "\nprofile_plant " << c.profile_plant << "\nrealtime " << rt.fifo_priority
+     << " " << rt.lock_memory << " " << rt.cpu << " " << rt.spin_margin_us << " " << rt.low_timer_slack
+     << "\nplant.parameters " << rrr(c.robot) << "\nplant.model " << options(c.plant_model_options) << "\n";
   v("initial_q", c.initial.q);
   v("initial_qd", c.initial.qd);
   os << "friction " << friction_model_name(c.plant_options.friction.model) << "\nflexible " << c.plant_options.flexible
@@ -272,8 +280,7 @@ std::string settings_text(const LoopConfig& c) {
   os << "integrator " << integrator_method_name(in.method) << " " << in.rtol << " " << in.atol << " "
      << in.max_steps_per_tick << " " << in.reinit_each_tick << " " << in.initial_step << " " << in.max_order << " "
      << in.analytic_jacobian << " " << in.rk4_substeps << "\ncontroller " << static_cast<int>(c.controller)
-     << "\ncontroller.model " << parameters_to_json(c.controller_model).dump() << " " << c.puma_controller.motor_inertia
-     << " " << c.puma_controller.payload_kg << " " << c.puma_controller.mass_scale << "\n";
+     << "\ncontroller.model " << rrr(c.controller_robot) << " " << options(c.controller_model_options) << "\n";
   v("kp", c.gains.kp);
   v("kd", c.gains.kd);
   v("motor_velocity_gain", c.motor_velocity_gain);
@@ -300,7 +307,7 @@ TEST_CASE("the built-in defaults are the shipped files' values, key for key (the
   const std::string path = GENERATE(std::string(RRR_DEFAULT_CONFIG), std::string(RRR_PUMA_CONFIG));
   INFO(path);
   const LoopConfig file = load_loop_config(path);
-  const LoopConfig built_in = parse_loop_config(std::string(R"({"robot": ")") + robot_name(file.robot) + "\"}", "{}");
+  const LoopConfig built_in = parse_loop_config(std::string(R"({"robot": ")") + file.robot.name + "\"}", "{}");
   CHECK(settings_text(built_in) == settings_text(file));
   CHECK_FALSE(file.trajectory.empty());
   CHECK(file.notes.empty());
@@ -321,4 +328,185 @@ TEST_CASE("a parameters file's unknown key is named as the key in the file, not 
   CHECK_THROWS_WITH(parameters_from_json(nlohmann::json{{"m2", "x"}}, "dir/p.json"), "dir/p.json: m2: must be a number");
   CHECK_THROWS_WITH(parameters_from_json(nlohmann::json{{"mm2", 1.0}}, "controller.model"),
                     "controller.model.mm2: unknown key");
+}
+
+// --- Any arm as data: a 7-joint chain built in code (loop_fixtures.hpp) ------
+
+TEST_CASE("a 7-joint arm given as data tracks its trajectory under computed torque and settles", "[control][chain]") {
+  LoopConfig c = test::seven_joint_config();
+  c.duration_s = 8.0;  // 6 s of motion, 2 s of hold
+  const LoopResult r = test::run_loop(c);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  REQUIRE(r.err_max.size() == 7);
+  // With a perfect model the error is the zero-order hold's lag alone, so it
+  // scales with the period: halving it halves the error.
+  LoopConfig fast = c;
+  fast.rate_hz = 2000.0;
+  const LoopResult f = test::run_loop(fast);
+  WARN("7-joint arm, perfect model: max tracking error " << r.err_max.transpose() << " rad at 1 kHz, "
+                                                         << f.err_max.transpose() << " rad at 2 kHz");
+  // Measured 1.24e-4 rad (joint 1) at 1 kHz, 6.22e-5 at 2 kHz (ratio 0.50):
+  // larger than the PUMA's 7.6e-6 rad, whose large reflected motor inertia
+  // dominates M; this arm has none. Bound: 50 % over the measured figure.
+  CHECK(r.err_max.maxCoeff() < 1.9e-4);
+  CHECK(f.err_max.maxCoeff() / r.err_max.maxCoeff() == Approx(0.5).margin(0.05));
+  CHECK(r.err_max.minCoeff() > 1e-9);
+  CHECK(r.final_error.cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(r.saturation_count == 0);
+  // The same arm whose plant is 20 % heavier than its controller thinks
+  // (plant.model.mass_scale, any chain): no integral action, so a steady
+  // gravity offset remains at the end.
+  LoopConfig heavy = c;
+  heavy.plant_model_options.mass_scale = 1.2;
+  const LoopResult h = test::run_loop(heavy);
+  REQUIRE(h.reason == StopReason::kCompleted);
+  WARN("7-joint arm, plant 20 % heavier: max tracking error " << h.err_max.transpose() << " rad");
+  CHECK(h.err_max.maxCoeff() > 100 * r.err_max.maxCoeff());
+  CHECK(h.final_error.cwiseAbs().maxCoeff() > 1e-4);
+}
+
+TEST_CASE("a payload in plant.model is carried by the last link: the held arm's torques grow by its weight", "[control][chain]") {
+  // Hold the 7-joint arm still under PD + gravity with a model that knows
+  // the payload: at rest tau = g(q) of the loaded arm. The torque difference
+  // loaded minus unloaded is the payload's weight through the tool point's
+  // Jacobian, tau_p = J_v(q)^T (-m_p a0) (virtual work), computed here from
+  // finite differences of the tool position (not the chain's own algorithm).
+  LoopConfig c = test::seven_joint_config();
+  c.trajectory.clear();
+  c.duration_s = 0.05;
+  c.controller = ControllerType::kPdGravity;
+  const double mp = 1.5;
+  const Vector3 r_tool(0.02, -0.01, 0.1);  // in the tool frame (here frame {7}), m
+  c.controller_model_options.payload_kg = mp;
+  c.controller_model_options.payload_com_m = r_tool;
+  c.plant_model_options = c.controller_model_options;
+  const LoopResult loaded = test::run_loop(c);
+  c.plant_model_options.payload_kg = c.controller_model_options.payload_kg = 0.0;
+  const LoopResult bare = test::run_loop(c);
+  REQUIRE(loaded.reason == StopReason::kCompleted);
+  const std::unique_ptr<ArmModel> arm = make_arm_model(test::seven_joint_arm());
+  const JointVector q = c.initial.q;
+  JointVector expected(7);
+  const double h = 1e-6;
+  for (int i = 0; i < 7; ++i) {
+    JointVector qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    auto at = [&](const JointVector& x) {  // the payload's position in {0}
+      const TipPose t = arm->tip_pose(x);
+      return Vector3(t.position + t.orientation * r_tool);
+    };
+    const Vector3 dp = (at(qp) - at(qm)) / (2 * h);
+    expected[i] = dp.dot(-mp * Vector3(0, 0, -9.81));  // torque holding m_p against gravity
+  }
+  INFO("loaded - bare " << (loaded.final_torque - bare.final_torque).transpose() << "\nexpected " << expected.transpose());
+  // Central differences at h = 1e-6 rad: truncation ~h^2 and rounding
+  // ~1e-16 / h on the Jacobian, ~1e-9 N m here; the arm holds q0 (exact
+  // gravity model). Bound 1e-6 N m.
+  CHECK((loaded.final_torque - bare.final_torque - expected).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(expected.cwiseAbs().maxCoeff() > 1.0);  // the payload is felt
+}
+
+TEST_CASE("a chain's missing limits and missing motor inertia are configuration errors naming the joint and the key",
+          "[control][config][chain]") {
+  RobotDescription d = test::seven_joint_arm();
+  d.joints[2].tau_max = std::numeric_limits<double>::infinity();
+  LoopConfig c = loop_config_for(d);
+  c.initial.q = test::seven_joint_config().initial.q;
+  CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("limits.torque: required") &&
+                                                 Catch::Contains("joint 3 (\"joint3\")") &&
+                                                 Catch::Contains("set limits.torque"));
+  c.limits.tau_max[2] = 87.0;  // given by the configuration: accepted
+  CHECK_NOTHROW(validate_loop_config(c));
+  d = test::seven_joint_arm();
+  d.joints[6].qd_max = std::numeric_limits<double>::infinity();
+  c = loop_config_for(d);
+  c.initial.q = test::seven_joint_config().initial.q;
+  CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("limits.qd_max: required") && Catch::Contains("joint 7"));
+  // No Jm anywhere: the controller's B must be given (the plant's does not reach it).
+  c = test::seven_joint_config();
+  c.plant_options.flexible = true;
+  c.plant_options.joints.stiffness = JointVector::Constant(7, 2e4);
+  c.plant_options.joints.damping = JointVector::Zero(7);
+  c.plant_options.joints.motor_inertia = JointVector::Constant(7, 0.05);
+  CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("controller.model.flexible.motor_inertia: required") &&
+                                                 Catch::Contains("joint 1 (\"joint1\") has no motor inertia Jm"));
+  CHECK_FALSE(nominal_motor_inertia(c.robot).has_value());
+  // The analytic Jacobian is the RRR closed form's alone.
+  c = test::seven_joint_config();
+  CHECK_FALSE(c.integrator.analytic_jacobian);  // the default follows the model
+  c.integrator.method = IntegratorMethod::kCvodeBdf;
+  c.integrator.analytic_jacobian = true;
+  CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("integrator.jacobian") &&
+                                                 Catch::Contains("seven_joint_test_arm"));
+}
+
+TEST_CASE("a continuous joint (no position limit) runs: infinite q limits are kept, never a fault", "[control][chain]") {
+  RobotDescription d = test::seven_joint_arm();
+  d.joints[6].q_min = -std::numeric_limits<double>::infinity();
+  d.joints[6].q_max = std::numeric_limits<double>::infinity();
+  LoopConfig c = loop_config_for(d);
+  const LoopConfig ref = test::seven_joint_config();
+  c.initial = ref.initial;
+  c.trajectory = ref.trajectory;
+  c.trajectory[1].q[6] = 9.0;  // beyond the Panda's 2.9 rad: a continuous joint may turn on
+  c.limits.qd_max[6] = 20.0;
+  c.duration_s = ref.duration_s + 2.0;  // and 2 s of hold
+  c.offline = true;
+  CHECK(std::isinf(c.limits.q_max[6]));
+  const LoopResult r = test::run_loop(c);
+  INFO(r.fault);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.final_error.cwiseAbs().maxCoeff() < 1e-6);
+}
+
+TEST_CASE("the summary names the robot, where it came from, and its joints in order", "[control][chain]") {
+  LoopConfig c = test::seven_joint_config();
+  c.duration_s = 0.01;
+  const nlohmann::json j = summary_json(c, test::run_loop(c));
+  CHECK(j["robot"] == "seven_joint_test_arm");
+  CHECK(j["robot_source"] == "built-in");
+  CHECK(j["joints"] == 7);
+  CHECK(j["joint_names"] == nlohmann::json({"joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7"}));
+  const std::string text = summary_text(j);
+  CHECK(text.find("robot              seven_joint_test_arm (built-in), 7 joints: joint1 joint2") != std::string::npos);
+  const LoopConfig puma = test::puma_config();
+  CHECK(summary_json(puma, LoopResult{})["robot"] == "puma560");
+}
+
+// Hidden until controller/description's DH reader lands (the placeholder
+// refuses DH tables): run with `test_control "[dh-reader]"`.
+TEST_CASE("a 7-joint DH table in the configuration parses and runs as the same arm built in code",
+          "[.][dh-reader][control][config]") {
+  const std::string text = R"({
+    "robot": {"name": "seven_joint_test_arm",
+      "dh": [{"alpha": 0, "a": 0, "d": 0.333, "offset": 0}, {"alpha": -1.5707963267948966, "a": 0, "d": 0, "offset": 0},
+             {"alpha": 1.5707963267948966, "a": 0, "d": 0.316, "offset": 0}, {"alpha": 1.5707963267948966, "a": 0.0825, "d": 0, "offset": 0},
+             {"alpha": -1.5707963267948966, "a": -0.0825, "d": 0.384, "offset": 0}, {"alpha": 1.5707963267948966, "a": 0, "d": 0, "offset": 0},
+             {"alpha": 1.5707963267948966, "a": 0.088, "d": 0, "offset": 0}],
+      "links": [{"m": 4.97, "r": [0.0039, 0.0021, -0.0476], "I": [[0.703, 0, 0], [0, 0.707, 0], [0, 0, 0.0091]]},
+                {"m": 0.647, "r": [-0.0031, -0.0287, 0.0035], "I": [[0.0079, 0, 0], [0, 0.0281, 0], [0, 0, 0.0260]]},
+                {"m": 3.23, "r": [0.0275, 0.0392, -0.0666], "I": [[0.0372, 0, 0], [0, 0.0361, 0], [0, 0, 0.0108]]},
+                {"m": 3.59, "r": [-0.0532, 0.1043, 0.0274], "I": [[0.0259, 0, 0], [0, 0.0195, 0], [0, 0, 0.0283]]},
+                {"m": 1.23, "r": [-0.0120, 0.0411, -0.0384], "I": [[0.0355, 0, 0], [0, 0.0294, 0], [0, 0, 0.0086]]},
+                {"m": 1.67, "r": [0.0601, -0.0141, -0.0105], "I": [[0.0020, 0, 0], [0, 0.0043, 0], [0, 0, 0.0054]]},
+                {"m": 0.735, "r": [0.0105, -0.0043, 0.0617], "I": [[0.0126, 0, 0], [0, 0.0101, 0], [0, 0, 0.0048]]}]},
+    "loop": {"duration_s": 6.0, "offline": true},
+    "plant": {"initial_q": [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]},
+    "limits": {"torque": [87, 87, 87, 87, 12, 12, 12],
+               "q_min": [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973],
+               "q_max": [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973],
+               "qd_max": [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]},
+    "trajectory": [{"q": [0.5, -0.3, 0.4, -1.8, 0.3, 1.9, 0.2], "duration": 2.0},
+                   {"q": [-0.4, 0.2, -0.3, -2.6, -0.4, 1.2, 1.2], "duration": 2.0},
+                   {"q": [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785], "duration": 2.0}],
+    "output": {"progress": false}
+  })";
+  LoopConfig parsed = parse_loop_config(text, "dh7");
+  REQUIRE(parsed.dof() == 7);
+  const LoopResult a = test::run_loop(parsed);
+  const LoopResult b = test::run_loop(test::seven_joint_config());
+  REQUIRE(a.reason == StopReason::kCompleted);
+  CHECK(a.final_state.q == b.final_state.q);  // the same arm, bit for bit
+  CHECK(a.err_max == b.err_max);
 }

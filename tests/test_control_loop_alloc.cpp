@@ -77,7 +77,7 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     loop.run(stop);
     n = scope.count();
   }
-  INFO(robot_name(c.robot) << ", " << integrator_method_name(c.integrator.method) << ": " << loop.result().ticks
+  INFO(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ": " << loop.result().ticks
                            << " ticks");
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   CHECK(n == 0);
@@ -128,10 +128,58 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick with stick-slip friction, se
     loop.run(stop);
     allocations = scope.count();
   }
-  INFO(robot_name(c.robot) << (flexible ? " flexible, " : ", ") << integrator_method_name(c.integrator.method) << ": "
+  INFO(c.robot.name << (flexible ? " flexible, " : ", ") << integrator_method_name(c.integrator.method) << ": "
                            << loop.result().ticks << " ticks, " << loop.result().friction_events << " friction events, "
                            << loop.result().fault);
   REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(loop.result().friction_events > 0);
+  CHECK(allocations == 0);
+}
+
+TEMPLATE_TEST_CASE_SIG("no heap allocation per tick for a 7-joint arm, every integrator, stick-slip friction and sensors",
+                       "[alloc]", ((int M), M), 0, 1, 2) {
+  // A 7-joint chain built in code (loop_fixtures.hpp): JointVector at its
+  // largest, every integrator, stick-slip events inside ticks.
+  const bool flexible = GENERATE(false, true);
+  LoopConfig c = test::seven_joint_config();
+  c.integrator.method = static_cast<IntegratorMethod>(M);
+  c.integrator.rk4_substeps = flexible ? 20 : 1;
+  c.integrator.max_steps_per_tick = 20000;
+  c.duration_s = 3.0;
+  const int n = c.dof();
+  REQUIRE(n == 7);
+  // Given explicitly (the arm has no sourced friction): large enough to stick at the holds.
+  c.plant_options.friction.model = FrictionModel::kStickSlip;
+  c.plant_options.friction.viscous = JointVector::Constant(n, 0.05);
+  c.plant_options.friction.coulomb_positive = c.plant_options.friction.coulomb_negative = JointVector::Constant(n, 0.3);
+  c.plant_options.flexible = flexible;
+  if (flexible) {
+    // No Jm in the description: B is given for the plant and the controller alike.
+    c.plant_options.joints.stiffness = JointVector::Constant(n, 2e4);
+    c.plant_options.joints.damping = JointVector::Constant(n, 2.0);
+    c.plant_options.joints.motor_inertia = JointVector::Constant(n, 0.05);
+    c.controller_motor_inertia = c.plant_options.joints.motor_inertia;
+    c.motor_velocity_gain = JointVector::Constant(n, 1.0);
+  }
+  c.sensing.counts_per_rev = 4096;
+  c.sensing.noise_std = 1e-5;
+  c.sensing.velocity = VelocitySource::kBackwardDifference;
+  c.sensing.velocity_cutoff_hz = 200;
+  c.torque_delay_ticks = 1;
+  SpscRing<TickSample> ring(1 << 13);
+  ControlLoop loop(c, &ring);
+  std::atomic<bool> stop{false};
+  long allocations = 0;
+  {
+    test::AllocationScope scope;
+    loop.run(stop);
+    allocations = scope.count();
+  }
+  INFO(c.robot.name << (flexible ? " flexible, " : ", ") << integrator_method_name(c.integrator.method) << ": "
+                    << loop.result().ticks << " ticks, " << loop.result().friction_events << " friction events, "
+                    << loop.result().fault);
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(loop.result().ticks == 3000);
   CHECK(loop.result().friction_events > 0);
   CHECK(allocations == 0);
 }
