@@ -510,3 +510,40 @@ TEST_CASE("a 7-joint DH table in the configuration parses and runs as the same a
   CHECK(a.final_state.q == b.final_state.q);  // the same arm, bit for bit
   CHECK(a.err_max == b.err_max);
 }
+
+TEST_CASE("the robot key: a shipped name, or an object read by the description readers; errors name robot.*",
+          "[control][config]") {
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "ur7"})", "t"),
+                    Catch::StartsWith("robot: unknown robot \"ur7\"") && Catch::Contains("\"rrr\", \"puma560\""));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": 3})", "t"), Catch::StartsWith("robot: must be a shipped robot"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": {"urdf": "arm.urdf", "tip_link": "t"}})", "t"),
+                    Catch::StartsWith("robot.base_link: required"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": {"urdf": "a.urdf", "dh": []}})", "t"),
+                    Catch::StartsWith("robot: give exactly one of \"urdf\" or \"dh\""));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": {"urdf": "a.urdf", "base_link": "b", "tip_link": "t", "mass": 1}})", "t"),
+                    Catch::StartsWith("robot.mass: unknown key"));
+  // A reader's error is a ConfigError under "robot"; a relative path is the
+  // configuration folder's (whatever the reader then says about the file).
+  CHECK_THROWS_AS(parse_loop_config(R"({"robot": {"urdf": "arm.urdf", "base_link": "b", "tip_link": "t"}})", "t",
+                                    "/some/folder"),
+                  ConfigError);
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": {"urdf": "arm.urdf", "base_link": "b", "tip_link": "t"}})", "t",
+                                      "/some/folder"),
+                    Catch::StartsWith("robot: ") && Catch::Contains("/some/folder/arm.urdf"));
+  // plant.model is the chain's, plant.puma560 the PUMA's name for the same keys.
+  const LoopConfig a = parse_loop_config(R"({"robot": "puma560", "plant": {"model": {"payload_kg": 2, "mass_scale": 1.5}}})", "a");
+  const LoopConfig b = parse_loop_config(R"({"robot": "puma560", "plant": {"puma560": {"payload_kg": 2, "mass_scale": 1.5}}})", "b");
+  CHECK(a.plant_model_options.payload_kg == 2.0);
+  CHECK(a.plant_model_options.mass_scale == 1.5);
+  CHECK(b.plant_model_options.payload_kg == 2.0);
+  CHECK(a.controller_model_options.payload_kg == 0.0);  // nothing under plant reaches the controller
+  CHECK(a.plant_model()->mass_matrix(JointVector::Zero(6)) == b.plant_model()->mass_matrix(JointVector::Zero(6)));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"plant": {"model": {"payload_kg": 1}}})", "t"),
+                    Catch::StartsWith("plant.model: for a chain"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"plant": {"puma560": {"payload_kg": 1}}})", "t"),
+                    Catch::StartsWith("plant.puma560: for robot \"puma560\" only"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "puma560", "plant": {"parameters": {"m1": 1}}})", "t"),
+                    Catch::StartsWith("plant.parameters: for the RRR's closed form only"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "puma560", "controller": {"model": {"payload_kg": 1, "m3": 2}}})", "t"),
+                    Catch::StartsWith("controller.model.m3: unknown key"));
+}

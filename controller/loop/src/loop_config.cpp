@@ -69,16 +69,19 @@ RobotDescription robot_from_json(const json& j, const std::string& base_dir) {
     if (!j.is_object()) throw ConfigError("robot: must be " + forms);
     if (j.contains("urdf") == j.contains("dh")) throw ConfigError("robot: give exactly one of \"urdf\" or \"dh\"");
     if (j.contains("dh")) return dh_description_from_json(j, "robot");
-    Section s(j, "robot");
     std::string path, base, tip;
-    for (auto [key, out] : {std::pair<const char*, std::string*>{"urdf", &path}, {"base_link", &base}, {"tip_link", &tip}}) {
-      if (!s.has(key)) throw ConfigError(s.child(key) + ": required (with robot.urdf: the chain runs from base_link to tip_link)");
-      s.string(key, *out);
-      if (out->empty()) throw ConfigError(s.child(key) + ": must not be empty");
-    }
-    const bool gravity_given = s.has("gravity");
+    bool gravity_given = false;
     Vector3 gravity = Vector3::Zero();
-    s.vec3("gravity", gravity, -1e3, 1e3);
+    {
+      Section s(j, "robot");  // closed (unknown keys named) before the file is read
+      for (auto [key, out] : {std::pair<const char*, std::string*>{"urdf", &path}, {"base_link", &base}, {"tip_link", &tip}}) {
+        if (!s.has(key)) throw ConfigError(s.child(key) + ": required (with robot.urdf: the chain runs from base_link to tip_link)");
+        s.string(key, *out);
+        if (out->empty()) throw ConfigError(s.child(key) + ": must not be empty");
+      }
+      gravity_given = s.has("gravity");
+      s.vec3("gravity", gravity, -1e3, 1e3);
+    }
     if (path[0] != '/' && !base_dir.empty()) path = base_dir + "/" + path;  // relative to the configuration's folder
     RobotDescription d = load_urdf_description(path, base, tip);
     if (gravity_given) d.gravity = gravity;
