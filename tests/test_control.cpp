@@ -159,12 +159,14 @@ TEST_CASE("offline mode gives bit-for-bit the same samples as real time", "[cont
     while (a.try_pop(sa) && b.try_pop(sb)) {
       derive.fill(sa);
       derive.fill(sb);
-      const bool same = sa.tick == sb.tick && sa.t == sb.t && std::memcmp(sa.q, sb.q, sizeof sa.q) == 0 &&
-                        std::memcmp(sa.qd, sb.qd, sizeof sa.qd) == 0 && std::memcmp(sa.qdd, sb.qdd, sizeof sa.qdd) == 0 &&
-                        std::memcmp(sa.q_d, sb.q_d, sizeof sa.q_d) == 0 &&
-                        std::memcmp(sa.tau_cmd, sb.tau_cmd, sizeof sa.tau_cmd) == 0 &&
-                        std::memcmp(sa.tau, sb.tau, sizeof sa.tau) == 0 &&
-                        std::memcmp(sa.error, sb.error, sizeof sa.error) == 0 && sa.steps == sb.steps;
+      // The first `joints` entries of each array are the sample; the rest
+      // of a ring slot is whatever the memory held (never written).
+      const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(sa.joints);
+      auto same_joints = [bytes](const double* x, const double* y) { return std::memcmp(x, y, bytes) == 0; };
+      const bool same = sa.tick == sb.tick && sa.t == sb.t && sa.joints == sb.joints && same_joints(sa.q, sb.q) &&
+                        same_joints(sa.qd, sb.qd) && same_joints(sa.qdd, sb.qdd) && same_joints(sa.q_d, sb.q_d) &&
+                        same_joints(sa.tau_cmd, sb.tau_cmd) && same_joints(sa.tau, sb.tau) &&
+                        same_joints(sa.error, sb.error) && sa.steps == sb.steps;
       if (!same) ++differing;
     }
     CHECK(differing == 0);

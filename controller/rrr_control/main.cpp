@@ -58,7 +58,8 @@ const CLI::Validator kFinitePositive(
 int main(int argc, char** argv) {
   install_signal_handlers();
 
-  CLI::App cli{"rrr_control: an arm (the RRR or the PUMA 560: the configuration's \"robot\") under computed-torque\n"
+  CLI::App cli{"rrr_control: an arm (the configuration's \"robot\": the RRR, the PUMA 560, a URDF's chain or a DH\n"
+               "table, up to 7 joints) under computed-torque\n"
                "or PD + gravity control in a fixed-step loop, real time or offline. The summary goes to stdout, and to a\n"
                "JSON file only if asked (--summary or output.summary_json).\n"
                "Exit codes: 0 completed, signal or STOP command; 1 fault or an unwritable output; "
