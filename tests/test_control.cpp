@@ -476,10 +476,8 @@ TEST_CASE("the summary names the robot, where it came from, and its joints in or
   CHECK(summary_json(puma, LoopResult{})["robot"] == "puma560");
 }
 
-// Hidden until controller/description's DH reader lands (the placeholder
-// refuses DH tables): run with `test_control "[dh-reader]"`.
 TEST_CASE("a 7-joint DH table in the configuration parses and runs as the same arm built in code",
-          "[.][dh-reader][control][config]") {
+          "[dh-reader][control][config]") {
   const std::string text = R"({
     "robot": {"name": "seven_joint_test_arm",
       "dh": [{"alpha": 0, "a": 0, "d": 0.333, "offset": 0}, {"alpha": -1.5707963267948966, "a": 0, "d": 0, "offset": 0},

@@ -155,7 +155,7 @@ TEST_CASE("frame origins of the RRR arm are the shoulder, elbow and tip from L2,
           "[loop][telemetry][frames]") {
   const LoopConfig c = test::default_config();
   TickDerivation derive(*c.plant_model(), c.plant_options);
-  const double L2 = c.plant.L2, L3 = c.plant.L3;
+  const double L2 = c.robot.rrr_closed_form->L2, L3 = c.robot.rrr_closed_form->L3;
   REQUIRE(L2 > 0.1);
   REQUIRE(L3 > 0.1);
   // q1, q2 absolute from the horizontal in the x-y plane (y up); q3 rolls the tool and moves no point.
