@@ -28,6 +28,8 @@ class OneJointArm final : public ArmModel {
   }
   double potential_energy(const JointVector&) const noexcept override { return 0.0; }
   TipPose tip_pose(const JointVector&) const noexcept override { return {}; }
+  // The tool does not move (tip_pose is constant).
+  void tool_jacobian(const JointVector&, ToolJacobian& J) const noexcept override { J.setZero(6, 1); }
   FrameOrigins frame_origins(const JointVector&) const noexcept override { return {}; }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<OneJointArm>(j_); }
 
@@ -86,6 +88,8 @@ class DraggedJointArm final : public ArmModel {
     return 0.5 * k_ * (q[0] - q[1]) * (q[0] - q[1]);
   }
   TipPose tip_pose(const JointVector&) const noexcept override { return {}; }
+  // The tool does not move (tip_pose is constant).
+  void tool_jacobian(const JointVector&, ToolJacobian& J) const noexcept override { J.setZero(6, 2); }
   FrameOrigins frame_origins(const JointVector&) const noexcept override { return {}; }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<DraggedJointArm>(j_, k_); }
 

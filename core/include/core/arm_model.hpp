@@ -8,8 +8,9 @@
 /// Implementations:
 ///   - RrrArmModel (rrr_arm_model.hpp): the seed's RRR arm in closed form, in
 ///     the seed's coordinates (q2 absolute). The fast path.
-///   - ChainArmModel<N> (chain_arm_model.hpp): a chain of N revolute joints in
-///     modified DH by the rigid-body algorithms (rigid_body/); the PUMA 560.
+///   - ChainArmModel<N> (chain_arm_model.hpp): a chain of N revolute joints
+///     (placements, or modified DH) by the rigid-body algorithms (rigid_body/);
+///     the PUMA 560 and any arm from a description.
 ///
 /// Every method is real-time safe: no allocation, no exceptions, no I/O.
 /// A model may keep scratch space (the rigid-body workspaces), so one
@@ -42,6 +43,11 @@ struct FrameOrigins {
   int count = 0;
   std::array<Eigen::Vector3d, kMaxFrameOrigins> p{};
 };
+
+/// The tool's geometric Jacobian, 6 x n (fixed storage): [v; w] = J qd, with
+/// v (m/s) the velocity of the tool origin and w (rad/s) the tool's angular
+/// velocity, both in {0}. Columns m/rad (rows 0-2) and 1 (rows 3-5).
+using ToolJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
 
 class ArmModel {
  public:
@@ -84,6 +90,11 @@ class ArmModel {
   virtual double potential_energy(const JointVector& q) const noexcept = 0;
   /// Pose of the tool frame at q.
   virtual TipPose tip_pose(const JointVector& q) const noexcept = 0;
+  /// The tool's geometric Jacobian at q (ToolJacobian, resized to 6 x n): the
+  /// derivative of tip_pose, rows 0-2 d(position)/dq, rows 3-5 the angular
+  /// velocity w with dR/dt R^T = [w]x. For a chain of revolute joints,
+  ///   J_i = [z_i x (o_tool - o_i); z_i],  z_i, o_i the axis and origin of frame {i}.
+  virtual void tool_jacobian(const JointVector& q, ToolJacobian& J) const noexcept = 0;
   /// The frame origins a viewer draws at q (FrameOrigins), so that no tool
   /// computes the arm's kinematics again.
   virtual FrameOrigins frame_origins(const JointVector& q) const noexcept = 0;

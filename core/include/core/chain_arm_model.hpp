@@ -13,6 +13,7 @@
 /// own frame for a URDF, whose axis was turned onto z).
 
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <utility>
 
@@ -73,6 +74,22 @@ class ChainArmModel final : public ArmModel {
       }
     });
     return pose;
+  }
+  /// J_i = [z_i x (o_tool - o_i); z_i], z_i = ^0_i R e_z and o_i the origin of
+  /// frame {i} (joint i turns about its own z after its placement).
+  void tool_jacobian(const JointVector& q, ToolJacobian& J) const noexcept override {
+    std::array<Vector3, N> z, o;
+    Vector3 o_tool = Vector3::Zero();
+    for_each_link_frame(q, [&](int i, const Matrix3& R, const Vector3& p) {
+      z[i - 1] = R.col(2);
+      o[i - 1] = p;
+      if (i == N) o_tool = p + R * tool_.template topRightCorner<3, 1>();
+    });
+    J.resize(6, N);
+    for (int i = 0; i < N; ++i) {
+      J.template block<3, 1>(0, i) = z[i].cross(o_tool - o[i]);
+      J.template block<3, 1>(3, i) = z[i];
+    }
   }
   /// The base, the origins of frames {1}..{N}, and the tool.
   FrameOrigins frame_origins(const JointVector& q) const noexcept override {

@@ -43,6 +43,7 @@ class MotorInertiaArm final : public ArmModel {
   JointVector friction_terms(const JointVector& qd) const noexcept override { return arm_->friction_terms(qd); }
   double potential_energy(const JointVector& q) const noexcept override { return arm_->potential_energy(q); }
   TipPose tip_pose(const JointVector& q) const noexcept override { return arm_->tip_pose(q); }
+  void tool_jacobian(const JointVector& q, ToolJacobian& J) const noexcept override { arm_->tool_jacobian(q, J); }
   FrameOrigins frame_origins(const JointVector& q) const noexcept override { return arm_->frame_origins(q); }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<MotorInertiaArm>(*arm_, b_); }
 

@@ -56,6 +56,18 @@ class RrrArmModel final : public ArmModel {
     pose.orientation = Eigen::AngleAxisd(q[1], Vector3::UnitZ()) * Eigen::AngleAxisd(q[2], Vector3::UnitX());
     return pose;
   }
+  /// In the seed's coordinates (q2 absolute, so not the chain's z_i x r form):
+  ///   p = L2 (c1, s1, 0) + L3 (c2, s2, 0)  ->  dp/dq = [L2 (-s1, c1, 0), L3 (-s2, c2, 0), 0];
+  ///   R = Rz(q2) Rx(q3)  ->  w = q2' e_z + q3' Rz(q2) e_x = q2' (0, 0, 1) + q3' (c2, s2, 0).
+  void tool_jacobian(const JointVector& q, ToolJacobian& J) const noexcept override {
+    const double c1 = std::cos(q[0]), s1 = std::sin(q[0]), c2 = std::cos(q[1]), s2 = std::sin(q[1]);
+    J.setZero(6, 3);
+    J.col(0).head<3>() << -p_.L2 * s1, p_.L2 * c1, 0.0;
+    J.col(1).head<3>() << -p_.L3 * s2, p_.L3 * c2, 0.0;
+    J(5, 1) = 1.0;
+    J(3, 2) = c2;
+    J(4, 2) = s2;
+  }
   /// Shoulder (the origin), elbow and tip, in the arm's vertical plane (z = 0).
   FrameOrigins frame_origins(const JointVector& q) const noexcept override {
     FrameOrigins f;
