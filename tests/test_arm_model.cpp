@@ -4,10 +4,13 @@
 // (finite differences, the seed's chain, point-mass mechanics).
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <random>
 
+#include "core/motor_inertia_arm.hpp"
 #include "core/puma560.hpp"
 #include "core/puma560_arm.hpp"
+#include "core/robot_description.hpp"
 #include "core/rotation.hpp"
 #include "core/rrr_arm_model.hpp"
 
@@ -28,7 +31,75 @@ Vector3 point_on_link6(const JointVector& q, const Vector3& r) {
   return rotation_of(T) * r + translation_of(T);
 }
 
+// The tool's Jacobian by central differences of tip_pose alone (step h, rad):
+// rows 0-2 dp/dq_i, rows 3-5 w_i from dR/dq_i R^T = [w_i]x (its skew part).
+ToolJacobian tip_pose_difference_jacobian(const ArmModel& arm, const JointVector& q, double h) {
+  const int n = arm.dof();
+  ToolJacobian J(6, n);
+  const Matrix3 R = arm.tip_pose(q).orientation.toRotationMatrix();
+  for (int i = 0; i < n; ++i) {
+    JointVector qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    const TipPose pp = arm.tip_pose(qp), pm = arm.tip_pose(qm);
+    J.block<3, 1>(0, i) = (pp.position - pm.position) / (2 * h);
+    const Matrix3 W =
+        (pp.orientation.toRotationMatrix() - pm.orientation.toRotationMatrix()) / (2 * h) * R.transpose();
+    J.block<3, 1>(3, i) = Vector3(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2;
+  }
+  return J;
+}
+
+// A 7-joint arm from a DH table with random rows and a random tool offset
+// (so that o_tool is not frame {7}'s origin).
+RobotDescription random_seven_joint_description(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<DhLink> links;
+  std::vector<DhLinkInertia> bodies;
+  for (int i = 0; i < 7; ++i) {
+    links.push_back({M_PI * u(rng), 0.4 * u(rng), 0.4 * u(rng), M_PI * u(rng), JointType::kRevolute});
+    DhLinkInertia b;
+    b.m = 2.0;
+    b.r = Vector3(0.0, 0.02, 0.1);
+    b.I = Vector3(0.02, 0.02, 0.01).asDiagonal();
+    bodies.push_back(b);
+  }
+  RobotDescription d = dh_description("random7", links, bodies);
+  d.tool = Transform::Identity();
+  d.tool.topLeftCorner<3, 3>() = Eigen::AngleAxisd(1.0, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  d.tool.topRightCorner<3, 1>() = Vector3(0.05, -0.1, 0.15);
+  return d;
+}
+
 }  // namespace
+
+TEST_CASE("the tool Jacobian is the derivative of tip_pose: PUMA, a random 7-joint chain, the RRR", "[kinematics]") {
+  // Central differences with h = 1e-6 rad: truncation ~ h^2 |p'''| ~ 1e-12 m,
+  // rounding ~ eps |p| / h ~ 1e-10. Measured worst |J - J_fd| 3.3e-10 over
+  // the 4 x 20 trials; bound 1e-8 (x30). A wrong column is O(0.1).
+  std::mt19937_64 rng(41);
+  const auto puma = make_puma560_arm();
+  const RrrArmModel rrr_arm{RrrParameters{}};
+  const MotorInertiaArm puma_b(*puma, JointVector::Constant(6, 0.5));  // forwards to the PUMA's
+  double worst = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto seven = make_arm_model(random_seven_joint_description(rng));
+    const std::array<const ArmModel*, 4> arms{puma.get(), seven.get(), &rrr_arm, &puma_b};
+    for (const ArmModel* arm : arms) {
+      const JointVector q = random_joints(rng, arm->dof(), 3.0);
+      ToolJacobian J;
+      arm->tool_jacobian(q, J);
+      REQUIRE(J.rows() == 6);
+      REQUIRE(J.cols() == arm->dof());
+      const ToolJacobian J_fd = tip_pose_difference_jacobian(*arm, q, 1e-6);
+      const double err = (J - J_fd).cwiseAbs().maxCoeff();
+      worst = std::max(worst, err);
+      INFO(arm->name() << " trial " << trial << "\nJ =\n" << J << "\nJ_fd =\n" << J_fd);
+      CHECK(err < 1e-8);
+    }
+  }
+  (void)worst;  // WARN("worst |J - J_fd| = " << worst) to measure
+}
 
 TEST_CASE("the PUMA's potential energy has the gravity torques as its gradient", "[dynamics]") {
   const auto arm = make_puma560_arm();
