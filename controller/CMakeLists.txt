@@ -10,6 +10,7 @@ add_library(rrr_controller STATIC
   src/task_space_goal.cpp
   src/limits.cpp
   src/puma560_ik.cpp
+  src/dls_ik.cpp
 )
 target_include_directories(rrr_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rrr_controller PUBLIC rrr_core)
