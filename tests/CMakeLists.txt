@@ -44,6 +44,7 @@ target_include_directories(test_plant_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/cor
 rrr_add_test(test_trajectory controller)
 rrr_add_test(test_task_space_goal controller)
 rrr_add_test(test_puma560_ik controller)
+rrr_add_test(test_dls_ik controller)
 
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation)
