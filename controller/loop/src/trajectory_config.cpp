@@ -1,7 +1,9 @@
 #include "trajectory_config.hpp"
 
 #include <Eigen/Geometry>
+#include <stdexcept>
 
+#include "controller/dls_ik.hpp"
 #include "controller/puma560_ik.hpp"
 #include "controller/task_space_goal.hpp"
 #include "json_section.hpp"
@@ -29,11 +31,9 @@ JointVector rrr_tip_goal(Section& w, const std::string& where, const LoopConfig&
   return *ik.q;
 }
 
-// PUMA 560: {"pose": {"position_m": [x, y, z], "rpy_rad": [roll, pitch, yaw]}}
-// for frame {6} in {0}, R = Rz(yaw) Ry(pitch) Rx(roll); of the up to 8
-// closed-form solutions, the one nearest `q_before` (the joints at the
-// previous waypoint) within the configured joint limits.
-JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfig& c, const JointVector& q_before) {
+// {"pose": {"position_m": [x, y, z], "rpy_rad": [roll, pitch, yaw]}}: the
+// tool frame in {0}, R = Rz(yaw) Ry(pitch) Rx(roll), as ^0 T_tool (m).
+Transform read_pose(Section& w, const std::string& where) {
   Section pose(*w.take("pose"), where + ".pose");
   if (!pose.has("position_m") || !pose.has("rpy_rad")) {
     throw ConfigError(where + ".pose: needs \"position_m\" [x, y, z] (m) and \"rpy_rad\" [roll, pitch, yaw] (rad)");
@@ -47,6 +47,14 @@ JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfi
   Transform T = Transform::Identity();
   T.block<3, 3>(0, 0) = R;
   T.block<3, 1>(0, 3) = p;
+  return T;
+}
+
+// PUMA 560: the pose of frame {6}; of the up to 8 closed-form solutions, the
+// one nearest `q_before` (the joints at the previous waypoint) within the
+// configured joint limits.
+JointVector puma_pose_goal(const Transform& T, const std::string& where, const LoopConfig& c,
+                           const JointVector& q_before) {
   const Puma560IkResult ik = puma560_nearest_solution(
       T, Puma560Model::JointVector(q_before),
       {Puma560Model::JointVector(c.limits.q_min), Puma560Model::JointVector(c.limits.q_max)});
@@ -54,7 +62,24 @@ JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfi
   return *ik.q;
 }
 
+// Whether the arm has a closed-form pose IK of its own (Pieper's, the
+// PUMA's). Keyed on the model's name for now; the RRR's planar "tip" goal is
+// chosen before this is asked.
+bool has_closed_form_pose_ik(const ArmModel& arm) { return std::string(arm.name()) == "puma560"; }
+
 }  // namespace
+
+JointVector dls_pose_goal(const Transform& target, const std::string& where, const ArmModel& arm,
+                          const JointVector& q_min, const JointVector& q_max, const JointVector& q_before) {
+  DlsIkResult ik;
+  try {
+    ik = dls_inverse_kinematics(arm, target, q_before, q_min, q_max);
+  } catch (const std::invalid_argument& e) {  // sizes or limits the schema has not checked yet
+    throw ConfigError(where + ".pose: " + e.what());
+  }
+  if (!ik.converged) throw ConfigError(where + ".pose: no joints reach it by damped least squares: " + ik.error);
+  return ik.q;
+}
 
 void read_trajectory(const json& j, LoopConfig& c) {
   if (!j.is_array()) throw ConfigError("trajectory: must be an array of waypoints");
@@ -66,6 +91,7 @@ void read_trajectory(const json& j, LoopConfig& c) {
   const bool rrr = c.robot == Robot::kRrr;
   const char* task_key = rrr ? "tip" : "pose";
   c.trajectory.clear();
+  std::unique_ptr<ArmModel> arm;  // the controller's model, made at the first pose goal
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string where = "trajectory[" + std::to_string(i) + "]";
     Section w(j[i], where);
@@ -86,7 +112,11 @@ void read_trajectory(const json& j, LoopConfig& c) {
     } else if (rrr) {
       wp.q = rrr_tip_goal(w, where, c);
     } else {
-      wp.q = puma_pose_goal(w, where, c, c.trajectory.empty() ? c.initial.q : c.trajectory.back().q);
+      const JointVector q_before = c.trajectory.empty() ? c.initial.q : c.trajectory.back().q;
+      const Transform T = read_pose(w, where);
+      if (!arm) arm = c.controller_arm_model();
+      wp.q = has_closed_form_pose_ik(*arm) ? puma_pose_goal(T, where, c, q_before)
+                                           : dls_pose_goal(T, where, *arm, c.limits.q_min, c.limits.q_max, q_before);
     }
     c.trajectory.push_back(wp);
   }
