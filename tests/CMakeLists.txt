@@ -45,6 +45,8 @@ rrr_add_test(test_trajectory controller)
 rrr_add_test(test_task_space_goal controller)
 rrr_add_test(test_puma560_ik controller)
 rrr_add_test(test_dls_ik controller)
+target_link_libraries(test_dls_ik PRIVATE rrr_loop)  # the trajectory's pose goals (dls_pose_goal)
+target_include_directories(test_dls_ik PRIVATE ${PROJECT_SOURCE_DIR}/controller/loop/src)
 
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation)

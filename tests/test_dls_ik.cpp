@@ -13,6 +13,8 @@
 #include "core/puma560.hpp"
 #include "core/puma560_arm.hpp"
 #include "core/robot_description.hpp"
+#include "loop/config_error.hpp"
+#include "trajectory_config.hpp"  // controller/loop/src: the pose goal of an arm with no closed form
 
 using namespace rrr;
 using Catch::Contains;
@@ -235,4 +237,28 @@ TEST_CASE("from the singular stretched PUMA (q = 0) the damped step still conver
     most_iterations = std::max(most_iterations, r.iterations);
   }
   WARN("from q = 0: at most " << most_iterations << " iterations");
+}
+
+TEST_CASE("a pose goal of an arm with no closed form is solved by DLS from the previous waypoint, or names the waypoint",
+          "[controller][ik]") {
+  const RobotDescription d = seven_joint_arm();
+  const auto arm = make_arm_model(d);
+  const Limits lim = limits_of(d);
+  JointVector q_star(7);
+  q_star << 0.4, -0.6, 0.3, 1.1, -0.2, 0.7, 0.5;
+  const Transform target = pose_of(*arm, q_star);
+  const JointVector q_before = q_star + JointVector::Constant(7, 0.2);
+  const JointVector q = config::dls_pose_goal(target, "trajectory[2]", *arm, lim.lo, lim.hi, q_before);
+  const auto [dp, da] = pose_distance(pose_of(*arm, q), target);
+  CHECK(dp < 1e-9);
+  CHECK(da < 1e-9);
+  CHECK(within(q, lim));
+  // Out of reach (the arm spans at most 7 x 0.35 m): a ConfigError naming the waypoint and the solver's failure.
+  const Transform far = homogeneous(Matrix3::Identity(), Vector3(3.0, 0.0, 0.5));
+  CHECK_THROWS_AS(config::dls_pose_goal(far, "trajectory[2]", *arm, lim.lo, lim.hi, q_before), ConfigError);
+  CHECK_THROWS_WITH(config::dls_pose_goal(far, "trajectory[2]", *arm, lim.lo, lim.hi, q_before),
+                    Contains("trajectory[2].pose: ") && Contains("unreachable or singular: the tool is still"));
+  // Limits in the wrong order reach the solver before the schema checks them: still a ConfigError.
+  CHECK_THROWS_WITH(config::dls_pose_goal(target, "trajectory[0]", *arm, lim.hi, lim.lo, q_before),
+                    Contains("trajectory[0].pose: ") && Contains("joint 1"));
 }
