@@ -98,7 +98,7 @@ TEST_CASE("the tool Jacobian is the derivative of tip_pose: PUMA, a random 7-joi
       CHECK(err < 1e-8);
     }
   }
-  (void)worst;  // WARN("worst |J - J_fd| = " << worst) to measure
+  WARN("worst |J - J_fd| = " << worst);
 }
 
 TEST_CASE("the PUMA's potential energy has the gravity torques as its gradient", "[dynamics]") {
