@@ -1,7 +1,9 @@
 #include "trajectory_config.hpp"
 
 #include <Eigen/Geometry>
+#include <stdexcept>
 
+#include "controller/dls_ik.hpp"
 #include "controller/puma560_ik.hpp"
 #include "controller/task_space_goal.hpp"
 #include "json_section.hpp"
@@ -29,11 +31,9 @@ JointVector rrr_tip_goal(Section& w, const std::string& where, const LoopConfig&
   return *ik.q;
 }
 
-// PUMA 560: {"pose": {"position_m": [x, y, z], "rpy_rad": [roll, pitch, yaw]}}
-// for frame {6} in {0}, R = Rz(yaw) Ry(pitch) Rx(roll); of the up to 8
-// closed-form solutions, the one nearest `q_before` (the joints at the
-// previous waypoint) within the configured joint limits.
-JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfig& c, const JointVector& q_before) {
+// {"pose": {"position_m": [x, y, z], "rpy_rad": [roll, pitch, yaw]}}: the
+// tool frame in {0}, R = Rz(yaw) Ry(pitch) Rx(roll), as ^0 T_tool (m).
+Transform read_pose(Section& w, const std::string& where) {
   Section pose(*w.take("pose"), where + ".pose");
   if (!pose.has("position_m") || !pose.has("rpy_rad")) {
     throw ConfigError(where + ".pose: needs \"position_m\" [x, y, z] (m) and \"rpy_rad\" [roll, pitch, yaw] (rad)");
@@ -47,6 +47,14 @@ JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfi
   Transform T = Transform::Identity();
   T.block<3, 3>(0, 0) = R;
   T.block<3, 1>(0, 3) = p;
+  return T;
+}
+
+// PUMA 560: the pose of frame {6}; of the up to 8 closed-form solutions, the
+// one nearest `q_before` (the joints at the previous waypoint) within the
+// configured joint limits.
+JointVector puma_pose_goal(const Transform& T, const std::string& where, const LoopConfig& c,
+                           const JointVector& q_before) {
   const Puma560IkResult ik = puma560_nearest_solution(
       T, Puma560Model::JointVector(q_before),
       {Puma560Model::JointVector(c.limits.q_min), Puma560Model::JointVector(c.limits.q_max)});
@@ -54,16 +62,27 @@ JointVector puma_pose_goal(Section& w, const std::string& where, const LoopConfi
   return *ik.q;
 }
 
-// The task-space goal a robot's waypoints take: the one robot-specific lookup
-// of the trajectory. "tip" for the RRR's closed form (planar IK with its own
-// parameters), "pose" for the shipped PUMA (closed-form IK); none otherwise.
-const char* task_goal_key(const RobotDescription& d) {
-  if (d.rrr_closed_form) return "tip";
-  if (d.name == "puma560" && d.source == "built-in") return "pose";
-  return nullptr;
-}
+// The task-space goal a robot's waypoints take: "tip" for the RRR's closed
+// form (planar IK with its own parameters), "pose" for every chain.
+const char* task_goal_key(const RobotDescription& d) { return d.rrr_closed_form ? "tip" : "pose"; }
+
+// Whether the arm has a closed-form pose IK of its own: the shipped PUMA
+// (Pieper's). Every other chain's pose goal is solved by damped least squares.
+bool has_closed_form_pose_ik(const RobotDescription& d) { return d.name == "puma560" && d.source == "built-in"; }
 
 }  // namespace
+
+JointVector dls_pose_goal(const Transform& target, const std::string& where, const ArmModel& arm,
+                          const JointVector& q_min, const JointVector& q_max, const JointVector& q_before) {
+  DlsIkResult ik;
+  try {
+    ik = dls_inverse_kinematics(arm, target, q_before, q_min, q_max);
+  } catch (const std::invalid_argument& e) {  // sizes or limits the schema has not checked yet
+    throw ConfigError(where + ".pose: " + e.what());
+  }
+  if (!ik.converged) throw ConfigError(where + ".pose: no joints reach it by damped least squares: " + ik.error);
+  return ik.q;
+}
 
 void read_trajectory(const json& j, LoopConfig& c) {
   if (!j.is_array()) throw ConfigError("trajectory: must be an array of waypoints");
@@ -72,9 +91,10 @@ void read_trajectory(const json& j, LoopConfig& c) {
                       std::to_string(j.size()) + ")");
   }
   const int n = c.dof();
-  const char* task_key = task_goal_key(c.robot);
-  const bool rrr = task_key && std::string(task_key) == "tip";
+  const std::string task_key = task_goal_key(c.robot);
+  const bool rrr = task_key == "tip";
   c.trajectory.clear();
+  std::unique_ptr<ArmModel> arm;  // the controller's model, made at the first pose goal
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string where = "trajectory[" + std::to_string(i) + "]";
     Section w(j[i], where);
@@ -82,25 +102,24 @@ void read_trajectory(const json& j, LoopConfig& c) {
     if (!w.has("duration")) throw ConfigError(where + ".duration: required");
     w.number("duration", wp.duration, 0.0, kBig, /*lo_open=*/true);
     for (const char* other : {"tip", "pose"}) {
-      if (!w.has(other) || (task_key && std::string(task_key) == other)) continue;
-      if (!task_key) {
-        throw ConfigError(where + "." + other + ": robot \"" + c.robot.name +
-                          "\" has no inverse kinematics here; give a joint goal \"q\"");
-      }
-      throw ConfigError(where + "." + other + ": a task-space goal of the " + (rrr ? "puma560" : "rrr") +
-                        " robot; for " + c.robot.name + " give \"" + task_key + "\"");
+      if (!w.has(other) || task_key == other) continue;
+      throw ConfigError(where + "." + other + ": a task-space goal of " + (rrr ? "a chain arm" : "the rrr arm") +
+                        "; for " + c.robot.name + " give \"" + task_key + "\"");
     }
-    const bool joint = w.has("q"), task = task_key && w.has(task_key);
+    const bool joint = w.has("q"), task = w.has(task_key);
     if (joint == task) {
-      throw ConfigError(where + ": give exactly one of \"q\" (joint goal)" +
-                        (task_key ? std::string(" or \"") + task_key + "\" (task-space goal)" : std::string()));
+      throw ConfigError(where + ": give exactly one of \"q\" (joint goal) or \"" + task_key + "\" (task-space goal)");
     }
     if (joint) {
       w.joints("q", wp.q, n, -kBig, kBig);
     } else if (rrr) {
       wp.q = rrr_tip_goal(w, where, c);
     } else {
-      wp.q = puma_pose_goal(w, where, c, c.trajectory.empty() ? c.initial.q : c.trajectory.back().q);
+      const JointVector q_before = c.trajectory.empty() ? c.initial.q : c.trajectory.back().q;
+      const Transform T = read_pose(w, where);
+      if (!arm) arm = c.controller_arm_model();
+      wp.q = has_closed_form_pose_ik(c.controller_robot) ? puma_pose_goal(T, where, c, q_before)
+                                           : dls_pose_goal(T, where, *arm, c.limits.q_min, c.limits.q_max, q_before);
     }
     c.trajectory.push_back(wp);
   }
