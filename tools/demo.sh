@@ -3,11 +3,14 @@
 # never leaves it): lcm-logger records while rrr_control runs a shipped
 # configuration in real time, then the log becomes CSV files and plots.
 #
-#   tools/demo.sh [--robot rrr|puma560] [DURATION_S] [OUT_DIR]
+#   tools/demo.sh [--robot rrr|puma560|ur5|panda] [DURATION_S] [OUT_DIR]
 #       defaults: rrr (config/default.json), 10 s, <repository>/out/<robot>/
 #       (whatever the current directory; /out/ is ignored by git, and each
 #       robot has its own folder, so one demo never overwrites the other's);
-#       puma560 runs config/puma560.json (the PUMA 560, 6 joints, 3-D plots).
+#       puma560 runs config/puma560.json (the PUMA 560, 6 joints, 3-D plots),
+#       ur5 config/ur5.json (the UR5's URDF, 6 joints, 3-D plots) and panda
+#       config/panda.json (the Panda's URDF, 7 joints, 3-D plots); the two URDF
+#       arms need example-robot-data (tools/install_deps.sh).
 #       An OUT_DIR given is taken relative to the current directory.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,12 +19,12 @@ ROBOT=rrr
 if [ "${1:-}" = "--robot" ]; then
   case "${2:-}" in
     rrr) ;;
-    puma560) CONFIG="$ROOT/controller/rrr_control/config/puma560.json"; ROBOT=puma560 ;;
-    *) echo "demo: --robot must be rrr or puma560 (got '${2:-}')" >&2; exit 2 ;;
+    puma560 | ur5 | panda) ROBOT="$2"; CONFIG="$ROOT/controller/rrr_control/config/$ROBOT.json" ;;
+    *) echo "demo: --robot must be rrr, puma560, ur5 or panda (got '${2:-}')" >&2; exit 2 ;;
   esac
   shift 2
 fi
-case "${1:-}" in -*) echo "demo: unknown option '$1' (usage: tools/demo.sh [--robot rrr|puma560] [DURATION_S] [OUT_DIR])" >&2; exit 2 ;; esac
+case "${1:-}" in -*) echo "demo: unknown option '$1' (usage: tools/demo.sh [--robot rrr|puma560|ur5|panda] [DURATION_S] [OUT_DIR])" >&2; exit 2 ;; esac
 DURATION="${1:-10}"
 OUT_ARG="${2:-$ROOT/out/$ROBOT}"
 OUT="$(mkdir -p "$OUT_ARG" && cd "$OUT_ARG" && pwd)"
