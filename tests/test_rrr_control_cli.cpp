@@ -9,7 +9,9 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -485,4 +487,68 @@ TEST_CASE("rough edges: a directory as --config, --help names both arms, no summ
   const Run typo = run_control("--config typo.json --offline --quiet");
   CHECK(typo.exit_code == 2);
   CHECK(typo.err.find("plant.parameters.mm2: unknown key") != std::string::npos);
+}
+
+TEST_CASE("every shipped configuration runs offline to completion, without a fault, within its limits", "[cli][loop]") {
+  // Every *.json in controller/rrr_control/config/ (the folder of default.json),
+  // so a configuration added there is covered without editing this test.
+  // Each writes out its limits (a reader can check them); the trace is checked
+  // against those, not against what the loop itself enforces.
+  const std::filesystem::path dir = std::filesystem::path(RRR_DEFAULT_CONFIG_PATH).parent_path();
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  // default, panda, puma560, ur5 at least (a file lost would go unnoticed otherwise).
+  REQUIRE(files.size() >= 4);
+  for (const auto& path : files) {
+    const std::string name = path.stem().string();
+    INFO("configuration " << path.string());
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    const json config = json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+    REQUIRE(config.contains("limits"));
+    const json& lim = config["limits"];
+    REQUIRE(config.contains("trajectory"));  // a shipped demo moves the arm
+    const Run r = run_control("--config " + path.string() + " --offline --quiet --summary shipped_" + name +
+                              ".json --trace shipped_" + name + ".csv");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const json s = json::parse(slurp("shipped_" + name + ".json"));
+    CHECK(s["stop_reason"] == "completed");
+    CHECK(s["fault"] == "");
+    CHECK(s["ticks"] == s["ticks_planned"]);
+    CHECK(s["saturation"]["joint_ticks"] == 0);
+    const int n = s["joints"].get<int>();
+    // Measured (offline): worst max |e| 1.4e-4 rad (panda), worst peak torque
+    // 35 % of the limit (panda joint 2). Bounds: 1e-3 rad (7x) and 80 % of
+    // the limit (a margin a demo should keep).
+    for (int i = 0; i < n; ++i) {
+      INFO("joint " << i + 1);
+      CHECK(s["tracking_error_rad"]["max"][i].get<double>() < 1e-3);
+      CHECK(s["peak_torque_nm"][i].get<double>() <= 0.8 * lim["torque"][i].get<double>());
+    }
+    // The trace: position and speed inside the file's limits at every sample.
+    const auto rows = read_csv("shipped_" + name + ".csv");
+    REQUIRE(rows.size() >= 2);
+    REQUIRE(rows.front().size() >= static_cast<std::size_t>(2 + 2 * n));
+    std::vector<double> q_lo(n, 1e300), q_hi(n, -1e300), qd_abs(n, 0.0);
+    for (const auto& row : rows) {
+      if (row.size() < static_cast<std::size_t>(2 + 2 * n)) FAIL("a short trace row");
+      for (int i = 0; i < n; ++i) {
+        q_lo[i] = std::min(q_lo[i], row[2 + i]);  // columns: t_s, tick, q1..qn, qd1..qdn, ...
+        q_hi[i] = std::max(q_hi[i], row[2 + i]);
+        qd_abs[i] = std::max(qd_abs[i], std::abs(row[2 + n + i]));
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      INFO("joint " << i + 1 << ": q in [" << q_lo[i] << ", " << q_hi[i] << "] rad, peak |qd| " << qd_abs[i]
+                    << " rad/s");
+      CHECK(q_lo[i] >= lim["q_min"][i].get<double>());
+      CHECK(q_hi[i] <= lim["q_max"][i].get<double>());
+      CHECK(qd_abs[i] <= lim["qd_max"][i].get<double>());
+    }
+  }
 }
