@@ -16,20 +16,35 @@ endforeach()
 add_executable(bench_subscriber bench/bench_subscriber.cpp)
 target_link_libraries(bench_subscriber PRIVATE rrr_lcm_types rrr_tools_common)
 
-# Pinocchio as a baseline for the PUMA 560 dynamics (optional: the PyPI wheel
-# pin==4.1.0 in .venv, from `tools/install_deps.sh --with-pinocchio`). Its
-# templates are instantiated in bench_pinocchio.cpp with our own flags: the
-# wheel's precompiled instantiations are not linked.
-option(RRR_PINOCCHIO_BENCH "Build bench_pinocchio against the pin wheel in .venv" OFF)
-if(RRR_PINOCCHIO_BENCH)
-  file(GLOB RRR_CMEEL_PREFIX "${PROJECT_SOURCE_DIR}/.venv/lib/python3*/site-packages/cmeel.prefix")
-  if(NOT RRR_CMEEL_PREFIX)
-    message(FATAL_ERROR "Pinocchio (pin wheel) not found in .venv: run ./tools/install_deps.sh --with-pinocchio")
+# Pinocchio as a baseline and a check of our dynamics (the PyPI wheel
+# pin==4.1.0 in .venv, from `tools/install_deps.sh --with-pinocchio`):
+# bench_pinocchio, and the CTest test_pinocchio_urdf (tests/CMakeLists.txt).
+# Built when the wheel is found, unless -DRRR_PINOCCHIO_BENCH=OFF;
+# -DRRR_PINOCCHIO_BENCH=ON without it is an error. Its algorithm templates are
+# instantiated in bench_pinocchio.cpp with our own flags: the wheel's
+# precompiled instantiations (libpinocchio_default) are not linked; its URDF
+# parser (libpinocchio_parsers) is.
+file(GLOB RRR_CMEEL_PREFIX "${PROJECT_SOURCE_DIR}/.venv/lib/python3*/site-packages/cmeel.prefix")
+set(RRR_PIN_FOUND OFF)
+if(RRR_CMEEL_PREFIX)
+  list(GET RRR_CMEEL_PREFIX 0 RRR_CMEEL_PREFIX)
+  if(EXISTS "${RRR_CMEEL_PREFIX}/include/pinocchio/multibody.hpp" AND EXISTS "${RRR_CMEEL_PREFIX}/lib/libpinocchio_parsers.so")
+    set(RRR_PIN_FOUND ON)
   endif()
+endif()
+option(RRR_PINOCCHIO_BENCH "Build bench_pinocchio and test_pinocchio_urdf against the pin wheel in .venv" ${RRR_PIN_FOUND})
+if(RRR_PINOCCHIO_BENCH AND NOT RRR_PIN_FOUND)
+  message(FATAL_ERROR "Pinocchio (pin wheel) not found in .venv: run ./tools/install_deps.sh --with-pinocchio")
+endif()
+if(RRR_PINOCCHIO_BENCH)
+  message(STATUS "Pinocchio: ${RRR_CMEEL_PREFIX} (bench_pinocchio, test_pinocchio_urdf)")
   add_executable(bench_pinocchio bench/bench_pinocchio.cpp)
   target_include_directories(bench_pinocchio SYSTEM PRIVATE ${RRR_CMEEL_PREFIX}/include)
   target_compile_definitions(bench_pinocchio PRIVATE BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30
-                             BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS BOOST_FUSION_INVOKE_MAX_ARITY=12)
+                             BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS BOOST_FUSION_INVOKE_MAX_ARITY=12
+                             RRR_URDF_FIXTURES="${PROJECT_SOURCE_DIR}/tests/urdf")
   target_compile_options(bench_pinocchio PRIVATE -include functional -Wno-deprecated-declarations)
-  target_link_libraries(bench_pinocchio PRIVATE rrr_core rrr_tools_common nlohmann_json::nlohmann_json)
+  target_link_libraries(bench_pinocchio PRIVATE rrr_core rrr_description rrr_tools_common nlohmann_json::nlohmann_json
+                        ${RRR_CMEEL_PREFIX}/lib/libpinocchio_parsers.so)
+  set_target_properties(bench_pinocchio PROPERTIES BUILD_RPATH "${RRR_CMEEL_PREFIX}/lib")
 endif()
