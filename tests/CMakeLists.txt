@@ -33,6 +33,13 @@ find_package(urdfdom CONFIG REQUIRED)  # imported targets are per folder; contro
 rrr_add_test(test_urdf_description description)
 target_link_libraries(test_urdf_description PRIVATE rrr_description urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
 target_compile_definitions(test_urdf_description PRIVATE RRR_URDF_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/urdf")
+# Against Pinocchio on the same URDFs (tools/bench/bench_pinocchio.cpp --check):
+# only where the pin wheel is in .venv (tools/CMakeLists.txt, RRR_PINOCCHIO_BENCH).
+# 1000 states take 0.05 s.
+if(TARGET bench_pinocchio)
+  add_test(NAME test_pinocchio_urdf COMMAND bench_pinocchio --check --states 1000)
+  set_tests_properties(test_pinocchio_urdf PROPERTIES LABELS "pinocchio" TIMEOUT 60)
+endif()
 
 rrr_add_test(test_rrr_model_cli cli)
 target_link_libraries(test_rrr_model_cli PRIVATE nlohmann_json::nlohmann_json)
