@@ -1,22 +1,26 @@
 // rrr_model: inspect the kinematic and dynamic models from the command line.
 // Prints JSON on stdout; bad arguments give one line on stderr and exit 2.
 //
-//   rrr_model fk       [--robot rrr|puma560] --q (n) [--params FILE]
-//   rrr_model jacobian [--robot rrr|puma560] --q (n) [--params FILE]
-//   rrr_model dynamics --q a,b,c --qd a,b,c --tau a,b,c [--params FILE]
-//   rrr_model dynamics --robot puma560 --q (6) --qd (6) --tau (6) [--no-motor-inertia]
-//   rrr_model simulate [--robot rrr|puma560] --q (n) --qd (n) (--tau (n) | --tau-file FILE) --duration T
+//   rrr_model fk       ARM --q (n)
+//   rrr_model jacobian ARM --q (n)
+//   rrr_model dynamics ARM --q (n) --qd (n) --tau (n) [--no-motor-inertia]
+//   rrr_model simulate ARM --q (n) --qd (n) (--tau (n) | --tau-file FILE) --duration T
 //                      [--dt 0.001] [--integrator cvode-adams|cvode-bdf|rk4]
-//                      [--params FILE | --no-motor-inertia] [--every N] [--rtol R] [--atol A]
+//                      [--no-motor-inertia] [--every N] [--rtol R] [--atol A]
 //                      [--flexible --stiffness (n) [--joint-damping (n)] [--motor-inertia (n)]
 //                       [--theta (n)] [--thetad (n)]]
 //                      [--friction none|smooth|stick_slip [--viscous (n)] [--coulomb (n) |
 //                       --coulomb-positive (n) --coulomb-negative (n)] [--static-ratio S] [--smooth-velocity V]]
-//                      (n = 3 for the RRR arm, 6 for the PUMA 560)
+//   ARM: [--robot rrr|puma560|ur5|panda] [--params FILE (the RRR only)]
+//        | --urdf FILE --base-link B --tip-link T | --dh FILE
+//        (n joints: 3 for the RRR arm, 6 for the PUMA 560 and the UR5, 7 for the Panda)
+// The RRR (the default) prints its closed form; every other arm is a chain
+// (make_arm_model of its RobotDescription) and prints the same JSON shape.
 //   rrr_model --help, rrr_model COMMAND --help
 //
 // Units: rad, rad/s, N m in; m, rad/s^2, J out.
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -32,14 +36,10 @@
 #include "cli_values.hpp"
 #include "core/flexible_joints.hpp"
 #include "core/plant.hpp"
-#include "core/puma560_arm.hpp"
 #include "core/rrr_arm_model.hpp"
-#include "core/puma560.hpp"
-#include "core/puma560_dynamics.hpp"
-#include "core/rigid_body/bias_terms.hpp"
-#include "core/rigid_body/forward_dynamics.hpp"
-#include "core/rigid_body/mass_matrix.hpp"
+#include "core/robot_description.hpp"
 #include "core/rrr_dynamics.hpp"
+#include "description/load_robot.hpp"
 #include "loop/parameters_json.hpp"
 
 namespace {
@@ -70,11 +70,9 @@ rrr::Vector3 vec3(const std::string& text, const std::string& flag) {
   return rrr::Vector3(v[0], v[1], v[2]);
 }
 
-rrr::Puma560Chain::JointVector puma_q(const std::string& text) {
-  const auto v = rrr::tools::parse_list(text, 6, "--q");
-  rrr::Puma560Chain::JointVector q;
-  for (int i = 0; i < 6; ++i) q[i] = v[i];
-  return q;
+rrr::JointVector joints(const std::string& text, int n, const std::string& flag) {
+  const auto v = rrr::tools::parse_list(text, n, flag);
+  return Eigen::Map<const rrr::JointVector>(v.data(), n);
 }
 
 rrr::RrrParameters load_params(const std::string& path) {
@@ -89,6 +87,7 @@ rrr::RrrParameters load_params(const std::string& path) {
 /// The flags of every command, as CLI11 fills them (text; parsed strictly after).
 struct Flags {
   std::string robot, q, qd, tau, params, tau_file, integrator = "cvode-adams";
+  std::string urdf, base_link, tip_link, dh;  // the arm from a file instead of --robot
   bool no_motor_inertia = false;
   bool flexible = false;  // Spong's elastic joints (flexible_joints.hpp)
   std::string stiffness, joint_damping, motor_inertia, theta, thetad;
@@ -100,18 +99,71 @@ struct Flags {
   double static_ratio = -1, smooth_velocity = -1;
 };
 
-// fk and jacobian: true for the RRR arm (the default), false for the PUMA 560.
-bool rrr_kinematics(const Flags& f) {
-  if (f.robot.empty() || f.robot == "rrr") return true;
-  if (f.robot != "puma560") throw UsageError("unknown robot '" + f.robot + "' (known: rrr, puma560)");
-  if (!f.params.empty()) throw UsageError("--params is for the RRR model; the PUMA 560 has fixed parameters");
-  return false;
+std::string known_robots() {
+  std::string known;
+  for (const std::string& n : rrr::shipped_robot_names()) known += (known.empty() ? "" : ", ") + n;
+  return known;
+}
+
+// The arm the flags name, as data (description/load_robot.hpp): a shipped
+// name (--robot, default rrr), a URDF chain (--urdf --base-link --tip-link)
+// or a modified-DH table in JSON (--dh). Exactly one source; a reader's
+// error becomes a usage error (exit 2) with the reader's message.
+rrr::RobotDescription description(const Flags& f) {
+  const int sources = !f.robot.empty() + !f.urdf.empty() + !f.dh.empty();
+  if (sources > 1) throw UsageError("--robot, --urdf and --dh each name the arm: give one");
+  if (f.urdf.empty() && (!f.base_link.empty() || !f.tip_link.empty())) {
+    throw UsageError("--base-link and --tip-link are for --urdf");
+  }
+  const bool rrr_arm = sources == 0 || f.robot == "rrr";
+  if (!f.params.empty() && !rrr_arm) {
+    throw UsageError("--params is for the RRR model; --robot " + (f.robot.empty() ? std::string("<file>") : f.robot) +
+                     " has its parameters in its description");
+  }
+  if (rrr_arm) {
+    if (f.no_motor_inertia) throw UsageError("--no-motor-inertia is for a chain (the RRR's closed form has no motors)");
+    return rrr::rrr_description(load_params(f.params));
+  }
+  rrr::RobotDescription d;
+  try {
+    if (!f.urdf.empty()) {
+      if (f.base_link.empty()) throw UsageError("--urdf needs --base-link (the chain's first link)");
+      if (f.tip_link.empty()) throw UsageError("--urdf needs --tip-link (the chain's last link)");
+      d = rrr::load_urdf_description(f.urdf, f.base_link, f.tip_link);
+    } else if (!f.dh.empty()) {
+      d = rrr::dh_description_from_json(rrr::read_json_file(f.dh), "--dh " + f.dh);
+    } else {
+      const auto names = rrr::shipped_robot_names();
+      if (std::find(names.begin(), names.end(), f.robot) == names.end()) {
+        throw UsageError("unknown robot '" + f.robot + "' (known: " + known_robots() + ")");
+      }
+      d = rrr::shipped_description(f.robot);
+    }
+  } catch (const rrr::ConfigError& e) {
+    throw UsageError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // With flexible joints the motors are B: their inertia leaves M.
+  d.motor_inertia = d.motor_inertia && !f.no_motor_inertia && !f.flexible;
+  return d;
+}
+
+std::unique_ptr<rrr::ArmModel> arm_model(const rrr::RobotDescription& d) {
+  try {
+    return rrr::make_arm_model(d);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
 }
 
 // The RRR's tool frame (rrr_arm_model.hpp): at the tip, R = Rz(q2) Rx(q3).
+// A chain: T = the tool pose, frames = the origins of frames {1}..{N}
+// (ArmModel::frame_origins without the base and the tool), m.
 json command_fk(const Flags& f) {
-  if (rrr_kinematics(f)) {
-    const rrr::RrrParameters p = load_params(f.params);
+  const rrr::RobotDescription d = description(f);
+  if (d.rrr_closed_form) {
+    const rrr::RrrParameters& p = *d.rrr_closed_form;
     const rrr::Vector3 q = vec3(f.q, "--q");
     const rrr::TipPose tip = rrr::RrrArmModel(p).tip_pose(q);
     rrr::Transform T = rrr::Transform::Identity();
@@ -120,19 +172,26 @@ json command_fk(const Flags& f) {
     json origins = json::array({vector_json(rrr::elbow_position(p, q)), vector_json(tip.position)});
     return {{"T", matrix_json(T)}, {"frames", origins}};
   }
-  const auto frames = rrr::puma560_chain().forward_kinematics(puma_q(f.q));
+  const auto arm = arm_model(d);
+  const rrr::JointVector q = joints(f.q, arm->dof(), "--q");
+  const rrr::TipPose tip = arm->tip_pose(q);
+  rrr::Transform T = rrr::Transform::Identity();
+  T.topLeftCorner<3, 3>() = tip.orientation.toRotationMatrix();
+  T.topRightCorner<3, 1>() = tip.position;
+  const rrr::FrameOrigins o = arm->frame_origins(q);
   json origins = json::array();
-  for (std::size_t i = 1; i < frames.size(); ++i) origins.push_back(vector_json(rrr::translation_of(frames[i])));
-  return {{"T", matrix_json(frames.back())}, {"frames", origins}};
+  for (int i = 1; i + 1 < o.count; ++i) origins.push_back(vector_json(o.p[i]));
+  return {{"T", matrix_json(T)}, {"frames", origins}};
 }
 
 // The RRR's geometric Jacobian in its own (absolute) angles: linear rows
 // d tip / dq from tip_jacobian (the arm moves in the x-y plane); angular
 // rows from R = Rz(q2) Rx(q3): w = qd2 z + qd3 Rz(q2) x, q1 turns no frame
-// of the tool.
+// of the tool. A chain: J_i = [z_i x (o_tool - o_i); z_i] (ArmModel::tool_jacobian).
 json command_jacobian(const Flags& f) {
-  if (rrr_kinematics(f)) {
-    const rrr::RrrParameters p = load_params(f.params);
+  const rrr::RobotDescription d = description(f);
+  if (d.rrr_closed_form) {
+    const rrr::RrrParameters& p = *d.rrr_closed_form;
     const rrr::Vector3 q = vec3(f.q, "--q");
     Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
     J.topRows<2>() = rrr::tip_jacobian(p, q);
@@ -141,38 +200,32 @@ json command_jacobian(const Flags& f) {
     J(4, 2) = std::sin(q[1]);
     return {{"J", matrix_json(J)}};
   }
-  return {{"J", matrix_json(rrr::puma560_chain().geometric_jacobian(puma_q(f.q)))}};
+  const auto arm = arm_model(d);
+  rrr::ToolJacobian J;
+  arm->tool_jacobian(joints(f.q, arm->dof(), "--q"), J);
+  return {{"J", matrix_json(J)}};
 }
 
-rrr::Puma560Model::JointVector vec6(const std::string& text, const std::string& flag) {
-  const auto v = rrr::tools::parse_list(text, 6, flag);
-  rrr::Puma560Model::JointVector out;
-  for (int i = 0; i < 6; ++i) out[i] = v[i];
-  return out;
-}
-
-// PUMA 560 rigid-body dynamics (core/rigid_body, Armstrong-Khatib-Burdick
-// parameters): tau = M qdd + c + g, so qdd = M^-1 (tau - c - g).
-json puma_dynamics(const Flags& f) {
-  if (!f.params.empty()) throw UsageError("--params is for the RRR model; the PUMA 560 has fixed parameters");
-  const auto model = rrr::puma560_model(!f.no_motor_inertia);
-  const auto q = vec6(f.q, "--q"), qd = vec6(f.qd, "--qd"), tau = vec6(f.tau, "--tau");
-  rrr::ChainData<6> data;
-  const rrr::Puma560Model::JointMatrix M = rrr::mass_matrix(model, data, q);
-  const rrr::Puma560Model::JointVector c = rrr::velocity_product_terms(model, data, q, qd);
-  const rrr::Puma560Model::JointVector g = rrr::gravity_terms(model, data, q);
-  const rrr::Puma560Model::JointVector qdd = rrr::forward_dynamics(model, data, q, qd, tau);
-  return {{"M", matrix_json(M)}, {"c", vector_json(c)}, {"g", vector_json(g)}, {"qdd", vector_json(qdd)}};
+// A chain's rigid-body dynamics: tau = M qdd + c + g, so qdd = M^-1 (tau - c - g);
+// c(q, qd) = ID(q, qd, 0) - g(q): Coriolis and centrifugal terms plus the
+// viscous friction B qd a description may give (zero for the PUMA 560).
+json chain_dynamics(const Flags& f, const rrr::RobotDescription& d) {
+  const auto arm = arm_model(d);
+  const int n = arm->dof();
+  const rrr::JointVector q = joints(f.q, n, "--q"), qd = joints(f.qd, n, "--qd"), tau = joints(f.tau, n, "--tau");
+  const rrr::JointVector g = arm->gravity_terms(q);
+  const rrr::JointVector c = arm->inverse_dynamics(q, qd, rrr::JointVector::Zero(n)) - g;
+  return {{"M", matrix_json(arm->mass_matrix(q))},
+          {"c", vector_json(c)},
+          {"g", vector_json(g)},
+          {"qdd", vector_json(arm->forward_dynamics(q, qd, tau))}};
 }
 
 json command_dynamics(const Flags& f) {
-  if (!f.robot.empty()) {
-    if (f.robot != "puma560" && f.robot != "rrr") throw UsageError("unknown robot '" + f.robot + "' (known: rrr, puma560)");
-    if (f.robot == "puma560") return puma_dynamics(f);
-  }
-  if (f.no_motor_inertia) throw UsageError("--no-motor-inertia is for --robot puma560");
+  const rrr::RobotDescription d = description(f);
+  if (!d.rrr_closed_form) return chain_dynamics(f, d);
   const rrr::Vector3 q = vec3(f.q, "--q"), qd = vec3(f.qd, "--qd"), tau = vec3(f.tau, "--tau");
-  const rrr::RrrParameters p = load_params(f.params);
+  const rrr::RrrParameters& p = *d.rrr_closed_form;
   return {{"M", matrix_json(rrr::mass_matrix(p, q))},
           {"V", vector_json(rrr::velocity_terms(p, q, qd))},
           {"K", vector_json(rrr::gravity_terms(p, q))},
@@ -180,11 +233,6 @@ json command_dynamics(const Flags& f) {
           {"qdd", vector_json(rrr::forward_dynamics(p, q, qd, tau))},
           {"kinetic", rrr::kinetic_energy(p, q, qd)},
           {"potential", rrr::potential_energy(p, q)}};
-}
-
-rrr::JointVector joints(const std::string& text, int n, const std::string& flag) {
-  const auto v = rrr::tools::parse_list(text, n, flag);
-  return Eigen::Map<const rrr::JointVector>(v.data(), n);
 }
 
 // Torque rows from a CSV file: n numbers per line (N m); blank lines and
@@ -225,9 +273,11 @@ json sample_json(const rrr::Plant& plant, const rrr::PlantOptions& o, long steps
   return out;
 }
 
-// --flexible and its parameters: Kj required, Dj zeros by default, B required
-// for the RRR and G^2 Jm for the PUMA 560 by default (taken out of M).
-rrr::PlantOptions plant_options(const Flags& f, int n) {
+// --flexible and its parameters: Kj required, Dj zeros by default, B by
+// default the description's reflected motor inertia G^2 Jm (taken out of M;
+// the PUMA 560's), required when it has none (the RRR, most URDFs).
+rrr::PlantOptions plant_options(const Flags& f, const rrr::RobotDescription& d) {
+  const int n = d.dof();
   rrr::PlantOptions o;
   const bool any = !f.stiffness.empty() || !f.joint_damping.empty() || !f.motor_inertia.empty() ||
                    !f.theta.empty() || !f.thetad.empty();
@@ -239,13 +289,16 @@ rrr::PlantOptions plant_options(const Flags& f, int n) {
   if (f.stiffness.empty()) throw UsageError("--flexible needs --stiffness (N m/rad, one per joint)");
   o.joints.stiffness = joints(f.stiffness, n, "--stiffness");
   o.joints.damping = f.joint_damping.empty() ? rrr::JointVector::Zero(n) : joints(f.joint_damping, n, "--joint-damping");
-  const bool puma = f.robot == "puma560";
+  rrr::JointVector reflected = rrr::JointVector::Zero(n);
+  for (int i = 0; i < n; ++i) reflected[i] = d.bodies[i].G * d.bodies[i].G * d.bodies[i].Jm;
   if (!f.motor_inertia.empty()) {
     o.joints.motor_inertia = joints(f.motor_inertia, n, "--motor-inertia");
-  } else if (puma) {
-    o.joints.motor_inertia = rrr::puma560_reflected_motor_inertia();
+  } else if (!d.rrr_closed_form && (reflected.array() > 0).all()) {
+    o.joints.motor_inertia = reflected;
   } else {
-    throw UsageError("--flexible needs --motor-inertia for the RRR arm (kg m^2, one per joint)");
+    throw UsageError("--flexible needs --motor-inertia for " +
+                     std::string(d.rrr_closed_form ? "the RRR arm" : "an arm without motor inertia Jm") +
+                     " (kg m^2, one per joint)");
   }
   if (auto err = rrr::validate(o.joints, n)) throw UsageError("--flexible: " + *err);
   return o;
@@ -284,27 +337,14 @@ void friction_options(const Flags& f, int n, rrr::JointFriction& out) {
   out = fr;
 }
 
-// The arm --robot names: the RRR arm (--params) or the PUMA 560 (--no-motor-inertia).
-std::unique_ptr<rrr::ArmModel> arm_model(const Flags& f) {
-  if (f.robot.empty() || f.robot == "rrr") {
-    if (f.no_motor_inertia) throw UsageError("--no-motor-inertia is for --robot puma560");
-    return std::make_unique<rrr::RrrArmModel>(load_params(f.params));
-  }
-  if (f.robot != "puma560") throw UsageError("unknown robot '" + f.robot + "' (known: rrr, puma560)");
-  if (!f.params.empty()) throw UsageError("--params is for the RRR model; the PUMA 560 has fixed parameters");
-  rrr::Puma560Options o;
-  // With flexible joints the motors are B: their inertia leaves M.
-  o.motor_inertia = !f.no_motor_inertia && !f.flexible;
-  return rrr::make_puma560_arm(o);
-}
-
 // Open-loop simulation with zero-order-hold torque; prints the final sample,
 // or every Nth sample (and the final one) as a list with --every N. Energy is
 // the model's kinetic plus potential energy (the PUMA's zero at the base).
 json command_simulate(const Flags& f) {
-  const std::unique_ptr<rrr::ArmModel> arm = arm_model(f);
+  const rrr::RobotDescription d = description(f);
+  const std::unique_ptr<rrr::ArmModel> arm = arm_model(d);
   const int n = arm->dof();
-  rrr::PlantOptions options = plant_options(f, n);
+  rrr::PlantOptions options = plant_options(f, d);
   friction_options(f, n, options.friction);
   rrr::PlantState x0(joints(f.q, n, "--q"), joints(f.qd, n, "--qd"));
   // The motors start where the links are unless given.
@@ -421,29 +461,39 @@ int main(int argc, char** argv) {
   Flags f;
   auto* fk = app.add_subcommand("fk",
                                 "forward kinematics -> {\"T\": 4x4 tool pose, m, \"frames\": origins, m (RRR: elbow, "
-                                "tip; PUMA 560: frames 1..6)}");
+                                "tip; a chain: frames 1..N)}");
   auto* jac = app.add_subcommand("jacobian",
                                  "geometric Jacobian of the tool frame -> {\"J\": 6xn, linear rows (m/rad) then "
                                  "angular}");
   for (auto* c : {fk, jac}) {
-    c->add_option("--robot", f.robot, "rrr (default) or puma560 (then --q takes 6 values)");
     c->add_option("--q", f.q, "joint angles, rad, one per joint (RRR: q2 absolute)")->required();
-    c->add_option("--params", f.params, kParamsHelp);
   }
   auto* dyn = app.add_subcommand("dynamics",
                                  "dynamics at one state: RRR (default) -> {M, V, K, F, qdd, kinetic, potential}; "
-                                 "--robot puma560 -> {M, c, g, qdd}");
-  dyn->add_option("--robot", f.robot, "rrr (default) or puma560 (then --q, --qd, --tau take 6 values)");
-  dyn->add_flag("--no-motor-inertia", f.no_motor_inertia, "PUMA 560: leave the reflected motor inertia G^2 Jm out of M");
+                                 "any chain (--robot puma560|ur5|panda, --urdf, --dh) -> {M, c, g, qdd}");
   auto* sim = app.add_subcommand("simulate",
-                                 "open-loop simulation, zero-order-hold torque, RRR (default) or --robot puma560 -> "
+                                 "open-loop simulation, zero-order-hold torque, of the RRR (default) or any chain -> "
                                  "{t, q, qd, energy, ...}");
-  sim->add_option("--robot", f.robot, "rrr (default) or puma560 (then --q, --qd, --tau take 6 values)");
-  sim->add_flag("--no-motor-inertia", f.no_motor_inertia, "PUMA 560: leave the reflected motor inertia G^2 Jm out of M");
+  const std::string robot_help = "a shipped arm: " + known_robots() +
+                                 " (default rrr); --q etc. then take one value per joint (6 for puma560 and ur5, 7 "
+                                 "for panda)";
+  for (auto* c : {fk, jac, dyn, sim}) {
+    c->add_option("--robot", f.robot, robot_help);
+    c->add_option("--urdf", f.urdf, "the arm from a URDF file: the chain from --base-link to --tip-link");
+    c->add_option("--base-link", f.base_link, "with --urdf: the chain's base link (its frame is the base frame)");
+    c->add_option("--tip-link", f.tip_link, "with --urdf: the chain's tip link (its frame is the tool frame)");
+    c->add_option("--dh", f.dh,
+                  "the arm from a JSON file {\"dh\": [{alpha, a, d, offset}...], \"links\": [{m, r, I}...]} "
+                  "(modified DH; see controller/description/README.md)");
+    c->add_option("--params", f.params, kParamsHelp);
+  }
+  for (auto* c : {dyn, sim}) {
+    c->add_flag("--no-motor-inertia", f.no_motor_inertia,
+                "a chain: leave the reflected motor inertia G^2 Jm out of M (the PUMA 560's; URDFs have none)");
+  }
   for (auto* c : {dyn, sim}) {
     c->add_option("--q", f.q, "joint angles, rad, one per joint (RRR: q2 absolute)")->required();
     c->add_option("--qd", f.qd, "joint rates, rad/s, one per joint")->required();
-    c->add_option("--params", f.params, kParamsHelp);
   }
   dyn->add_option("--tau", f.tau, "joint torques, N m")->required();
   auto* torque = sim->add_option_group("torque", "exactly one of --tau or --tau-file");
@@ -462,7 +512,8 @@ int main(int argc, char** argv) {
   sim->add_option("--stiffness", f.stiffness, "Kj, N m/rad, one per joint (with --flexible)");
   sim->add_option("--joint-damping", f.joint_damping, "Dj, N m s/rad, one per joint (default 0)");
   sim->add_option("--motor-inertia", f.motor_inertia,
-                  "B, kg m^2, one per joint (RRR: required; PUMA 560: default G^2 Jm, taken out of M)");
+                  "B, kg m^2, one per joint (default the description's G^2 Jm, taken out of M, e.g. the PUMA 560's; "
+                  "required without it, e.g. the RRR and URDF arms)");
   sim->add_option("--theta", f.theta, "initial motor angles, rad (default: --q)");
   sim->add_option("--thetad", f.thetad, "initial motor rates, rad/s (default: --qd)");
   sim->add_option("--friction", f.friction,
