@@ -35,7 +35,7 @@ target_link_libraries(test_urdf_description PRIVATE rrr_description urdfdom::urd
 target_compile_definitions(test_urdf_description PRIVATE RRR_URDF_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/urdf")
 
 rrr_add_test(test_rrr_model_cli cli)
-target_link_libraries(test_rrr_model_cli PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(test_rrr_model_cli PRIVATE rrr_description nlohmann_json::nlohmann_json)  # example_robot_data_dir()
 target_compile_definitions(test_rrr_model_cli PRIVATE
   RRR_MODEL_EXE="$<TARGET_FILE:rrr_model>"
   RRR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")

@@ -10,10 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <Eigen/Core>
 
+#include "description/load_robot.hpp"
 #include "run_command.hpp"
 #include "two_mass.hpp"
 #include <sstream>
 #include <string>
+#include <tuple>
 
 using nlohmann::json;
 using namespace rrr;
@@ -252,7 +254,7 @@ TEST_CASE("rrr_model names the rule a bad --every breaks, says --params takes a 
     CHECK(help.exit_code == 0);
     CHECK(help.out.find("path to a JSON file of RRR parameters") != std::string::npos);
   }
-  check_usage_error("fk --robot kuka --q 0,0,0", "unknown robot 'kuka' (known: rrr, puma560)");
+  check_usage_error("fk --robot kuka --q 0,0,0", "unknown robot 'kuka' (known: rrr, puma560, ur5, panda)");
   check_usage_error("fk --q 0,0", "--q expects 3");
   check_usage_error("jacobian --robot puma560 --q 0,0,0,0,0,0 --params x.json", "--params is for the RRR");
 }
@@ -455,4 +457,187 @@ TEST_CASE("simulate with stick-slip friction reports the stop of a sliding joint
   const Run bad = run_model("simulate --q 0,0,0 --qd 0,0,0 --tau 0,0,0 --duration 1 --friction smooth --coulomb 1,-1,1");
   CHECK(bad.exit_code == 2);
   CHECK(bad.err.find("coulomb_positive[1]") != std::string::npos);
+}
+
+// --- any arm as data: the shipped UR5 and Panda, a URDF file ------------------
+
+namespace {
+
+// example-robot-data's UR5 (controller/description/src/shipped_robots.cpp:
+// base_link -> tool0); without the wheel installed these tests fail.
+std::string ur5_urdf_args() {
+  const std::string dir = rrr::example_robot_data_dir();
+  REQUIRE(!dir.empty());
+  return "--urdf " + dir + "/ur_description/urdf/ur5_robot.urdf --base-link base_link --tip-link tool0";
+}
+
+json run_json(const std::string& args) {
+  const Run r = run_model(args);
+  INFO(args << "\nstderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  return json::parse(r.out);
+}
+
+Eigen::MatrixXd matrix_of(const json& rows) {
+  Eigen::MatrixXd m(rows.size(), rows[0].size());
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) m(r, c) = rows[r][c].get<double>();
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("rrr_model fk of the UR5 at q = 0 puts tool0 where the URDF's joint origins add up to", "[cli]") {
+  // By hand from ur5_robot.urdf at q = 0, in base_link's frame (Ry(pi/2)
+  // maps a child's z onto the base x and its x onto -z; Ry(pi) maps z onto -z):
+  //   shoulder_pan  xyz (0, 0, 0.089159)                -> (0, 0, 0.089159)
+  //   shoulder_lift xyz (0, 0.13585, 0), rpy (0, pi/2, 0) -> (0, 0.13585, 0.089159), R = Ry(pi/2)
+  //   elbow         xyz (0, -0.1197, 0.425): z -> +x    -> (0.425, 0.01615, 0.089159)
+  //   wrist_1       xyz (0, 0, 0.39225), rpy (0, pi/2, 0) -> (0.81725, 0.01615, 0.089159), R = Ry(pi)
+  //   wrist_2       xyz (0, 0.093, 0)                   -> (0.81725, 0.10915, 0.089159)
+  //   wrist_3       xyz (0, 0, 0.09465): z -> -z        -> (0.81725, 0.10915, -0.005491)
+  //   tool0 (fixed) xyz (0, 0.0823, 0), rpy (-pi/2, 0, 0) -> (0.81725, 0.19145, -0.005491),
+  //   R = Ry(pi) Rx(-pi/2) = [-1 0 0; 0 0 1; 0 1 0].
+  // The URDF writes pi/2 as 1.57079632679 (4.9e-12 short): measured worst
+  // error 4.0e-12 m (tool z) and 9.8e-12 (R); bound 1e-10, 10x margin.
+  const double p[3] = {0.81725, 0.19145, -0.005491};
+  const double R[3][3] = {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}};
+  const double frames[6][3] = {{0, 0, 0.089159},          {0, 0.13585, 0.089159},      {0.425, 0.01615, 0.089159},
+                               {0.81725, 0.01615, 0.089159}, {0.81725, 0.10915, 0.089159}, {0.81725, 0.10915, -0.005491}};
+  for (const std::string& arm : {std::string("--robot ur5"), ur5_urdf_args()}) {
+    INFO(arm);
+    const json j = run_json("fk " + arm + " --q 0,0,0,0,0,0");
+    for (int row = 0; row < 3; ++row) {
+      CHECK(j["T"][row][3].get<double>() == Approx(p[row]).margin(1e-10));
+      for (int col = 0; col < 3; ++col) CHECK(j["T"][row][col].get<double>() == Approx(R[row][col]).margin(1e-10));
+    }
+    REQUIRE(j["frames"].size() == 6);
+    for (int i = 0; i < 6; ++i)
+      for (int k = 0; k < 3; ++k) CHECK(j["frames"][i][k].get<double>() == Approx(frames[i][k]).margin(1e-10));
+  }
+}
+
+TEST_CASE("rrr_model dynamics of the UR5: M symmetric, the same by --robot ur5 and by --urdf, tau = M qdd + c + g",
+          "[cli]") {
+  const std::string state =
+      " --q 0.3,-1.1,0.8,-0.4,1.2,0.5 --qd 0.2,-0.5,0.7,-0.3,0.4,-0.6 --tau 1,-20,5,-0.4,0.5,-0.06";
+  const json by_name = run_json("dynamics --robot ur5" + state);
+  const json by_file = run_json("dynamics " + ur5_urdf_args() + state);
+  CHECK(by_name == by_file);  // the same description, read the same way: bit for bit
+  const Eigen::MatrixXd M = matrix_of(by_name["M"]);
+  REQUIRE(M.rows() == 6);
+  REQUIRE(M.cols() == 6);
+  CHECK((M - M.transpose()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(Eigen::LLT<Eigen::MatrixXd>(M).info() == Eigen::Success);
+  const double tau[6] = {1, -20, 5, -0.4, 0.5, -0.06};
+  for (int i = 0; i < 6; ++i) {
+    double sum = by_name["c"][i].get<double>() + by_name["g"][i].get<double>();
+    for (int k = 0; k < 6; ++k) sum += M(i, k) * by_name["qdd"][k].get<double>();
+    CHECK(sum == Approx(tau[i]).margin(1e-9));
+  }
+  // At rest c = 0, and g is what holds the arm: tau = g gives qdd = 0
+  // (g printed to 17 digits: measured qdd = 0 exactly here; bound 1e-9 rad/s^2 for other
+  // round-off).
+  const std::string q = " --q 0.3,-1.1,0.8,-0.4,1.2,0.5 --qd 0,0,0,0,0,0";
+  const json rest = run_json("dynamics --robot ur5" + q + " --tau 0,0,0,0,0,0");
+  std::ostringstream g;
+  g.precision(17);
+  for (int i = 0; i < 6; ++i) {
+    CHECK(rest["c"][i].get<double>() == 0.0);
+    g << (i ? "," : "") << rest["g"][i].get<double>();
+  }
+  const json held = run_json("dynamics --robot ur5" + q + " --tau " + g.str());
+  for (int i = 0; i < 6; ++i) CHECK(held["qdd"][i].get<double>() == Approx(0.0).margin(1e-9));
+}
+
+TEST_CASE("rrr_model jacobian of the UR5 and the Panda matches central differences of their fk", "[cli]") {
+  // As for the RRR: h = 1e-6, error about h^2 + 1e-16 / h, so 1e-8.
+  const double h = 1e-6;
+  for (const auto& [robot, n] : {std::pair<std::string, int>{"ur5", 6}, {"panda", 7}}) {
+    const double q0[7] = {0.3, -0.7, 1.1, -1.6, 0.4, 1.2, -0.5};
+    auto args = [&](const double* x) {
+      std::ostringstream a;
+      a.precision(17);
+      a << "--robot " << robot << " --q ";
+      for (int i = 0; i < n; ++i) a << (i ? "," : "") << x[i];
+      return a.str();
+    };
+    auto fk = [&](const double* x) { return matrix_of(run_json("fk " + args(x))["T"]); };
+    const Eigen::MatrixXd J = matrix_of(run_json("jacobian " + args(q0))["J"]);
+    REQUIRE(J.rows() == 6);
+    REQUIRE(J.cols() == n);
+    const Eigen::Matrix3d R = fk(q0).topLeftCorner<3, 3>();
+    for (int i = 0; i < n; ++i) {
+      double qp[7], qm[7];
+      std::copy(q0, q0 + 7, qp);
+      std::copy(q0, q0 + 7, qm);
+      qp[i] += h;
+      qm[i] -= h;
+      const Eigen::MatrixXd Tp = fk(qp), Tm = fk(qm);
+      const Eigen::Vector3d dp = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * h);
+      const Eigen::Matrix3d W = (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * h) * R.transpose();
+      const Eigen::Vector3d w(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
+      for (int row = 0; row < 3; ++row) {
+        INFO(robot << " column " << i << ", row " << row);
+        CHECK(J(row, i) == Approx(dp[row]).margin(1e-8));
+        CHECK(J(3 + row, i) == Approx(w[row] / 2).margin(1e-8));
+      }
+    }
+  }
+}
+
+TEST_CASE("rrr_model simulate of the UR5 and the Panda: free fall keeps T + U, less what the joint damping took",
+          "[cli][simulate]") {
+  // From rest under gravity alone. ur5_robot.urdf has damping 0: T + U stays
+  // constant. panda.urdf gives <dynamics damping="0.003"> (N m s/rad) on each
+  // joint: the energy balance is E(0) - E(t) = int sum_i B qd_i^2 dt, the
+  // integral by the trapezoid rule over the 1 ms samples.
+  for (const auto& [robot, n, B] : {std::tuple<std::string, int, double>{"ur5", 6, 0.0}, {"panda", 7, 0.003}}) {
+    INFO(robot);
+    const std::string q0 = robot == "ur5" ? "0.3,-1.1,0.8,-0.4,1.2,0.5" : "0,-0.5,0,-2,0,1.5,0.8";
+    std::string zeros;
+    for (int i = 0; i < n; ++i) zeros += i ? ",0" : "0";
+    const json j = run_json("simulate --robot " + robot + " --q " + q0 + " --qd " + zeros + " --tau " + zeros +
+                            " --duration 0.5 --every 1");
+    REQUIRE(j.size() == 501);
+    REQUIRE(j[500]["q"].size() == static_cast<std::size_t>(n));
+    CHECK(std::abs(j[500]["q"][1].get<double>() - j[0]["q"][1].get<double>()) > 0.05);  // the shoulder fell
+    auto power = [&](const json& s) {
+      double p = 0;
+      for (int i = 0; i < n; ++i) p += B * s["qd"][i].get<double>() * s["qd"][i].get<double>();
+      return p;
+    };
+    double dissipated = 0, worst = 0;
+    for (std::size_t k = 1; k < j.size(); ++k) {
+      dissipated += 0.5 * (power(j[k - 1]) + power(j[k])) * 1e-3;
+      const double balance = j[k]["energy"].get<double>() + dissipated - j[0]["energy"].get<double>();
+      worst = std::max(worst, std::abs(balance));
+    }
+    if (robot == "panda") CHECK(dissipated > 0.1);  // the damping matters here (J)
+    WARN(robot << ": dissipated " << dissipated << " J, worst energy balance " << worst << " J");
+    CHECK(worst < 1e-4);  // measured 2.3e-8 J (UR5), 5.1e-6 J (Panda: trapezoid and CVODE error); 20x margin
+  }
+}
+
+TEST_CASE("rrr_model names a missing URDF, an unknown link and a misused flag, exit 2", "[cli]") {
+  const std::string dir = rrr::example_robot_data_dir();
+  REQUIRE(!dir.empty());
+  const std::string urdf = dir + "/ur_description/urdf/ur5_robot.urdf";
+  check_usage_error("fk --urdf /nonexistent/arm.urdf --base-link base_link --tip-link tool0 --q 0,0,0,0,0,0",
+                    "/nonexistent/arm.urdf");
+  check_usage_error("fk --urdf " + urdf + " --base-link base_link --tip-link no_such_link --q 0,0,0,0,0,0",
+                    "\"no_such_link\" is not a link");
+  check_usage_error("dynamics --urdf " + urdf + " --base-link nowhere --tip-link tool0 --q 0 --qd 0 --tau 0",
+                    "\"nowhere\"");
+  check_usage_error("fk --urdf " + urdf + " --tip-link tool0 --q 0,0,0,0,0,0", "--urdf needs --base-link");
+  check_usage_error("fk --robot ur5 --tip-link tool0 --q 0,0,0,0,0,0", "--base-link and --tip-link are for --urdf");
+  check_usage_error("fk --robot ur5 --urdf " + urdf + " --base-link base_link --tip-link tool0 --q 0,0,0,0,0,0",
+                    "give one");
+  check_usage_error("fk --robot ur5 --q 0,0,0", "--q expects 6");
+  check_usage_error("fk --robot panda --q 0,0,0,0,0,0", "--q expects 7");
+  check_usage_error("dynamics --robot ur5 --q 0,0,0,0,0,0 --qd 0,0,0,0,0,0 --tau 0,0,0,0,0,0 --params x.json",
+                    "--params is for the RRR");
+  check_usage_error("simulate --robot ur5 --q 0,0,0,0,0,0 --qd 0,0,0,0,0,0 --tau 0,0,0,0,0,0 --duration 1 --flexible "
+                    "--stiffness 1,1,1,1,1,1",
+                    "--flexible needs --motor-inertia");
 }
