@@ -641,3 +641,27 @@ TEST_CASE("rrr_model names a missing URDF, an unknown link and a misused flag, e
                     "--stiffness 1,1,1,1,1,1",
                     "--flexible needs --motor-inertia");
 }
+
+TEST_CASE("rrr_model --dh: a two-link planar table puts the tool at L (cos q1, sin q1)", "[cli]") {
+  // Craig's modified DH: row 2's a = 0.5 m along x1 places frame {2} (the
+  // tool) at 0.5 (cos q1, sin q1, 0) whatever q2; at q1 = 30 deg:
+  // (0.4330127018922193, 0.25, 0), R = Rz(q1 + q2) = Rz(90 deg) at q2 = 60 deg.
+  {
+    std::ofstream f("planar_dh.json");
+    f << R"({"dh": [{"alpha": 0, "a": 0, "d": 0}, {"alpha": 0, "a": 0.5, "d": 0}],
+             "links": [{"m": 1, "r": [0.25, 0, 0], "I": [[0.01, 0, 0], [0, 0.01, 0], [0, 0, 0.01]]},
+                       {"m": 1, "r": [0.1, 0, 0], "I": [[0.01, 0, 0], [0, 0.01, 0], [0, 0, 0.01]]}]})";
+  }
+  const json j = run_json("fk --dh planar_dh.json --q 0.5235987755982988,1.0471975511965976");
+  const double T[3][4] = {{0, -1, 0, 0.4330127018922193}, {1, 0, 0, 0.25}, {0, 0, 1, 0}};
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 4; ++col) CHECK(j["T"][row][col].get<double>() == Approx(T[row][col]).margin(1e-15));
+  REQUIRE(j["frames"].size() == 2);
+  CHECK(j["frames"][1][0].get<double>() == Approx(0.4330127018922193).margin(1e-15));
+  {
+    std::ofstream f("bad_dh.json");
+    f << R"({"dh": [{"alpha": 0, "a": 0}], "links": [{"m": 1, "r": [0, 0, 0], "I": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}]})";
+  }
+  check_usage_error("fk --dh bad_dh.json --q 0", "--dh bad_dh.json.dh[0].d");
+  check_usage_error("fk --dh /nonexistent/arm.json --q 0", "/nonexistent/arm.json");
+}
