@@ -117,8 +117,9 @@ rrr::RobotDescription description(const Flags& f) {
   }
   const bool rrr_arm = sources == 0 || f.robot == "rrr";
   if (!f.params.empty() && !rrr_arm) {
-    throw UsageError("--params is for the RRR model; --robot " + (f.robot.empty() ? std::string("<file>") : f.robot) +
-                     " has its parameters in its description");
+    throw UsageError("--params is for the RRR model; a chain (" +
+                     (f.robot.empty() ? std::string(f.urdf.empty() ? "--dh" : "--urdf") : "--robot " + f.robot) +
+                     ") has its parameters in its description");
   }
   if (rrr_arm) {
     if (f.no_motor_inertia) throw UsageError("--no-motor-inertia is for a chain (the RRR's closed form has no motors)");
