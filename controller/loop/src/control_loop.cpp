@@ -45,23 +45,9 @@ bool all_finite(const PlantState& x) noexcept {
   return x.q.allFinite() && x.qd.allFinite() && x.theta.allFinite() && x.thetad.allFinite();
 }
 
-// dst[i] = src[i] for i < n <= kMaxJoints, as straight-line moves: a loop
-// (or an Eigen assignment) of a few doubles with a run-time count becomes one
-// or two calls to memcpy, which cost more than the copy (perf: 7 % of the
-// RRR's tick in fill_motion alone).
-void copy_n(double* dst, const double* src, Eigen::Index n) noexcept {
-  static_assert(kMaxJoints <= 7, "copy_n: add the cases for more joints");
-  switch (n) {
-    case 7: dst[6] = src[6]; [[fallthrough]];
-    case 6: dst[5] = src[5]; [[fallthrough]];
-    case 5: dst[4] = src[4]; [[fallthrough]];
-    case 4: dst[3] = src[3]; [[fallthrough]];
-    case 3: dst[2] = src[2]; [[fallthrough]];
-    case 2: dst[1] = src[1]; [[fallthrough]];
-    case 1: dst[0] = src[0]; [[fallthrough]];
-    default: break;
-  }
-}
+// dst[i] = src[i] for i < n, without memcpy (copy_joints, joint_vector.hpp;
+// perf: the memcpy calls were 7 % of the RRR's tick in fill_motion alone).
+void copy_n(double* dst, const double* src, Eigen::Index n) noexcept { copy_joints(dst, src, static_cast<int>(n)); }
 
 void copy_joints(double* dst, const JointVector& v) noexcept { copy_n(dst, v.data(), v.size()); }
 
