@@ -547,3 +547,19 @@ TEST_CASE("the robot key: a shipped name, or an object read by the description r
   CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "puma560", "controller": {"model": {"payload_kg": 1, "m3": 2}}})", "t"),
                     Catch::StartsWith("controller.model.m3: unknown key"));
 }
+
+TEST_CASE("without plant.initial_q a joint whose range leaves 0 out starts at the middle of its range, and says so",
+          "[control][config]") {
+  // The Panda's joint 4 is limited to [-3.0718, -0.0698] rad in panda.urdf:
+  // q = 0 is outside, so the arm starts there at -1.5708 rad; the others at 0.
+  const LoopConfig c = parse_loop_config(R"({"robot": "panda", "loop": {"duration_s": 0.1}})", "panda test");
+  REQUIRE(c.dof() == 7);
+  CHECK(c.initial.q[3] == Approx(-1.5708).epsilon(1e-12));
+  for (int i : {0, 1, 2, 4, 5, 6}) CHECK(c.initial.q[i] == 0.0);
+  bool noted = false;
+  for (const std::string& n : c.notes) noted = noted || n.find("joint 4 (\"panda_joint4\") starts at -1.5708") != std::string::npos;
+  CHECK(noted);
+  // Given explicitly, the start is the configuration's (and outside its range, an error).
+  CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "panda", "plant": {"initial_q": [0, 0, 0, 0, 0, 0, 0]}})", "t"),
+                    Catch::Contains("plant.initial_q[3]"));
+}

@@ -417,6 +417,23 @@ void validate_loop_config(const LoopConfig& c) {
   }
 }
 
+namespace {
+// Without plant.initial_q the arm starts at q = 0, except a joint whose range
+// leaves 0 out (the Panda's joint 4, [-3.07, -0.07] rad): it starts at the
+// middle of its range (or at its one finite limit), and the summary says so.
+void start_within_limits(LoopConfig& c) {
+  for (int i = 0; i < c.dof(); ++i) {
+    const double lo = c.limits.q_min[i], hi = c.limits.q_max[i];
+    if (lo <= 0.0 && 0.0 <= hi) continue;
+    const double q = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo : hi);
+    c.initial.q[i] = q;
+    c.notes.push_back("plant.initial_q not given: joint " + std::to_string(i + 1) + " (\"" + c.robot.joints[i].name +
+                      "\") starts at " + fmt(q) + " rad, inside its limits [" + fmt(lo) + ", " + fmt(hi) +
+                      "] rad, which leave 0 out");
+  }
+}
+}  // namespace
+
 LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin, const std::string& base_dir) {
   json root;
   try {
@@ -453,6 +470,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
     const json* controller_json = nullptr;
     std::string options_key;  // "plant.model" or "plant.puma560", when given
     bool plant_motor_inertia_given = false;
+    bool initial_q_given = false;
     if (const json* j = top.take("plant")) {
       Section s(*j, "plant");
       if (const json* p = s.take("parameters")) {
@@ -473,6 +491,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         c.plant_model_options = model_options_from_json(*p, options_key, c.plant_model_options);
         plant_motor_inertia_given = p->contains("motor_inertia");
       }
+      initial_q_given = s.has("initial_q");
       s.joints("initial_q", c.initial.q, n, -kBig, kBig);
       s.joints("initial_qd", c.initial.qd, n, -kBig, kBig);
       if (const json* f = s.take("friction")) c.plant_options.friction = friction_from_json(*f, c);
@@ -544,6 +563,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       s.joints("q_max", c.limits.q_max, n, -kBig, kBig);
       s.joints("qd_max", c.limits.qd_max, n, 0.0, 1e6, true);
     }
+    if (!initial_q_given) start_within_limits(c);  // before the trajectory: its IK seeds at c.initial.q
     if (const json* j = top.take("trajectory")) read_trajectory(*j, c);
     if (c.trajectory.empty()) {
       c.notes.push_back("no trajectory: the arm only holds its initial pose (until a trajectory command arrives)");
