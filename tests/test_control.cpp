@@ -377,8 +377,14 @@ TEST_CASE("a payload in plant.model is carried by the last link: the held arm's 
   c.trajectory.clear();
   c.duration_s = 0.05;
   c.controller = ControllerType::kPdGravity;
+  // A tool frame turned and offset from frame {7} (as a URDF's tool0 is), so
+  // that the payload's tool-frame position must be carried into {7}.
+  RobotDescription tooled = test::seven_joint_arm();
+  tooled.tool = homogeneous(Eigen::AngleAxisd(0.9, Vector3(1, 1, 0).normalized()).toRotationMatrix(),
+                            Vector3(0.05, 0.0, 0.12));
+  c.robot.tool = c.controller_robot.tool = tooled.tool;
   const double mp = 1.5;
-  const Vector3 r_tool(0.02, -0.01, 0.1);  // in the tool frame (here frame {7}), m
+  const Vector3 r_tool(0.02, -0.01, 0.1);  // in the tool frame, m
   c.controller_model_options.payload_kg = mp;
   c.controller_model_options.payload_com_m = r_tool;
   c.plant_model_options = c.controller_model_options;
@@ -386,7 +392,7 @@ TEST_CASE("a payload in plant.model is carried by the last link: the held arm's 
   c.plant_model_options.payload_kg = c.controller_model_options.payload_kg = 0.0;
   const LoopResult bare = test::run_loop(c);
   REQUIRE(loaded.reason == StopReason::kCompleted);
-  const std::unique_ptr<ArmModel> arm = make_arm_model(test::seven_joint_arm());
+  const std::unique_ptr<ArmModel> arm = make_arm_model(tooled);
   const JointVector q = c.initial.q;
   JointVector expected(7);
   const double h = 1e-6;
