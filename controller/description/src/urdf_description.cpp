@@ -81,14 +81,16 @@ std::string inertial_problem(const urdf::Inertial& in) {
   Matrix3 I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!I.allFinite()) return "inertia must be finite";
-  const double scale = std::max(1.0, I.cwiseAbs().maxCoeff());
-  const double tol = 1e-12 * scale;  // as core's validate()
+  // Tolerances relative to the trace, as core's validate(): CAD exports
+  // round their inertias, and a rounding is not an impossible body.
+  const double tol = 1e-9 * std::max(I.trace(), 1e-300);
   const Vector3 l = Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
   if (l.minCoeff() < -tol) {
     return "inertia is not positive semi-definite (principal moments " + num(l[0]) + ", " + num(l[1]) + ", " +
            num(l[2]) + " kg m^2)";
   }
-  for (int a = 0; a < 3; ++a) {
+  // The triangle inequality is asked of links with mass only (as core's validate()).
+  for (int a = 0; in.mass > 0 && a < 3; ++a) {
     if (l[a] > l[(a + 1) % 3] + l[(a + 2) % 3] + tol) {
       return "inertia is not physical: principal moment " + num(l[a]) + " kg m^2 exceeds the sum of the other two";
     }
@@ -127,6 +129,8 @@ DhLinkInertia to_body(const Lump& l) {
     // Parallel-axis theorem back from the origin to the centre of mass.
     b.I = l.J - l.m * (b.r.squaredNorm() * Matrix3::Identity() - b.r * b.r.transpose());
     b.I = 0.5 * (b.I + b.I.transpose());
+  } else {
+    b.I = 0.5 * (l.J + l.J.transpose());  // massless: the same about every point
   }
   return b;
 }
@@ -247,6 +251,14 @@ RobotDescription load_urdf_description(const std::string& path, const std::strin
           jd.q_min = j.limits->lower;
           jd.q_max = j.limits->upper;
         }
+        // 0 (or absent) means none given; a negative or NaN limit is an error.
+        for (const auto& [what, v] : {std::pair<const char*, double>{"velocity", j.limits->velocity},
+                                      {"effort", j.limits->effort}}) {
+          if (!(v >= 0) || !std::isfinite(v)) {
+            throw std::invalid_argument(path + ": joint \"" + j.name + "\": " + what + " limit must be finite and >= 0 (got " +
+                                        num(v) + ")");
+          }
+        }
         jd.qd_max = j.limits->velocity > 0 ? j.limits->velocity : kInf;
         jd.tau_max = j.limits->effort > 0 ? j.limits->effort : kInf;
       }
@@ -257,7 +269,7 @@ RobotDescription load_urdf_description(const std::string& path, const std::strin
       stack.push_back({child, i, homogeneous(A.transpose(), Vector3::Zero())});
     }
   }
-  if (!tip_seen) throw std::logic_error("urdf: tip not reached");
+  if (!tip_seen) throw std::invalid_argument(path + ": the tip link \"" + tip_link + "\" was not reached from \"" + base_link + "\"");
   for (int i = 0; i < moving; ++i) {
     const double B = d.bodies[i].B;
     d.bodies[i] = to_body(lumps[i + 1]);
