@@ -36,7 +36,8 @@ std::optional<std::string> body_problem(const DhLinkInertia& b) {
   // (a rigid body's triangle inequality), to a rounding tolerance.
   const Eigen::SelfAdjointEigenSolver<Matrix3> eig(0.5 * (b.I + b.I.transpose()));
   const Vector3 l = eig.eigenvalues();
-  const double tol = 1e-12 * scale;
+  // Relative to the trace: CAD exports round their inertias.
+  const double tol = 1e-9 * std::max(b.I.trace(), 1e-300);
   if (l.minCoeff() < -tol) {
     return "inertia about the centre of mass is not positive semi-definite (principal moments " + num(l[0]) + ", " +
            num(l[1]) + ", " + num(l[2]) + " kg m^2)";
@@ -80,6 +81,13 @@ std::optional<std::string> validate(const RobotDescription& d) {
   }
   if (!d.gravity.allFinite()) return std::string("gravity must be finite");
   if (!d.tool.allFinite()) return std::string("the tool transform must be finite");
+  {
+    const Matrix3 R = d.tool.topLeftCorner<3, 3>();
+    if ((R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || R.determinant() < 0 ||
+        d.tool.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+      return std::string("the tool transform is not a rigid transform (proper rotation, last row 0 0 0 1)");
+    }
+  }
   for (int i = 0; i < n; ++i) {
     const JointDescription& j = d.joints[i];
     const JointPlacement& x = j.placement;
