@@ -415,6 +415,15 @@ void validate_loop_config(const LoopConfig& c) {
   if (c.realtime.spin_margin_us * 1e-6 >= c.period_s()) {
     throw ConfigError("loop.realtime.spin_margin_us: must be shorter than the period");
   }
+  // The models the loop will build, once here: a model that cannot be made
+  // (M singular once plant.flexible takes the motors' G^2 Jm out of it) is a
+  // configuration error, not an exception at start-up.
+  try {
+    (void)c.plant_model();
+    (void)c.controller_arm_model();
+  } catch (const std::invalid_argument& e) {
+    throw robot_error(std::string("the models cannot be built: ") + e.what());
+  }
 }
 
 namespace {
@@ -425,7 +434,8 @@ void start_within_limits(LoopConfig& c) {
   for (int i = 0; i < c.dof(); ++i) {
     const double lo = c.limits.q_min[i], hi = c.limits.q_max[i];
     if (lo <= 0.0 && 0.0 <= hi) continue;
-    const double q = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo : hi);
+    // The middle of a finite range; 0.1 rad inside a one-sided one (not on it).
+    const double q = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo + 0.1 : hi - 0.1);
     c.initial.q[i] = q;
     c.notes.push_back("plant.initial_q not given: joint " + std::to_string(i + 1) + " (\"" + c.robot.joints[i].name +
                       "\") starts at " + fmt(q) + " rad, inside its limits [" + fmt(lo) + ", " + fmt(hi) +

@@ -117,7 +117,13 @@ void read_trajectory(const json& j, LoopConfig& c) {
     } else {
       const JointVector q_before = c.trajectory.empty() ? c.initial.q : c.trajectory.back().q;
       const Transform T = read_pose(w, where);
-      if (!arm) arm = c.controller_arm_model();
+      if (!arm) {
+        try {
+          arm = c.controller_arm_model();
+        } catch (const std::invalid_argument& e) {
+          throw ConfigError(where + ".pose: the controller's model cannot be built: " + e.what());
+        }
+      }
       wp.q = has_closed_form_pose_ik(c.controller_robot) ? puma_pose_goal(T, where, c, q_before)
                                            : dls_pose_goal(T, where, *arm, c.limits.q_min, c.limits.q_max, q_before);
     }
