@@ -7,11 +7,14 @@
 #                        tools: nothing of ours is compiled there);
 #   thread            -> the threaded parts: ring, loop, LCM publisher and command server.
 #   tests/run_sanitized.sh SOURCE_DIR BUILD_DIR SANITIZERS
+# -g1: line tables for the sanitizers' stack traces, without -g's variable
+# tracking (GCC gave up on it for the 7-joint mass matrix, "variable tracking
+# size limit exceeded", after spending the time).
 set -euo pipefail
 SRC="$1"; BUILD="$2"; SAN="$3"
 mkdir -p "$BUILD"
 cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRR_SANITIZE="$SAN" -DRRR_NESTED=ON \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" > "$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log"; exit 1; }
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" > "$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log"; exit 1; }
 cmake --build "$BUILD" -j2 > "$BUILD/build.log" 2>&1 || { tail -50 "$BUILD/build.log"; exit 1; }
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

@@ -7,6 +7,12 @@ target_link_libraries(rrr_tools_common INTERFACE CLI11::CLI11)
 add_executable(rrr_model rrr_model/main.cpp)
 target_link_libraries(rrr_model PRIVATE rrr_tools_common rrr_loop rrr_core)
 
+# The sanitizer builds (RRR_NESTED) run the tests only: no benchmarks, which
+# took about a third of their compile time.
+if(RRR_NESTED)
+  return()
+endif()
+
 # Benchmarks (not part of the test suite; tools/bench/run_benchmarks.sh runs them all).
 foreach(b bench_plant bench_dynamics bench_loop bench_rt bench_integrators)
   add_executable(${b} bench/${b}.cpp)
