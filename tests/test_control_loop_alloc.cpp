@@ -60,6 +60,25 @@ TEST_CASE("the counter sees every allocation function (the test can fail)", "[al
   CHECK(test::g_allocations.load() == 1);
 }
 
+namespace {
+// Quantized, noisy encoders with a filtered difference for qd, and a tick of delay.
+void with_real_sensors_and_delay(LoopConfig& c) {
+  c.sensing.counts_per_rev = 4096;
+  c.sensing.noise_std = 1e-5;
+  c.sensing.velocity = VelocitySource::kBackwardDifference;
+  c.sensing.velocity_cutoff_hz = 200;
+  c.torque_delay_ticks = 1;
+}
+
+// Heap allocations made while the loop runs all its ticks (start-up is done).
+long allocations_of_run(ControlLoop& loop) {
+  std::atomic<bool> stop{false};
+  test::AllocationScope scope;
+  loop.run(stop);
+  return scope.count();
+}
+}  // namespace
+
 TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, both robots", "[alloc]", ((int M), M),
                        0, 1, 2) {
   const bool puma = GENERATE(false, true);
@@ -114,20 +133,10 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick with stick-slip friction, se
     c.plant_options.joints.motor_inertia = JointVector::Constant(n, 0.02);
     c.motor_velocity_gain = JointVector::Constant(n, 1.0);
   }
-  c.sensing.counts_per_rev = 4096;
-  c.sensing.noise_std = 1e-5;
-  c.sensing.velocity = VelocitySource::kBackwardDifference;
-  c.sensing.velocity_cutoff_hz = 200;
-  c.torque_delay_ticks = 1;
+  with_real_sensors_and_delay(c);
   SpscRing<TickSample> ring(1 << 13);
   ControlLoop loop(c, &ring);
-  std::atomic<bool> stop{false};
-  long allocations = 0;
-  {
-    test::AllocationScope scope;
-    loop.run(stop);
-    allocations = scope.count();
-  }
+  const long allocations = allocations_of_run(loop);
   INFO(c.robot.name << (flexible ? " flexible, " : ", ") << integrator_method_name(c.integrator.method) << ": "
                            << loop.result().ticks << " ticks, " << loop.result().friction_events << " friction events, "
                            << loop.result().fault);
@@ -161,20 +170,10 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick for a 7-joint arm, every int
     c.controller_motor_inertia = c.plant_options.joints.motor_inertia;
     c.motor_velocity_gain = JointVector::Constant(n, 1.0);
   }
-  c.sensing.counts_per_rev = 4096;
-  c.sensing.noise_std = 1e-5;
-  c.sensing.velocity = VelocitySource::kBackwardDifference;
-  c.sensing.velocity_cutoff_hz = 200;
-  c.torque_delay_ticks = 1;
+  with_real_sensors_and_delay(c);
   SpscRing<TickSample> ring(1 << 13);
   ControlLoop loop(c, &ring);
-  std::atomic<bool> stop{false};
-  long allocations = 0;
-  {
-    test::AllocationScope scope;
-    loop.run(stop);
-    allocations = scope.count();
-  }
+  const long allocations = allocations_of_run(loop);
   INFO(c.robot.name << (flexible ? " flexible, " : ", ") << integrator_method_name(c.integrator.method) << ": "
                     << loop.result().ticks << " ticks, " << loop.result().friction_events << " friction events, "
                     << loop.result().fault);
