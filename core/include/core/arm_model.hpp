@@ -49,6 +49,17 @@ struct FrameOrigins {
 /// velocity, both in {0}. Columns m/rad (rows 0-2) and 1 (rows 3-5).
 using ToolJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
 
+/// The most inertial parameters a model's regressor has: per link 10
+/// (m, m r, I about the link frame's origin), then one G^2 Jm and one
+/// viscous coefficient per joint.
+inline constexpr int kMaxParameters = 12 * kMaxJoints;
+/// theta, the parameters the dynamics are linear in (units per entry: see
+/// ArmModel::parameter_name).
+using ParameterVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxParameters, 1>;
+/// Y(q, qd, v, a), n x p (fixed storage): the regressor, Y theta in N m.
+using Regressor =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxJoints, kMaxParameters>;
+
 class ArmModel {
  public:
   virtual ~ArmModel() = default;
@@ -98,6 +109,34 @@ class ArmModel {
   /// The frame origins a viewer draws at q (FrameOrigins), so that no tool
   /// computes the arm's kinematics again.
   virtual FrameOrigins frame_origins(const JointVector& q) const noexcept = 0;
+
+  /// C(q, qd), kg m^2/s: a factorisation of the velocity terms, c = C qd,
+  /// for which Mdot - 2C is skew-symmetric (the one from the Christoffel
+  /// symbols of M), as the passivity-based laws need.
+  virtual JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept {
+    (void)q, (void)qd;
+    return JointMatrix::Zero(dof(), dof());
+  }
+
+  /// Linearity in the parameters (Slotine and Li):
+  ///   M(q) a + C(q, qd) v + g(q) + F(v) = Y(q, qd, v, a) theta,
+  /// with v a reference velocity (rad/s) and a a reference acceleration
+  /// (rad/s^2); v = qd and a = qdd give inverse_dynamics. p =
+  /// parameter_count() is 0 where a model has no regressor.
+  virtual int parameter_count() const noexcept { return 0; }
+  /// theta of this model (p entries).
+  virtual ParameterVector parameters() const noexcept { return ParameterVector(0); }
+  /// The name and unit of theta[k], e.g. "m_3 [kg]" (owned by the model).
+  virtual const char* parameter_name(int k) const noexcept {
+    (void)k;
+    return "";
+  }
+  /// Y(q, qd, v, a) into `Y` (resized to n x p).
+  virtual void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
+                         Regressor& Y) const noexcept {
+    (void)q, (void)qd, (void)v, (void)a;
+    Y.setZero(dof(), 0);
+  }
 
   /// A copy with its own scratch space (for another thread). Start-up only.
   virtual std::unique_ptr<ArmModel> clone() const = 0;
