@@ -124,8 +124,8 @@ class ArmModel {
   /// (rad/s^2); v = qd and a = qdd give inverse_dynamics. p =
   /// parameter_count() is 0 where a model has no regressor.
   virtual int parameter_count() const noexcept { return 0; }
-  /// theta of this model (p entries).
-  virtual ParameterVector parameters() const noexcept { return ParameterVector(0); }
+  /// theta of this model (p entries; Pinocchio calls it the dynamic parameters).
+  virtual ParameterVector dynamic_parameters() const noexcept { return ParameterVector(0); }
   /// The name and unit of theta[k], e.g. "m_3 [kg]" (owned by the model).
   virtual const char* parameter_name(int k) const noexcept {
     (void)k;
