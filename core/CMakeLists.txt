@@ -3,6 +3,7 @@ add_library(rrr_core STATIC
   src/puma560.cpp
   src/rrr_parameters.cpp
   src/rrr_dynamics.cpp
+  src/rrr_regressor.cpp
   src/rrr_dh_chain.cpp
   src/robot_description.cpp
   src/plant.cpp
