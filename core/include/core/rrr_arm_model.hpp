@@ -12,6 +12,7 @@
 
 #include "core/arm_model.hpp"
 #include "core/rrr_dynamics.hpp"
+#include "core/rrr_regressor.hpp"
 
 namespace rrr {
 
@@ -38,6 +39,19 @@ class RrrArmModel final : public ArmModel {
   }
   JointVector friction_terms(const JointVector& qd) const noexcept override {
     return rrr::friction_terms(p_, v3(qd));
+  }
+  /// The Christoffel C of rrr_dynamics.hpp (Mdot - 2C skew), kg m^2/s.
+  JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept override {
+    return rrr::coriolis_matrix(p_, v3(q), v3(qd));
+  }
+  /// The 8 base parameters of rrr_regressor.hpp (the closed form's own, not
+  /// a chain's 10 per link).
+  int parameter_count() const noexcept override { return kRrrParameterCount; }
+  ParameterVector dynamic_parameters() const noexcept override { return rrr_base_parameters(p_); }
+  const char* parameter_name(int k) const noexcept override { return rrr_parameter_name(k); }
+  void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
+                 Regressor& Y) const noexcept override {
+    Y = rrr_regressor(p_, v3(q), v3(qd), v3(v), v3(a));
   }
   bool has_analytic_derivatives() const noexcept override { return true; }
   void forward_dynamics_derivatives(const JointVector& q, const JointVector& qd, const JointVector& tau,
