@@ -24,6 +24,7 @@ rrr_add_test(test_dh_chain kinematics)
 rrr_add_test(test_puma560 kinematics)
 rrr_add_test(test_rrr_parameters dynamics)
 rrr_add_test(test_rrr_dynamics dynamics)
+rrr_add_test(test_rrr_regressor dynamics)  # its allocation case only without the sanitizers
 rrr_add_test(test_rigid_body_dynamics dynamics)
 rrr_add_test(test_arm_model dynamics)
 rrr_add_test(test_robot_description dynamics)
