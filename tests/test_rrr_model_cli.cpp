@@ -665,3 +665,107 @@ TEST_CASE("rrr_model --dh: a two-link planar table puts the tool at L (cos q1, s
   check_usage_error("fk --dh bad_dh.json --q 0", "--dh bad_dh.json.dh[0].d");
   check_usage_error("fk --dh /nonexistent/arm.json --q 0", "/nonexistent/arm.json");
 }
+
+// --- regressor ---------------------------------------------------------------
+
+namespace {
+
+std::string csv(const std::vector<double>& v) {
+  std::ostringstream s;
+  s.precision(17);
+  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
+  return s.str();
+}
+
+// tau = M a + V + K + F (RRR) or M a + c + g (a chain) from the dynamics
+// command's own output at (q, qd): the inverse dynamics, by a path that does
+// not use the regressor.
+std::vector<double> tau_from_dynamics(const json& j, const std::vector<double>& a) {
+  const bool rrr_arm = j.contains("V");
+  std::vector<double> tau(a.size(), 0.0);
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    for (std::size_t c = 0; c < a.size(); ++c) tau[r] += j["M"][r][c].get<double>() * a[c];
+    tau[r] += rrr_arm ? j["V"][r].get<double>() + j["K"][r].get<double>() + j["F"][r].get<double>()
+                      : j["c"][r].get<double>() + j["g"][r].get<double>();
+  }
+  return tau;
+}
+
+// Checks the regressor's JSON shape and tau = Y theta, returns tau.
+std::vector<double> regressor_tau(const json& j, std::size_t n) {
+  REQUIRE(j["Y"].size() == n);
+  const std::size_t p = j["theta"].size();
+  REQUIRE(p > 0);
+  REQUIRE(j["names"].size() == p);
+  REQUIRE(j["tau"].size() == n);
+  std::vector<double> tau(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    REQUIRE(j["Y"][r].size() == p);
+    double y_theta = 0.0;
+    for (std::size_t k = 0; k < p; ++k) y_theta += j["Y"][r][k].get<double>() * j["theta"][k].get<double>();
+    tau[r] = j["tau"][r].get<double>();
+    CHECK(tau[r] == Approx(y_theta).epsilon(1e-12).margin(1e-12));
+  }
+  return tau;
+}
+
+}  // namespace
+
+TEST_CASE("rrr_model regressor: at v = qd, a = qdd its tau is the dynamics command's torque, and qdd comes back", "[cli]") {
+  {
+    std::ofstream f("regressor_params.json");  // friction on, so F counts too
+    f << R"({ "m2": 1.3, "m3": 0.7, "L2": 0.45, "L3": 0.3, "I1": 0.03, "b1": 0.1, "b2": 0.2, "b3": 0.05 })";
+  }
+  struct Case {
+    std::vector<double> q, qd, a;
+  };
+  for (const Case& c : {Case{{0.1, 0.2, 0.3}, {1, 2, 3}, {0.5, -0.2, 0.1}},
+                        Case{{-0.7, 1.9, 0}, {-2.5, 0.4, 0.7}, {3, 1.5, -0.02}},
+                        Case{{2.0, -1.0, 1.0}, {0, 0, 0}, {0, 0, 0}}}) {
+    const std::string state = " --params regressor_params.json --q " + csv(c.q) + " --qd " + csv(c.qd);
+    const Run reg = run_model("regressor" + state + " --v " + csv(c.qd) + " --a " + csv(c.a));
+    INFO(state << "\nstderr: " << reg.err);
+    REQUIRE(reg.exit_code == 0);
+    const json jr = json::parse(reg.out);
+    CHECK(jr["theta"].size() == 8);
+    CHECK(jr["names"][0].get<std::string>() == "theta1 = I1 + L2^2 (m2/4 + m3) [kg m^2]");
+    const std::vector<double> tau = regressor_tau(jr, 3);
+    // The dynamics command's M, V, K, F at this state, combined here.
+    const Run dyn = run_model("dynamics" + state + " --tau 0,0,0");
+    REQUIRE(dyn.exit_code == 0);
+    const std::vector<double> expected = tau_from_dynamics(json::parse(dyn.out), c.a);
+    for (int i = 0; i < 3; ++i) CHECK(tau[i] == Approx(expected[i]).epsilon(1e-12).margin(1e-12));
+    // Forward dynamics of that torque gives a back.
+    const Run back = run_model("dynamics" + state + " --tau " + csv(tau));
+    REQUIRE(back.exit_code == 0);
+    const json jb = json::parse(back.out);
+    for (int i = 0; i < 3; ++i) CHECK(jb["qdd"][i].get<double>() == Approx(c.a[i]).epsilon(1e-10).margin(1e-10));
+  }
+}
+
+TEST_CASE("rrr_model regressor: a chain has one or says it has none; bad input exits 2 naming the option", "[cli]") {
+  // The PUMA's chain regressor (ArmModel::regressor) may not be there yet:
+  // then one line and exit 2, else tau is the dynamics command's torque.
+  const std::vector<double> q{0.1, -0.5, 0.3, 0.7, -0.2, 1.1}, qd{0.3, -0.2, 0.5, 1.0, -0.4, 0.6},
+      a{1, -2, 0.5, 3, -1, 2};
+  const std::string state = " --robot puma560 --q " + csv(q) + " --qd " + csv(qd);
+  const Run reg = run_model("regressor" + state + " --v " + csv(qd) + " --a " + csv(a));
+  INFO("stderr: " << reg.err);
+  if (reg.exit_code == 2) {
+    CHECK(reg.err == "rrr_model: error: robot puma560 has no regressor (its model has no parameter set yet)\n");
+    CHECK(reg.out.empty());
+  } else {
+    REQUIRE(reg.exit_code == 0);
+    const std::vector<double> tau = regressor_tau(json::parse(reg.out), 6);
+    const Run dyn = run_model("dynamics" + state + " --tau 0,0,0,0,0,0");
+    REQUIRE(dyn.exit_code == 0);
+    const std::vector<double> expected = tau_from_dynamics(json::parse(dyn.out), a);
+    for (int i = 0; i < 6; ++i) CHECK(tau[i] == Approx(expected[i]).epsilon(1e-10).margin(1e-10));
+  }
+  check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --v 0,0 --a 0,0,0", "--v expects 3");
+  check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --v 0,0,0 --a 0,0,0,0", "--a expects 3");
+  check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --v 0,x,0 --a 0,0,0", "--v");
+  check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --a 0,0,0", "--v is required");
+  check_usage_error("regressor --robot puma560 --q 0,0,0,0,0,0 --qd 0,0,0,0,0,0 --v 0,0,0 --a 0,0,0,0,0,0",
+                    "--v expects 6");
+}

@@ -4,6 +4,7 @@
 //   rrr_model fk       ARM --q (n)
 //   rrr_model jacobian ARM --q (n)
 //   rrr_model dynamics ARM --q (n) --qd (n) --tau (n) [--no-motor-inertia]
+//   rrr_model regressor ARM --q (n) --qd (n) --v (n) --a (n) [--no-motor-inertia]
 //   rrr_model simulate ARM --q (n) --qd (n) (--tau (n) | --tau-file FILE) --duration T
 //                      [--dt 0.001] [--integrator cvode-adams|cvode-bdf|rk4]
 //                      [--no-motor-inertia] [--every N] [--rtol R] [--atol A]
@@ -87,6 +88,7 @@ rrr::RrrParameters load_params(const std::string& path) {
 /// The flags of every command, as CLI11 fills them (text; parsed strictly after).
 struct Flags {
   std::string robot, q, qd, tau, params, tau_file, integrator = "cvode-adams";
+  std::string v, a;  // regressor: reference velocity and acceleration
   std::string urdf, base_link, tip_link, dh;  // the arm from a file instead of --robot
   bool no_motor_inertia = false;
   bool flexible = false;  // Spong's elastic joints (flexible_joints.hpp)
@@ -234,6 +236,30 @@ json command_dynamics(const Flags& f) {
           {"qdd", vector_json(rrr::forward_dynamics(p, q, qd, tau))},
           {"kinetic", rrr::kinetic_energy(p, q, qd)},
           {"potential", rrr::potential_energy(p, q)}};
+}
+
+// Y(q, qd, v, a) theta = M a + C v + g + F(v) (ArmModel::regressor, the
+// Slotine-Li form), with theta the model's own parameters: the RRR's 8 base
+// parameters (core/rrr_regressor.hpp), a chain's per-link set where its model
+// has one. tau = Y theta, N m; at v = qd, a = qdd it is the inverse dynamics.
+json command_regressor(const Flags& f) {
+  const rrr::RobotDescription d = description(f);
+  const auto arm = arm_model(d);
+  const int n = arm->dof();
+  const rrr::JointVector q = joints(f.q, n, "--q"), qd = joints(f.qd, n, "--qd"), v = joints(f.v, n, "--v"),
+                         a = joints(f.a, n, "--a");
+  const int p = arm->parameter_count();
+  if (p == 0) {
+    const std::string which = !f.robot.empty() ? f.robot : !f.urdf.empty() ? "--urdf " + f.urdf : "--dh " + f.dh;
+    throw UsageError("robot " + which + " has no regressor (its model has no parameter set yet)");
+  }
+  rrr::Regressor Y;
+  arm->regressor(q, qd, v, a, Y);
+  const rrr::ParameterVector theta = arm->dynamic_parameters();
+  json names = json::array();
+  for (int k = 0; k < p; ++k) names.push_back(arm->parameter_name(k));
+  const Eigen::VectorXd tau = Y * theta;
+  return {{"Y", matrix_json(Y)}, {"theta", vector_json(theta)}, {"names", names}, {"tau", vector_json(tau)}};
 }
 
 // Torque rows from a CSV file: n numbers per line (N m); blank lines and
@@ -472,13 +498,16 @@ int main(int argc, char** argv) {
   auto* dyn = app.add_subcommand("dynamics",
                                  "dynamics at one state: RRR (default) -> {M, V, K, F, qdd, kinetic, potential}; "
                                  "any chain (--robot puma560|ur5|panda, --urdf, --dh) -> {M, c, g, qdd}");
+  auto* reg = app.add_subcommand("regressor",
+                                 "the model's regressor, M a + C v + g + F(v) = Y theta -> {\"Y\": n x p, \"theta\": "
+                                 "p (the model's parameters), \"names\": p (with units), \"tau\": Y theta, N m}");
   auto* sim = app.add_subcommand("simulate",
                                  "open-loop simulation, zero-order-hold torque, of the RRR (default) or any chain -> "
                                  "{t, q, qd, energy, ...}");
   const std::string robot_help = "a shipped arm: " + known_robots() +
                                  " (default rrr); --q etc. then take one value per joint (6 for puma560 and ur5, 7 "
                                  "for panda)";
-  for (auto* c : {fk, jac, dyn, sim}) {
+  for (auto* c : {fk, jac, dyn, reg, sim}) {
     c->add_option("--robot", f.robot, robot_help);
     c->add_option("--urdf", f.urdf, "the arm from a URDF file: the chain from --base-link to --tip-link");
     c->add_option("--base-link", f.base_link, "with --urdf: the chain's base link (its frame is the base frame)");
@@ -488,15 +517,17 @@ int main(int argc, char** argv) {
                   "(modified DH; see controller/description/README.md)");
     c->add_option("--params", f.params, kParamsHelp);
   }
-  for (auto* c : {dyn, sim}) {
+  for (auto* c : {dyn, reg, sim}) {
     c->add_flag("--no-motor-inertia", f.no_motor_inertia,
                 "a chain: leave the reflected motor inertia G^2 Jm out of M (the PUMA 560's; URDFs have none)");
   }
-  for (auto* c : {dyn, sim}) {
+  for (auto* c : {dyn, reg, sim}) {
     c->add_option("--q", f.q, "joint angles, rad, one per joint (RRR: q2 absolute)")->required();
     c->add_option("--qd", f.qd, "joint rates, rad/s, one per joint")->required();
   }
   dyn->add_option("--tau", f.tau, "joint torques, N m")->required();
+  reg->add_option("--v", f.v, "reference velocity v, rad/s, one per joint (v = qd: the inverse dynamics)")->required();
+  reg->add_option("--a", f.a, "reference acceleration a, rad/s^2, one per joint")->required();
   auto* torque = sim->add_option_group("torque", "exactly one of --tau or --tau-file");
   torque->add_option("--tau", f.tau, "constant joint torques, N m, one per joint");
   torque->add_option("--tau-file", f.tau_file, "CSV of torques, one row per tick, one column per joint (N m)");
@@ -535,7 +566,7 @@ int main(int argc, char** argv) {
   for (const CLI::App* c : app.get_subcommands([](CLI::App*) { return true; })) known = known || c->get_name() == first;
   if (argc < 2 || (first[0] != '-' && !known)) {
     std::cerr << "rrr_model: error: " << (argc < 2 ? "missing command" : "unknown command '" + first + "'")
-              << " (fk, jacobian, dynamics, simulate; see --help)\n";
+              << " (fk, jacobian, dynamics, regressor, simulate; see --help)\n";
     return 2;
   }
   try {
@@ -553,6 +584,7 @@ int main(int argc, char** argv) {
     if (fk->parsed()) out = command_fk(f);
     else if (jac->parsed()) out = command_jacobian(f);
     else if (dyn->parsed()) out = command_dynamics(f);
+    else if (reg->parsed()) out = command_regressor(f);
     else out = command_simulate(f);
     std::cout << out.dump() << "\n";
     return 0;
