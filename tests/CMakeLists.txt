@@ -24,7 +24,10 @@ rrr_add_test(test_dh_chain kinematics)
 rrr_add_test(test_puma560 kinematics)
 rrr_add_test(test_rrr_parameters dynamics)
 rrr_add_test(test_rrr_dynamics dynamics)
-rrr_add_test(test_rrr_regressor dynamics)  # its allocation case only without the sanitizers
+rrr_add_test(test_rrr_regressor dynamics)
+if(NOT RRR_SANITIZE)  # the malloc-counting case: the sanitizers bring their own allocator
+  target_compile_definitions(test_rrr_regressor PRIVATE RRR_COUNT_ALLOCATIONS=1)
+endif()
 rrr_add_test(test_rigid_body_dynamics dynamics)
 rrr_add_test(test_arm_model dynamics)
 rrr_add_test(test_robot_description dynamics)

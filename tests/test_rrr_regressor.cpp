@@ -16,9 +16,9 @@
 #include "core/rrr_regressor.hpp"
 
 // The malloc-counting replacement (tools/common) clashes with the sanitizers'
-// own allocators: the allocation case is compiled only without them.
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define RRR_COUNT_ALLOCATIONS 1
+// own allocators: tests/CMakeLists.txt defines RRR_COUNT_ALLOCATIONS only
+// without RRR_SANITIZE, and the allocation case is compiled only then.
+#ifdef RRR_COUNT_ALLOCATIONS
 #include "alloc_counter.hpp"
 #endif
 
