@@ -23,6 +23,7 @@ struct ChainData {
   std::array<Vector3, N + 2> f, n;   ///< force (N) and moment (N m) exerted on link i by link i-1, in {i}
   std::array<Matrix6, N + 1> Ic;     ///< composite spatial inertia of links i..N at frame i (CRBA)
   typename ChainModel<N>::JointMatrix M;  ///< mass matrix (mass_matrix)
+  typename ChainModel<N>::JointMatrix C;  ///< Coriolis matrix (coriolis_matrix)
   typename ChainModel<N>::JointVector tau, c, g;  ///< results of the algorithms
 };
 
