@@ -11,15 +11,21 @@
 /// p_i link i's centre of mass in {0} (zero at the base origin). Tool frame:
 /// frame {N} times a fixed ^N T_tool (identity for a DH table; the tip link's
 /// own frame for a URDF, whose axis was turned onto z).
+///
+/// The Christoffel C (rigid_body/coriolis_matrix.hpp) and the regressor with
+/// its theta (rigid_body/regressor.hpp: 12N parameters, per link m, m r, I
+/// about the link frame's origin, then G^2 Jm and B per joint).
 
 #include <Eigen/Geometry>
 #include <array>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/arm_model.hpp"
 #include "core/rigid_body/bias_terms.hpp"
 #include "core/rigid_body/forward_dynamics.hpp"
+#include "core/rigid_body/regressor.hpp"
 
 namespace rrr {
 
@@ -33,7 +39,7 @@ class ChainArmModel final : public ArmModel {
 
   /// `name` is returned by name() ("puma560", "ur5"); `tool` is ^N T_tool.
   ChainArmModel(const Model& model, std::string name, const Transform& tool = Transform::Identity())
-      : model_(model), name_(std::move(name)), tool_(tool) {}
+      : model_(model), name_(std::move(name)), tool_(tool), parameter_names_(make_parameter_names()) {}
 
   int dof() const noexcept override { return N; }
   const char* name() const noexcept override { return name_.c_str(); }
@@ -102,6 +108,19 @@ class ChainArmModel final : public ArmModel {
     });
     return f;
   }
+  JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept override {
+    return rrr::coriolis_matrix(model_, data_, Fixed(q), Fixed(qd));
+  }
+  int parameter_count() const noexcept override { return kChainParameters<N>; }
+  ParameterVector dynamic_parameters() const noexcept override { return rrr::dynamic_parameters(model_); }
+  const char* parameter_name(int k) const noexcept override {
+    return k >= 0 && k < kChainParameters<N> ? parameter_names_[static_cast<std::size_t>(k)].c_str() : "";
+  }
+  void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
+                 Regressor& Y) const noexcept override {
+    Y.resize(N, kChainParameters<N>);  // within the fixed capacity: no allocation
+    rrr::regressor(model_, data_, Fixed(q), Fixed(qd), Fixed(v), Fixed(a), Y);
+  }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<ChainArmModel>(model_, name_, tool_); }
 
  private:
@@ -119,9 +138,25 @@ class ChainArmModel final : public ArmModel {
     }
   }
 
+  // "m_3 [kg]", ... in the order of rigid_body/regressor.hpp (joints counted from 1).
+  static std::vector<std::string> make_parameter_names() {
+    static const char* const link[10][2] = {{"m", "kg"},        {"mr_x", "kg m"},    {"mr_y", "kg m"},
+                                            {"mr_z", "kg m"},   {"Ixx", "kg m^2"},   {"Ixy", "kg m^2"},
+                                            {"Iyy", "kg m^2"},  {"Ixz", "kg m^2"},   {"Iyz", "kg m^2"},
+                                            {"Izz", "kg m^2"}};
+    std::vector<std::string> names;
+    names.reserve(kChainParameters<N>);
+    for (int k = 1; k <= N; ++k)
+      for (const auto& e : link) names.push_back(std::string(e[0]) + "_" + std::to_string(k) + " [" + e[1] + "]");
+    for (int k = 1; k <= N; ++k) names.push_back("G2Jm_" + std::to_string(k) + " [kg m^2]");
+    for (int k = 1; k <= N; ++k) names.push_back("B_" + std::to_string(k) + " [N m s/rad]");
+    return names;
+  }
+
   Model model_;
   std::string name_;
   Transform tool_;
+  std::vector<std::string> parameter_names_;
   mutable ChainData<N> data_;  // scratch of the algorithms; hence one instance per thread
 };
 

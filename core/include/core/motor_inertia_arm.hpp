@@ -8,8 +8,16 @@
 /// This is the rigid limit of the flexible-joint arm (flexible_joints.hpp) as
 /// Kj grows: the "slow" model a computed-torque controller of that arm uses.
 /// Units: B kg m^2 per joint; the rest as arm_model.hpp.
+///
+/// C is the arm's (B is constant). Where the arm has a regressor (p > 0
+/// parameters), B is linear in n more: theta = [theta_arm; Jr_1 .. Jr_n] and
+/// Y = [Y_arm, diag(a)], so M a + C v + g + F(v) + B a = Y theta. Where
+/// p + n exceeds kMaxParameters (a 7-joint chain: 84 + 7 > 84) there is no
+/// room for the n columns, and this model reports no regressor (p = 0).
 
 #include <Eigen/Cholesky>
+#include <array>
+#include <string>
 
 #include "core/arm_model.hpp"
 
@@ -19,7 +27,9 @@ class MotorInertiaArm final : public ArmModel {
  public:
   /// `arm` (copied) plus `motor_inertia` B, one entry per joint, kg m^2.
   MotorInertiaArm(const ArmModel& arm, const JointVector& motor_inertia)
-      : arm_(arm.clone()), b_(motor_inertia) {}
+      : arm_(arm.clone()), b_(motor_inertia) {
+    for (int k = 0; k < kMaxJoints; ++k) names_[static_cast<std::size_t>(k)] = "Jr_" + std::to_string(k + 1) + " [kg m^2]";
+  }
 
   int dof() const noexcept override { return arm_->dof(); }
   const char* name() const noexcept override { return arm_->name(); }
@@ -45,6 +55,40 @@ class MotorInertiaArm final : public ArmModel {
   TipPose tip_pose(const JointVector& q) const noexcept override { return arm_->tip_pose(q); }
   void tool_jacobian(const JointVector& q, ToolJacobian& J) const noexcept override { arm_->tool_jacobian(q, J); }
   FrameOrigins frame_origins(const JointVector& q) const noexcept override { return arm_->frame_origins(q); }
+  JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept override {
+    return arm_->coriolis_matrix(q, qd);
+  }
+  int parameter_count() const noexcept override {
+    const int p = arm_->parameter_count();
+    return p > 0 && p + dof() <= kMaxParameters ? p + dof() : 0;
+  }
+  ParameterVector dynamic_parameters() const noexcept override {
+    if (parameter_count() == 0) return ParameterVector(0);
+    const int p = arm_->parameter_count();
+    ParameterVector theta(p + dof());
+    theta.head(p) = arm_->dynamic_parameters();
+    theta.tail(dof()) = b_;
+    return theta;
+  }
+  const char* parameter_name(int k) const noexcept override {
+    if (parameter_count() == 0) return "";
+    const int p = arm_->parameter_count();
+    if (k >= 0 && k < p) return arm_->parameter_name(k);
+    if (k >= p && k < p + dof()) return names_[static_cast<std::size_t>(k - p)].c_str();
+    return "";
+  }
+  void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
+                 Regressor& Y) const noexcept override {
+    if (parameter_count() == 0) {
+      Y.setZero(dof(), 0);
+      return;
+    }
+    const int p = arm_->parameter_count();
+    arm_->regressor(q, qd, v, a, Y);  // n x p
+    Y.conservativeResize(dof(), p + dof());  // fixed capacity: no allocation
+    Y.rightCols(dof()).setZero();
+    Y.rightCols(dof()).diagonal() = a;
+  }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<MotorInertiaArm>(*arm_, b_); }
 
   const JointVector& motor_inertia() const noexcept { return b_; }
@@ -52,6 +96,7 @@ class MotorInertiaArm final : public ArmModel {
  private:
   std::unique_ptr<ArmModel> arm_;
   JointVector b_;
+  std::array<std::string, kMaxJoints> names_;  // "Jr_k [kg m^2]", built once
 };
 
 }  // namespace rrr
