@@ -27,6 +27,8 @@ rrr_add_test(test_rrr_dynamics dynamics)
 rrr_add_test(test_rigid_body_dynamics dynamics)
 rrr_add_test(test_arm_model dynamics)
 rrr_add_test(test_robot_description dynamics)
+rrr_add_test(test_chain_regressor dynamics)
+rrr_add_test(test_chain_regressor_alloc alloc)  # replaces malloc: not under the sanitizers
 # The arm readers (URDF, DH JSON, shipped names); the UR5 and Panda need
 # example-robot-data (tools/install_deps.sh): without it these tests fail.
 find_package(urdfdom CONFIG REQUIRED)  # imported targets are per folder; controller/description found it first
