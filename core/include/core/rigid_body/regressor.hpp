@@ -21,10 +21,12 @@
 ///   I x = Phi(x) pi:  f = m x_v + x_w x h,  n = h x x_v + I_O x_w,
 ///   Y_k = Phi(A'_k) + 1/2 [V_k x* Phi(Vr_k) + Vr_k x* Phi(V_k)]
 /// (6 x 10; its force rows vanish on the 6 inertia columns).
-/// Y_k's force rows (3 x 4) and moment rows (3 x 10) then go inward as a wrench
-/// does, f <- R f, n <- R n + P x (R f) (R = ^{j-1}_j R, P = ^{j-1}P_j), and row j of
-/// Y's link-k block is n . Z in frame {j}, j = k..1: O(N^2) 3 x 10 blocks, each a
-/// rotation. Joint j's motor and friction columns are a_j and v_j.
+/// Row j of Y's link-k block is S_j^T (^jX_k^* Y_k) = (^kX_j S_j)^T Y_k, j = 1..k:
+/// joint j's axis S_j = (0; Z) carried outward into {k} (column j of link k's
+/// body Jacobian), X (v; w) = (R^T (v + w x P); R^T w), then dotted with Y_k's
+/// 3 x 4 force rows and 3 x 10 moment rows. O(N^2) in all, each step a
+/// 6-vector transform and a 1 x 10 row, instead of carrying 3 x 10 blocks
+/// inward. Joint j's motor and friction columns are a_j and v_j.
 
 #include <array>
 
@@ -112,12 +114,14 @@ void regressor(const ChainModel<N>& model, ChainData<N>& data, const typename Ch
   A.v = -model.gravity;
   detail::ForceBlock f, fr, fv;
   detail::MomentBlock n, nr, nv;
+  std::array<SpatialMotion, N> axes;
   for (int k = 1; k <= N; ++k) {
     // Outward: V_k, Vr_k, A_k and A'_k (coriolis_matrix.hpp).
     const Matrix3& R = data.R[k];
     const Vector3& P = data.P[k];
     V = detail::motion_to_child(R, P, V);
     V.w.z() += qd[k - 1];
+    for (int j = 0; j < k - 1; ++j) axes[j] = detail::motion_to_child(R, P, axes[j]);
     Vr = detail::motion_to_child(R, P, Vr);
     Vr.w.z() += v[k - 1];
     A = detail::motion_to_child(R, P, A);
@@ -138,25 +142,14 @@ void regressor(const ChainModel<N>& model, ChainData<N>& data, const typename Ch
     n.noalias() += Wrx * nv;
     n.template leftCols<4>().noalias() += detail::cross_matrix(V.v) * fr;
     n.template leftCols<4>().noalias() += detail::cross_matrix(Vr.v) * fv;
-    // Inward: rows k..1 of the link-k block.
+    // Rows 1..k of the link-k block: tau_j = S_j^T (^jX_k^* F_k) = (^kX_j S_j)^T F_k, with
+    // ^kX_j S_j (joint j's axis as a motion in {k}, column j of the body Jacobian J_k)
+    // carried outward with the velocities.
+    axes[k - 1] = detail::SpatialMotion{Vector3::Zero(), Vector3(0, 0, 1)};
     const int c0 = 10 * (k - 1);
-    Y.template block<1, 10>(k - 1, c0) = n.row(2);
-    for (int j = k; j >= 2; --j) {
-      const Matrix3& Rj = data.R[j];
-      const Vector3& Pj = data.P[j];
-      const detail::ForceBlock fj = Rj * f;
-      if (j == 2) {
-        // Only n . Z is needed in frame {1}.
-        Eigen::Matrix<double, 1, 10> row = Rj.row(2) * n;
-        row.template leftCols<4>() += Pj.x() * fj.row(1) - Pj.y() * fj.row(0);
-        Y.template block<1, 10>(j - 2, c0) = row;
-        break;
-      }
-      const detail::MomentBlock nj = Rj * n;
-      n = nj;
-      n.template leftCols<4>().noalias() += detail::cross_matrix(Pj) * fj;
-      f = fj;
-      Y.template block<1, 10>(j - 2, c0) = n.row(2);
+    for (int j = 0; j < k; ++j) {
+      Y.template block<1, 10>(j, c0).noalias() = axes[j].w.transpose() * n;
+      Y.template block<1, 4>(j, c0).noalias() += axes[j].v.transpose() * f;
     }
   }
   for (int j = 0; j < N; ++j) {
