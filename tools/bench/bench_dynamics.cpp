@@ -14,6 +14,7 @@
 #include "core/rigid_body/forward_dynamics.hpp"
 #include "core/rigid_body/inverse_dynamics.hpp"
 #include "core/rigid_body/mass_matrix.hpp"
+#include "core/rigid_body/regressor.hpp"
 #include "core/rrr_dh_chain.hpp"
 
 using namespace rrr;
@@ -114,6 +115,19 @@ int main(int argc, char** argv) {
                     const int k = static_cast<int>(i & 1023);
                     bench::do_not_optimize(forward_dynamics(puma, data6, q6[k], qd6[k], t6[k]));
                   })});
+  // The regressor Y(q, qd, v, a) (6 x 72) and the Christoffel C, v != qd as in
+  // the adaptive law; the target is the regressor within 3x the RNEA.
+  const std::size_t rnea_row = rows.size() - 3;
+  ChainRegressor<6> Y6;
+  rows.push_back({"PUMA 560 regressor Y (6 x 72)", bench::time_ns_per_call(repeats, n / 4, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    regressor(puma, data6, q6[k], qd6[k], qd6[(k + 1) & 1023], t6[k], Y6);
+                    bench::do_not_optimize(Y6);
+                  })});
+  rows.push_back({"PUMA 560 coriolis_matrix C", bench::time_ns_per_call(repeats, n / 4, [&](long i) {
+                    const int k = static_cast<int>(i & 1023);
+                    bench::do_not_optimize(coriolis_matrix(puma, data6, q6[k], qd6[k]));
+                  })});
   const double base = rows[0].s.median;
   std::printf("%-34s %10s %8s %8s %14s\n", "dynamics evaluation", "ns median", "min", "max", "x block solve");
   nlohmann::json out = nlohmann::json::array();
@@ -121,6 +135,9 @@ int main(int argc, char** argv) {
     std::printf("%-34s %10.1f %8.1f %8.1f %14.2f\n", r.name, r.s.median, r.s.min, r.s.max, r.s.median / base);
     out.push_back({{"name", r.name}, {"ns", r.s.json()}, {"ratio_to_block_solve", r.s.median / base}});
   }
+  const double regressor_ratio = rows[rows.size() - 2].s.median / rows[rnea_row].s.median;
+  std::printf("PUMA 560 regressor / RNEA: %.2f (target <= 3)\n", regressor_ratio);
+  out.push_back({{"name", "PUMA 560 regressor / RNEA"}, {"ratio", regressor_ratio}});
   if (!f.json.empty()) std::ofstream(f.json) << out.dump(2) << "\n";
   return 0;
 }
