@@ -12,6 +12,7 @@
 #include "controller/computed_torque.hpp"
 #include "controller/flexible_composite.hpp"
 #include "controller/pd_gravity.hpp"
+#include "controller/sliding_mode.hpp"
 
 namespace rrr {
 namespace {
@@ -130,6 +131,8 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
   if (config_.controller == ControllerType::kComputedTorque) {
     controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
+  } else if (config_.controller == ControllerType::kSlidingMode) {
+    controller_ = std::make_unique<SlidingModeController>(*model, config_.sliding_mode);
   } else {
     controller_ = std::make_unique<PdGravityController>(*model, config_.gains);
   }

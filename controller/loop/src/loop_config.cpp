@@ -115,6 +115,10 @@ void set_robot(LoopConfig& c, const RobotDescription& d) {
   // gains wn = 20 rad/s, zeta = 1, i.e. Kp = wn^2, Kd = 2 zeta wn.
   c.gains.kp.setConstant(n, 400.0);  // = JointGains::uniform(n, 400, 40), without GCC 12's false memcpy-bound warning
   c.gains.kd.setConstant(n, 40.0);
+  // Sliding mode (controller.type "sliding_mode"): lambda 20 1/s, k 5 N m, phi 0.5 rad/s.
+  c.sliding_mode.lambda.setConstant(n, 20.0);
+  c.sliding_mode.k.setConstant(n, 5.0);
+  c.sliding_mode.phi.setConstant(n, 0.5);
   c.limits.tau_max.resize(n);
   c.limits.q_min.resize(n);
   c.limits.q_max.resize(n);
@@ -298,6 +302,15 @@ std::optional<JointVector> nominal_motor_inertia(const RobotDescription& d) {
   return b;
 }
 
+const char* controller_type_name(ControllerType t) noexcept {
+  switch (t) {
+    case ControllerType::kComputedTorque: return "computed_torque";
+    case ControllerType::kPdGravity: return "pd_gravity";
+    case ControllerType::kSlidingMode: return "sliding_mode";
+  }
+  return "unknown";
+}
+
 JointVector LoopConfig::controller_B() const {
   if (controller_motor_inertia.size() != 0) return controller_motor_inertia;
   return nominal_motor_inertia(controller_robot).value_or(JointVector());
@@ -391,6 +404,19 @@ void validate_loop_config(const LoopConfig& c) {
   joints("plant.initial_qd", c.initial.qd);
   joints("controller.kp", c.gains.kp);
   joints("controller.kd", c.gains.kd);
+  if (c.controller == ControllerType::kSlidingMode) {
+    joints("controller.lambda", c.sliding_mode.lambda);
+    joints("controller.k", c.sliding_mode.k);
+    joints("controller.phi", c.sliding_mode.phi);
+    const SlidingModeGains& g = c.sliding_mode;
+    if (!(g.lambda.array() > 0).all() || !g.lambda.allFinite()) {
+      throw ConfigError("controller.lambda: every entry must be finite and > 0 (1/s)");
+    }
+    if (!(g.k.array() >= 0).all() || !g.k.allFinite()) throw ConfigError("controller.k: every entry must be finite and >= 0 (N m)");
+    if (!(g.phi.array() >= 0).all() || !g.phi.allFinite()) {
+      throw ConfigError("controller.phi: every entry must be finite and >= 0 (rad/s)");
+    }
+  }
   joints("limits.torque", c.limits.tau_max);
   for (std::size_t k = 0; k < c.trajectory.size(); ++k) {
     joints(("trajectory[" + std::to_string(k) + "].q").c_str(), c.trajectory[k].q);
@@ -547,7 +573,17 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       s.string("type", type);
       if (type == "computed_torque") c.controller = ControllerType::kComputedTorque;
       else if (type == "pd_gravity") c.controller = ControllerType::kPdGravity;
-      else throw ConfigError("controller.type: must be \"computed_torque\" or \"pd_gravity\" (got \"" + type + "\")");
+      else if (type == "sliding_mode") c.controller = ControllerType::kSlidingMode;
+      else {
+        throw ConfigError("controller.type: must be \"computed_torque\", \"pd_gravity\" or \"sliding_mode\" (got \"" +
+                          type + "\")");
+      }
+      if (c.controller == ControllerType::kSlidingMode) {
+        // Slotine-Li sliding mode: s = e' + Lambda e, tau = ... - K sat(s / phi).
+        s.joints("lambda", c.sliding_mode.lambda, n, 0.0, 1e5, true);
+        s.joints("k", c.sliding_mode.k, n, 0.0, 1e6);
+        s.joints("phi", c.sliding_mode.phi, n, 0.0, 1e6);
+      }
       if (const json* m = s.take("model")) controller_model_from_json(*m, c);
       const bool by_frequency = s.has("natural_frequency") || s.has("damping_ratio");
       const bool direct = s.has("kp") || s.has("kd");

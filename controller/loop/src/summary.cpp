@@ -93,7 +93,15 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["joint_names"] = nlohmann::json::array();
   for (const auto& joint : c.robot.joints) j["joint_names"].push_back(joint.name);
   j["integrator"] = integrator_method_name(c.integrator.method);
-  j["controller"] = c.controller == ControllerType::kComputedTorque ? "computed_torque" : "pd_gravity";
+  j["controller"] = controller_type_name(c.controller);
+  // The law's gains: kp (1/s^2) and kd (1/s) for computed torque and PD +
+  // gravity (PD + gravity scales them by M^_ii(0)); lambda (1/s), k (N m)
+  // and phi (rad/s) for sliding mode.
+  if (c.controller == ControllerType::kSlidingMode) {
+    j["controller_gains"] = {{"lambda", vec(c.sliding_mode.lambda)}, {"k", vec(c.sliding_mode.k)}, {"phi", vec(c.sliding_mode.phi)}};
+  } else {
+    j["controller_gains"] = {{"kp", vec(c.gains.kp)}, {"kd", vec(c.gains.kd)}};
+  }
   j["ticks"] = r.ticks;
   j["ticks_planned"] = c.ticks();
   j["simulated_s"] = r.sim_s;
@@ -185,6 +193,17 @@ std::string summary_text(const nlohmann::json& j) {
     for (const auto& name : j["joint_names"]) names += (names.empty() ? "" : " ") + name.get<std::string>();
     os << "  robot              " << j.value("robot", std::string("?")) << " (" << j.value("robot_source", std::string("?"))
        << "), " << j["joint_names"].size() << " joints: " << names << "\n";
+  }
+  if (j.contains("controller_gains")) {
+    // The law and its gains, one group per key (e.g. "lambda 20 20 20 1/s").
+    static const std::pair<const char*, const char*> kUnits[] = {
+        {"kp", "1/s^2"}, {"kd", "1/s"}, {"lambda", "1/s"}, {"k", "N m"}, {"phi", "rad/s"}};
+    std::string gains;
+    for (auto [key, unit] : kUnits) {
+      if (!j["controller_gains"].contains(key)) continue;
+      gains += (gains.empty() ? "" : ", ") + std::string(key) + " " + joints(j["controller_gains"][key], "%g") + " " + unit;
+    }
+    os << "  controller gains   " << j["controller"].get<std::string>() << ": " << gains << "\n";
   }
   if (j.contains("plant_parameters") && j.contains("controller_model")) {
     // Both models, then each parameter in which they differ.

@@ -11,6 +11,7 @@
 
 #include "controller/controller.hpp"
 #include "controller/limits.hpp"
+#include "controller/sliding_mode.hpp"
 #include "controller/task_space_goal.hpp"
 #include "controller/trajectory.hpp"
 #include "core/joint_sensors.hpp"
@@ -21,7 +22,9 @@
 
 namespace rrr {
 
-enum class ControllerType { kComputedTorque, kPdGravity };
+enum class ControllerType { kComputedTorque, kPdGravity, kSlidingMode };
+/// "computed_torque", "pd_gravity" or "sliding_mode": the law's controller.type.
+const char* controller_type_name(ControllerType t) noexcept;
 
 /// Changes to a chain's description for one model of it ("plant.model",
 /// "controller.model"; "plant.puma560" is the same for robot "puma560"):
@@ -112,6 +115,11 @@ struct LoopConfig {
   /// the nominal B (nominal_motor_inertia()), whatever plant.flexible says.
   JointVector controller_motor_inertia;
   JointGains gains;
+  /// controller.type "sliding_mode": "lambda" (1/s, > 0), "k" (N m, >= 0) and
+  /// "phi" (rad/s, >= 0; 0 = pure switching), one entry per joint; unused
+  /// by the other laws. Default lambda 20, k 5, phi 0.5 per joint (set for n
+  /// joints when the controller section is read).
+  SlidingModeGains sliding_mode = SlidingModeGains::uniform(3, 20.0, 5.0, 0.5);
   /// Flexible joints: the composite law's gain Kf on thetad - qd, N m s/rad
   /// per joint, tau = tau_rigid - Kf (thetad - qd); empty = rigid computed
   /// torque alone ("controller.motor_velocity_gain").
