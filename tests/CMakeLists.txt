@@ -61,6 +61,7 @@ target_include_directories(test_plant_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/cor
 rrr_add_test(test_trajectory controller)
 rrr_add_test(test_task_space_goal controller)
 rrr_add_test(test_puma560_ik controller)
+rrr_add_test(test_sliding_mode controller)
 rrr_add_test(test_dls_ik controller)
 target_link_libraries(test_dls_ik PRIVATE rrr_loop)  # the trajectory's pose goals (dls_pose_goal)
 target_include_directories(test_dls_ik PRIVATE ${PROJECT_SOURCE_DIR}/controller/loop/src)

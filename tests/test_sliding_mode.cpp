@@ -1,0 +1,106 @@
+// The sliding-mode law (controller/sliding_mode.hpp), tick by tick:
+//   tau = M^ a_r + C^ v_r + g^ + F^(v_r) - K sat(s / phi).
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "controller/sliding_mode.hpp"
+#include "core/puma560_arm.hpp"
+#include "core/rrr_arm_model.hpp"
+#include "one_joint_arm.hpp"
+
+using namespace rrr;
+
+namespace {
+// A random state on the reference (e = 0, e' = 0, so s = 0 and v_r = qd,
+// a_r = qdd_d): the law must be the model's inverse dynamics there.
+void check_on_the_reference_is_inverse_dynamics(const ArmModel& model) {
+  const int n = model.dof();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  // K is large: at s = 0 it must contribute nothing (sat(0) = 0, sign(0) = 0).
+  for (double phi : {0.0, 0.3}) {
+    const SlidingModeController law(model, SlidingModeGains::uniform(n, 15.0, 50.0, phi));
+    for (int trial = 0; trial < 20; ++trial) {
+      DesiredState d{JointVector(n), JointVector(n), JointVector(n)};
+      for (int i = 0; i < n; ++i) d.q[i] = u(rng), d.qd[i] = u(rng), d.qdd[i] = 3 * u(rng);
+      PlantState x(n);
+      x.q = d.q;
+      x.qd = d.qd;
+      const JointVector tau = law.compute(d, x);
+      const JointVector id = model.inverse_dynamics(d.q, d.qd, d.qdd);
+      INFO(model.name() << ", phi " << phi << ", trial " << trial << ": tau " << tau.transpose() << ", inverse dynamics "
+                        << id.transpose());
+      CHECK(law.sliding_variable(d, x).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((tau - id).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + id.cwiseAbs().maxCoeff()));
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("on the reference (s = 0, e = 0) sliding mode is the RRR model's inverse dynamics", "[controller]") {
+  check_on_the_reference_is_inverse_dynamics(RrrArmModel(RrrParameters{}));
+}
+
+// Needs ChainArmModel::coriolis_matrix (the chain regressor's helper): until
+// it lands C^ is zero for a chain and this test fails (c(q, qd) is missing).
+TEST_CASE("on the reference (s = 0, e = 0) sliding mode is the PUMA 560 model's inverse dynamics", "[controller]") {
+  check_on_the_reference_is_inverse_dynamics(*make_puma560_arm());
+}
+
+TEST_CASE("sliding mode on one joint: the hand computation inside and outside the boundary layer", "[controller]") {
+  // J = 2 kg m^2, no gravity or friction, C = 0 (M is constant).
+  // q = 0.1, qd = 0.3, q_d = 0, qd_d = 0.5, qdd_d = 1, lambda = 4:
+  //   e = 0.1, e' = -0.2, s = -0.2 + 0.4 = 0.2 rad/s,
+  //   a_r = 1 - 4 (-0.2) = 1.8 rad/s^2, so M a_r = 3.6 N m.
+  const test::OneJointArm arm(2.0);
+  DesiredState d{JointVector::Constant(1, 0.0), JointVector::Constant(1, 0.5), JointVector::Constant(1, 1.0)};
+  PlantState x(1);
+  x.q[0] = 0.1;
+  x.qd[0] = 0.3;
+  auto tau = [&](double k, double phi) {
+    SlidingModeGains g = SlidingModeGains::uniform(1, 4.0, k, phi);
+    return SlidingModeController(arm, g).compute(d, x)[0];
+  };
+  CHECK(SlidingModeController(arm, SlidingModeGains::uniform(1, 4.0, 1.0, 0.4)).sliding_variable(d, x)[0] ==
+        Approx(0.2).epsilon(1e-14));
+  CHECK(tau(0.0, 0.4) == Approx(3.6).epsilon(1e-14));        // no robust term
+  CHECK(tau(1.0, 0.4) == Approx(3.6 - 0.5).epsilon(1e-14));  // inside the layer: sat = s / phi = 0.5
+  CHECK(tau(1.0, 0.1) == Approx(3.6 - 1.0).epsilon(1e-14));  // outside: sat = 1
+  CHECK(tau(1.0, 0.0) == Approx(3.6 - 1.0).epsilon(1e-14));  // phi = 0: K sign(s)
+  // The other side of the surface: q = -0.1 gives e = -0.1, s = -0.6,
+  // a_r = 1.8 still (it depends on e' only), sign(s) = -1.
+  x.q[0] = -0.1;
+  CHECK(tau(1.0, 0.0) == Approx(3.6 + 1.0).epsilon(1e-14));
+  CHECK(tau(1.0, 1.2) == Approx(3.6 + 0.5).epsilon(1e-14));  // inside: -0.6 / 1.2
+}
+
+TEST_CASE("sat(s / phi) is linear inside the boundary layer, +-1 outside, and sign(s) for phi = 0", "[controller]") {
+  CHECK(sliding_saturation(0.05, 0.1) == Approx(0.5));
+  CHECK(sliding_saturation(-0.05, 0.1) == Approx(-0.5));
+  CHECK(sliding_saturation(0.1, 0.1) == 1.0);
+  CHECK(sliding_saturation(0.3, 0.1) == 1.0);
+  CHECK(sliding_saturation(-7.0, 0.1) == -1.0);
+  CHECK(sliding_saturation(1e-300, 0.0) == 1.0);
+  CHECK(sliding_saturation(-1e-300, 0.0) == -1.0);
+  CHECK(sliding_saturation(0.0, 0.0) == 0.0);
+  CHECK(sliding_saturation(0.0, 0.1) == 0.0);
+}
+
+TEST_CASE("per joint: phi = 0 on one joint switches it, the others keep their layer", "[controller]") {
+  // The RRR on the reference but for joint 2's velocity: s = (0, 0.01, 0).
+  const RrrArmModel arm{RrrParameters{}};
+  SlidingModeGains g = SlidingModeGains::uniform(3, 10.0, 2.0, 0.1);
+  DesiredState d{JointVector::Constant(3, 0.2), JointVector::Zero(3), JointVector::Zero(3)};
+  PlantState x(3);
+  x.q = d.q;
+  x.qd << 0.0, 0.01, 0.0;
+  const JointVector base = SlidingModeController(arm, SlidingModeGains::uniform(3, 10.0, 0.0, 0.1)).compute(d, x);
+  const JointVector layer = SlidingModeController(arm, g).compute(d, x);
+  g.phi[1] = 0.0;
+  const JointVector switching = SlidingModeController(arm, g).compute(d, x);
+  CHECK(base[1] - layer[1] == Approx(2.0 * 0.01 / 0.1).epsilon(1e-10));  // K s / phi
+  CHECK(base[1] - switching[1] == Approx(2.0).epsilon(1e-10));           // K sign(s)
+  CHECK(layer[0] == base[0]);
+  CHECK(switching[2] == base[2]);
+}
