@@ -1,0 +1,149 @@
+// Sliding mode in closed loop (offline, the shipped RRR configuration): the
+// boundary layer's error bound under model error, and chattering.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "loop_fixtures.hpp"
+
+using namespace rrr;
+
+namespace {
+struct Run {
+  LoopResult result;
+  std::vector<TickSample> samples;
+};
+
+Run run_with_samples(const LoopConfig& c) {
+  SpscRing<TickSample> ring(static_cast<std::size_t>(c.ticks()) + 2);
+  Run r{test::run_loop(c, &ring), {}};
+  TickSample s;
+  while (ring.try_pop(s)) r.samples.push_back(s);
+  return r;
+}
+
+// The shipped RRR demo, its first 3 s, with the plant's link masses 20 %
+// above the controller's (the controller keeps the nominal model: only the
+// plant's parameters change).
+LoopConfig mismatched_rrr() {
+  LoopConfig c = test::default_config();
+  c.duration_s = 3.0;
+  c.robot.rrr_closed_form->m2 *= 1.2;
+  c.robot.rrr_closed_form->m3 *= 1.2;
+  return c;
+}
+
+// Gains per joint. K_i above the mismatch torque of joint i (measured below,
+// and checked: 0.73, 0.18, 0.0 N m), and the layer wide enough that its
+// slope K_i / phi_i keeps the sampled loop smooth: inside the layer
+// s_(k+1) ~ (1 - dt (M^-1)_ii K_i / phi_i) s_k, and (M^-1)_ii of the RRR is
+// 10.9, 47.5, 200 1/(kg m^2), so dt (M^-1)_ii K_i / phi_i = 0.5, 0.48, 0.5
+// at 1 kHz (a factor 2 below where it oscillates, at 1).
+SlidingModeGains gains(double phi_scale) {
+  SlidingModeGains g = SlidingModeGains::uniform(3, 20.0, 0.0, 0.0);
+  g.k << 1.5, 0.5, 0.1;              // N m
+  g.phi << 0.033, 0.05, 0.04;        // rad/s
+  g.phi *= phi_scale;
+  return g;
+}
+
+LoopConfig sliding(LoopConfig c, double phi_scale) {
+  c.controller = ControllerType::kSlidingMode;
+  c.sliding_mode = gains(phi_scale);
+  return c;
+}
+
+// sum_k |tau_k - tau_(k-1)| over every joint, N m.
+double torque_total_variation(const std::vector<TickSample>& samples, int n) {
+  double tv = 0.0;
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    for (int i = 0; i < n; ++i) tv += std::abs(samples[k].tau[i] - samples[k - 1].tau[i]);
+  }
+  return tv;
+}
+}  // namespace
+
+TEST_CASE("sliding mode keeps the error within phi / lambda under 20 % mass error, where computed torque does not",
+          "[control][sliding_mode]") {
+  const LoopConfig base = mismatched_rrr();
+  const int n = base.dof();
+  const LoopConfig c = sliding(base, 1.0);
+  const SlidingModeGains& g = c.sliding_mode;
+  REQUIRE(c.controller_robot.rrr_closed_form->m2 != c.robot.rrr_closed_form->m2);  // the controller does not know
+  // K above the uncertainty bound: the mismatch torque the robust term must
+  // dominate, (M - M^) a_r + (C - C^) v_r + (g - g^), per joint along the run
+  // (plant and controller models at the measured state).
+  const auto plant = c.plant_model();
+  const auto model = c.controller_arm_model();
+  const Run sm = run_with_samples(c);
+  REQUIRE(sm.result.reason == StopReason::kCompleted);
+  REQUIRE(static_cast<long>(sm.samples.size()) == sm.result.ticks);
+  JointVector mismatch_max = JointVector::Zero(n);
+  double last_outside_s = 0.0;  // the last time some |s_i| > phi_i: the end of the reaching phase
+  for (const TickSample& t : sm.samples) {
+    JointVector q(n), qd(n), e(n), ed(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = t.q[i], qd[i] = t.qd[i];
+      e[i] = t.q[i] - t.q_d[i], ed[i] = t.qd[i] - t.qd_d[i];
+    }
+    const JointVector s = ed + g.lambda.cwiseProduct(e);
+    const JointVector v_r = JointVector::Map(t.qd_d, n) - g.lambda.cwiseProduct(e);
+    const JointVector a_r = JointVector::Map(t.qdd_d, n) - g.lambda.cwiseProduct(ed);
+    const JointVector delta = (plant->mass_matrix(q) - model->mass_matrix(q)) * a_r +
+                              (plant->coriolis_matrix(q, qd) - model->coriolis_matrix(q, qd)) * v_r +
+                              plant->gravity_terms(q) - model->gravity_terms(q);
+    mismatch_max = mismatch_max.cwiseMax(delta.cwiseAbs());
+    if ((s.cwiseAbs().array() > g.phi.array()).any()) last_outside_s = t.t;
+  }
+  // |e_i| <= phi_i / lambda_i once |s_i| <= phi_i (e_i' + lambda_i e_i = s_i).
+  const JointVector bound = g.phi.cwiseQuotient(g.lambda);
+  const double settle = last_outside_s + 10.0 / g.lambda.minCoeff();  // e's own transient, e^-10, is gone
+  JointVector e_max_after = JointVector::Zero(n);
+  double sm_sq = 0.0;
+  for (const TickSample& t : sm.samples) {
+    for (int i = 0; i < n; ++i) {
+      if (t.t >= settle) e_max_after[i] = std::max(e_max_after[i], std::abs(t.error[i]));
+      sm_sq += t.error[i] * t.error[i];
+    }
+  }
+  const Run ct = run_with_samples(base);
+  REQUIRE(ct.result.reason == StopReason::kCompleted);
+  double ct_sq = 0.0;
+  for (const TickSample& t : ct.samples) {
+    for (int i = 0; i < n; ++i) ct_sq += t.error[i] * t.error[i];
+  }
+  const double sm_rms = std::sqrt(sm_sq / (n * sm.samples.size())), ct_rms = std::sqrt(ct_sq / (n * ct.samples.size()));
+  WARN("sliding mode (lambda " << g.lambda.transpose() << " 1/s, K " << g.k.transpose() << " N m, phi "
+       << g.phi.transpose() << " rad/s), 20 % mass error: mismatch torque max " << mismatch_max.transpose()
+       << " N m; |s| > phi last at " << last_outside_s << " s; max |e| after " << settle << " s "
+       << e_max_after.transpose() << " rad against phi / lambda = " << bound.transpose() << " rad (ratio "
+       << e_max_after.cwiseQuotient(bound).transpose() << "); max |e| " << sm.result.err_max.transpose()
+       << " rad, RMS " << sm_rms << " rad; computed torque max |e| " << ct.result.err_max.transpose() << " rad, RMS "
+       << ct_rms << " rad");
+  CHECK((g.k.array() > mismatch_max.array()).all());  // the premise: K dominates the uncertainty
+  CHECK(last_outside_s < 0.5);                         // the reaching phase is short
+  CHECK((e_max_after.array() <= bound.array()).all()); // the boundary layer's bound
+  CHECK((sm.result.err_max.array() <= bound.array()).all());
+  // The law earns its place: computed torque on the same run errs more.
+  // Measured: max |e| 8.1e-4, 9.0e-4, 5.6e-7 rad (ratios 0.49, 0.36, 3e-4 of
+  // phi / lambda), RMS 6.1e-4 rad; computed torque 1.4e-2, 1.1e-2, 1.3e-5 rad,
+  // RMS 6.7e-3 rad, outside the bound on joints 1 and 2.
+  CHECK((ct.result.err_max.array() > bound.array()).any());
+  CHECK(ct.result.err_max.maxCoeff() > sm.result.err_max.maxCoeff());
+  CHECK(ct_rms > sm_rms);
+}
+
+TEST_CASE("pure switching (phi = 0) chatters: its torque's total variation exceeds the boundary layer's",
+          "[control][sliding_mode]") {
+  const LoopConfig base = mismatched_rrr();
+  const Run layer = run_with_samples(sliding(base, 1.0));
+  const Run switching = run_with_samples(sliding(base, 0.0));
+  REQUIRE(layer.result.reason == StopReason::kCompleted);
+  REQUIRE(switching.result.reason == StopReason::kCompleted);
+  const double tv_layer = torque_total_variation(layer.samples, base.dof());
+  const double tv_switching = torque_total_variation(switching.samples, base.dof());
+  WARN("torque total variation over " << base.duration_s << " s: phi = 0 " << tv_switching << " N m, phi > 0 " << tv_layer << " N m (ratio " << tv_switching / tv_layer << "); max |e| " << switching.result.err_max.maxCoeff()
+       << " and " << layer.result.err_max.maxCoeff() << " rad");
+  // Measured: 8297 N m against 4.73 N m, ratio 1755; the bound asks for 10.
+  CHECK(tv_switching > 10.0 * tv_layer);
+}
