@@ -79,11 +79,14 @@ long allocations_of_run(ControlLoop& loop) {
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, both robots", "[alloc]", ((int M), M),
-                       0, 1, 2) {
+TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, both robots, every law", "[alloc]",
+                       ((int M), M), 0, 1, 2) {
   const bool puma = GENERATE(false, true);
+  const ControllerType law =
+      GENERATE(ControllerType::kComputedTorque, ControllerType::kPdGravity, ControllerType::kSlidingMode);
   LoopConfig c = puma ? test::puma_config() : test::default_config();
   c.integrator.method = static_cast<IntegratorMethod>(M);
+  c.controller = law;  // sliding mode with the default gains (lambda 20, k 5, phi 0.5 per joint)
   c.duration_s = 3.0;
   SpscRing<TickSample> ring(1 << 13);  // larger than the run: offline mode never waits
   ControlLoop loop(c, &ring);
@@ -96,8 +99,8 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     loop.run(stop);
     n = scope.count();
   }
-  INFO(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ": " << loop.result().ticks
-                           << " ticks");
+  INFO(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ", " << controller_type_name(law) << ": "
+                           << loop.result().ticks << " ticks");
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   CHECK(n == 0);
 }
