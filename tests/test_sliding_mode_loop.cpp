@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
 
 using namespace rrr;
@@ -146,4 +147,42 @@ TEST_CASE("pure switching (phi = 0) chatters: its torque's total variation excee
        << " and " << layer.result.err_max.maxCoeff() << " rad");
   // Measured: 8297 N m against 4.73 N m, ratio 1755; the bound asks for 10.
   CHECK(tv_switching > 10.0 * tv_layer);
+}
+
+TEST_CASE("controller.type sliding_mode reads lambda, k and phi per joint, names a wrong one, and the summary gives them",
+          "[control][config][sliding_mode]") {
+  const LoopConfig c = parse_loop_config(
+      R"({"controller": {"type": "sliding_mode", "lambda": [10, 20, 30], "k": [1, 0, 2], "phi": [0.1, 0, 0.3]}})", "sm");
+  CHECK(c.controller == ControllerType::kSlidingMode);
+  CHECK(c.sliding_mode.lambda == Vector3(10, 20, 30));
+  CHECK(c.sliding_mode.k == Vector3(1, 0, 2));
+  CHECK(c.sliding_mode.phi == Vector3(0.1, 0, 0.3));
+  // Left out: the defaults, one per joint of the robot (6 for the PUMA).
+  const LoopConfig puma = parse_loop_config(R"({"robot": "puma560", "controller": {"type": "sliding_mode"}})", "puma");
+  CHECK(puma.sliding_mode.lambda == JointVector::Constant(6, 20.0));
+  CHECK(puma.sliding_mode.k == JointVector::Constant(6, 5.0));
+  CHECK(puma.sliding_mode.phi == JointVector::Constant(6, 0.5));
+  for (auto [text, key] : {std::pair<const char*, const char*>{R"("lambda": [0, 1, 1])", "controller.lambda"},
+                           {R"("lambda": [1, 1])", "controller.lambda"},
+                           {R"("k": [1, -1, 1])", "controller.k"},
+                           {R"("phi": [1, 1, -0.1])", "controller.phi"},
+                           {R"("phi": "wide")", "controller.phi"}}) {
+    const std::string config = std::string(R"({"controller": {"type": "sliding_mode", )") + text + "}}";
+    INFO(config);
+    CHECK_THROWS_WITH(parse_loop_config(config, "bad"), Catch::Contains(key));
+  }
+  // The keys belong to sliding mode: under another law they are unknown.
+  CHECK_THROWS_WITH(parse_loop_config(R"({"controller": {"type": "computed_torque", "phi": [1, 1, 1]}})", "ct"),
+                    Catch::Contains("controller.phi"));
+  LoopConfig run = c;
+  run.offline = true;
+  run.progress = false;
+  run.duration_s = 0.01;
+  const nlohmann::json j = summary_json(run, test::run_loop(run));
+  CHECK(j["controller"] == "sliding_mode");
+  CHECK(j["controller_gains"]["lambda"] == nlohmann::json({10.0, 20.0, 30.0}));
+  CHECK(j["controller_gains"]["k"] == nlohmann::json({1.0, 0.0, 2.0}));
+  CHECK(j["controller_gains"]["phi"] == nlohmann::json({0.1, 0.0, 0.3}));
+  const std::string text = summary_text(j);
+  CHECK_THAT(text, Catch::Contains("controller gains   sliding_mode: lambda 10 20 30 1/s, k 1 0 2 N m, phi 0.1 0 0.3 rad/s"));
 }
