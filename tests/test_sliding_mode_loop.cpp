@@ -186,3 +186,50 @@ TEST_CASE("controller.type sliding_mode reads lambda, k and phi per joint, names
   const std::string text = summary_text(j);
   CHECK_THAT(text, Catch::Contains("controller gains   sliding_mode: lambda 10 20 30 1/s, k 1 0 2 N m, phi 0.1 0 0.3 rad/s"));
 }
+
+TEST_CASE("on the PUMA 560 with a 2 kg payload the controller does not know, sliding mode stays within phi / lambda",
+          "[control][sliding_mode]") {
+  // The shipped PUMA demo's first 3 s; the payload is the plant's only
+  // (plant.model), the controller keeps the nominal PUMA.
+  LoopConfig base = test::puma_config();
+  base.duration_s = 3.0;
+  base.plant_model_options.payload_kg = 2.0;
+  const int n = base.dof();
+  LoopConfig c = base;
+  c.controller = ControllerType::kSlidingMode;
+  SlidingModeGains& g = c.sliding_mode;
+  g = SlidingModeGains::uniform(n, 20.0, 0.0, 0.0);
+  // K_i above the payload's torque on joint i (2 kg at 0.1 m from the wrist:
+  // up to 2 N m on joint 5; 8 N m of gravity on joint 2 at q = 0), and each
+  // layer's slope K_i / phi_i set as on the RRR: dt (M^-1)_ii K_i / phi_i = 0.5.
+  g.k << 12.0, 15.0, 6.0, 1.0, 3.0, 0.5;  // N m
+  const auto model = c.controller_arm_model();
+  const JointVector m_inv = model->mass_matrix(base.initial.q).inverse().diagonal();
+  g.phi = g.k.cwiseProduct(m_inv) * (c.period_s() / 0.5);  // rad/s
+  const auto plant = c.plant_model();
+  const Run sm = run_with_samples(c);
+  REQUIRE(sm.result.reason == StopReason::kCompleted);
+  // The premise, K above the mismatch: the inverse-dynamics difference at
+  // (q, qd, a_r), which is (M - M^) a_r + (C - C^) qd + (g - g^), i.e. the
+  // mismatch the robust term meets up to (C - C^) s (small inside the layer).
+  JointVector mismatch_max = JointVector::Zero(n);
+  for (const TickSample& t : sm.samples) {
+    const JointVector q = JointVector::Map(t.q, n), qd = JointVector::Map(t.qd, n);
+    const JointVector a_r = JointVector::Map(t.qdd_d, n) - g.lambda.cwiseProduct(qd - JointVector::Map(t.qd_d, n));
+    mismatch_max = mismatch_max.cwiseMax((plant->inverse_dynamics(q, qd, a_r) - model->inverse_dynamics(q, qd, a_r)).cwiseAbs());
+  }
+  const JointVector bound = g.phi.cwiseQuotient(g.lambda);
+  const LoopResult ct = test::run_loop(base);
+  REQUIRE(ct.reason == StopReason::kCompleted);
+  WARN("PUMA, 2 kg payload unknown to the controller: mismatch torque max " << mismatch_max.transpose()
+       << " N m against K " << g.k.transpose() << " N m; sliding mode max |e| " << sm.result.err_max.transpose()
+       << " rad against phi / lambda " << bound.transpose() << " rad; computed torque max |e| " << ct.err_max.transpose()
+       << " rad");
+  // Measured before the chain's C^ (C^ = 0 for a chain then): max |e| 8.8e-6,
+  // 1.3e-4, 1.7e-4, 6.6e-5, 3.9e-4, 1.5e-7 rad against 2.8e-4, 2.2e-4, 5.2e-4,
+  // 4.9e-4, 1.65e-3, 2.4e-4; computed torque 3.0e-4, 3.2e-3, 5.0e-3, 1.7e-3,
+  // 9.7e-3, 3.2e-6 rad.
+  CHECK((g.k.array() > mismatch_max.array()).all());
+  CHECK((sm.result.err_max.array() <= bound.array()).all());
+  CHECK(ct.err_max.maxCoeff() > 10.0 * sm.result.err_max.maxCoeff());
+}
