@@ -23,6 +23,7 @@
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/parsers/urdf.hpp>
@@ -43,6 +44,7 @@
 #include "core/rigid_body/forward_dynamics.hpp"
 #include "core/rigid_body/inverse_dynamics.hpp"
 #include "core/rigid_body/mass_matrix.hpp"
+#include "core/rigid_body/regressor.hpp"
 #include "core/robot_description.hpp"
 #include "description/load_robot.hpp"
 
@@ -63,6 +65,9 @@ struct Agreement {
   std::string robot;
   int nq = 0, nv = 0;  // Pinocchio's configuration and velocity sizes (nq > nv: a continuous joint)
   double M = 0, c = 0, g = 0, nle = 0, tau = 0, qdd = 0;  // relative
+  double C = 0;     // relative: ours against computeCoriolisMatrix (both the Christoffel C)
+  double Ytau = 0;  // relative: our Y theta against Pinocchio's jointTorqueRegressor pi (+ armature qdd, + B qd)
+  double Y = -1;    // relative, entry by entry, the 10 columns per link (-1: not compared: frames differ)
   double frames = 0, tip = 0, axes = 0;          // absolute
   double damping = 0, limits = 0;  // N m s/rad; limits: 1 when any differs (they are read, not computed)
   std::vector<std::string> failures;
@@ -74,13 +79,17 @@ struct Agreement {
   }
   void finish() {
     check("M", M), check("c", c), check("g", g), check("c + g (nonLinearEffects)", nle), check("tau (rnea)", tau), check("qdd (aba)", qdd);
+    check("C (computeCoriolisMatrix)", C), check("Y theta (computeJointTorqueRegressor)", Ytau);
+    if (Y >= 0) check("Y, entry by entry", Y);
     check("frame placements", frames), check("tip pose", tip), check("joint axes", axes);
     if (damping != 0) failures.push_back(robot + " damping: ours differs from Pinocchio's model.damping");
     if (limits != 0) failures.push_back(robot + " limits: ours differ from Pinocchio's");
   }
   void print() const {
-    std::printf("%-8s nq %d nv %d  M %.1e  c %.1e  g %.1e  c+g %.1e  rnea %.1e  aba %.1e (relative)  frames %.1e  tip %.1e  axes %.1e (m, 1)\n",
-                robot.c_str(), nq, nv, M, c, g, nle, tau, qdd, frames, tip, axes);
+    std::printf("%-8s nq %d nv %d  M %.1e  c %.1e  g %.1e  c+g %.1e  rnea %.1e  aba %.1e  C %.1e  Y theta %.1e",
+                robot.c_str(), nq, nv, M, c, g, nle, tau, qdd, C, Ytau);
+    if (Y >= 0) std::printf("  Y %.1e", Y);
+    std::printf(" (relative)  frames %.1e  tip %.1e  axes %.1e (m, 1)\n", frames, tip, axes);
   }
 };
 
@@ -151,6 +160,22 @@ typename ChainModel<N>::JointVector ours_v(const PinArm& a, const Eigen::VectorX
   typename ChainModel<N>::JointVector v;
   for (int k = 0; k < N; ++k) v[k] = x[a.idx_v[k]];
   return v;
+}
+template <int N>
+typename ChainModel<N>::JointMatrix ours_m(const PinArm& a, const Eigen::MatrixXd& X) {
+  typename ChainModel<N>::JointMatrix m;
+  for (int i = 0; i < N; ++i)
+    for (int k = 0; k < N; ++k) m(i, k) = X(a.idx_v[i], a.idx_v[k]);
+  return m;
+}
+
+// Pinocchio's pi: each joint's body inertia as its 10 dynamic parameters
+// (m, m c, I about the joint frame's origin: Pinocchio's order, as ours).
+Eigen::VectorXd pinocchio_parameters(const pin::Model& m) {
+  Eigen::VectorXd pi(10 * (m.njoints - 1));
+  for (pin::JointIndex j = 1; j < static_cast<pin::JointIndex>(m.njoints); ++j)
+    pi.segment<10>(10 * static_cast<Eigen::Index>(j - 1)) = m.inertias[j].toDynamicParameters();
+  return pi;
 }
 
 PinArm load_pinocchio(const std::string& path, const RobotDescription& d, const std::string& base_link,
@@ -241,6 +266,8 @@ Agreement compare_urdf(const std::string& robot, const ChainArmModel<N>& arm, co
     const double tau_max = none_is_inf(a.model.upperEffortLimit[a.idx_v[k]]);
     if (d.joints[k].qd_max != qd_max || d.joints[k].tau_max != tau_max) r.limits = 1;
   }
+  const Eigen::VectorXd pi_pin = pinocchio_parameters(a.model);
+  const ChainParameterVector<N> theta = dynamic_parameters(ours);
   std::vector<Matrix3> A(N);  // ^link_i R_{i}: our frame {i} in the child link's frame, constant
   for (std::size_t i = 0; i < s.q.size(); ++i) {
     const V& q = s.q[i];
@@ -260,6 +287,15 @@ Agreement compare_urdf(const std::string& robot, const ChainArmModel<N>& arm, co
     const V qdd = forward_dynamics(ours, data, q, qd, tau);
     const V qdd_pin = ours_v<N>(a, pin::aba(a.model, pd, x, v, pin_v(a, tau - B.cwiseProduct(qd))));
     r.qdd = std::max(r.qdd, rel_err(qdd, qdd_pin));
+    // C (both the Christoffel one) and the regressor at v = qd, a = qdd (Pinocchio's
+    // jointTorqueRegressor is rnea's, without armature and damping). Our frames
+    // are turned to put each axis on z, so Y is compared through Y theta only.
+    r.C = std::max(r.C, rel_err(coriolis_matrix(ours, data, q, qd), ours_m<N>(a, pin::computeCoriolisMatrix(a.model, pd, x, v))));
+    ChainRegressor<N> Y;
+    regressor(ours, data, q, qd, qd, s.qdd[i], Y);
+    pin::computeJointTorqueRegressor(a.model, pd, x, v, w);
+    const Eigen::VectorXd Ypi = pd.jointTorqueRegressor * pi_pin + a.model.armature.cwiseProduct(w);
+    r.Ytau = std::max(r.Ytau, rel_err(Y * theta, ours_v<N>(a, Ypi) + B.cwiseProduct(qd)));
     // Frames: the origin of our frame {i} is the child link's origin, and
     // frame {i} is that link's frame turned by a constant A_i with
     // A_i z = the joint's axis (in the link frame).
@@ -303,6 +339,9 @@ Agreement compare_puma(const Puma560Model& ours, const pin::Model& pm, const Sta
   pin::Data pd0(m0);
   Agreement r;
   r.robot = "puma560";
+  r.Y = 0;
+  const Eigen::VectorXd pi_pin = pinocchio_parameters(pm);
+  const ChainParameterVector<6> theta = dynamic_parameters(ours);
   r.nq = pm.nq;
   r.nv = pm.nv;
   for (std::size_t i = 0; i < s.q.size(); ++i) {
@@ -318,6 +357,14 @@ Agreement compare_puma(const Puma560Model& ours, const pin::Model& pm, const Sta
     r.tau = std::max(r.tau, rel_err(tau, pin::rnea(pm, pd, x, v, w)));
     r.qdd = std::max(r.qdd, rel_err(forward_dynamics(ours, data, s.q[i], s.qd[i], tau),
                                     pin::aba(pm, pd, x, v, Eigen::VectorXd(tau))));
+    // C, and Y entry by entry: the frames are the same, so our 10 columns per
+    // link are Pinocchio's; the last 12 (G^2 Jm, B) are its armature qdd (B = 0).
+    r.C = std::max(r.C, rel_err(coriolis_matrix(ours, data, s.q[i], s.qd[i]), pin::computeCoriolisMatrix(pm, pd, x, v)));
+    ChainRegressor<6> Y;
+    regressor(ours, data, s.q[i], s.qd[i], s.qd[i], s.qdd[i], Y);
+    pin::computeJointTorqueRegressor(pm, pd, x, v, w);
+    r.Y = std::max(r.Y, rel_err(Y.leftCols<60>(), pd.jointTorqueRegressor));
+    r.Ytau = std::max(r.Ytau, rel_err(Y * theta, pd.jointTorqueRegressor * pi_pin + pm.armature.cwiseProduct(w)));
     // Frame {i} in full: Pinocchio's joint placement oMi.
     pin::forwardKinematics(pm, pd, x);
     joint_transforms(ours, data, s.q[i]);
@@ -369,6 +416,32 @@ void time_arm(std::vector<Row>& rows, const std::string& robot, const ChainModel
                         bench::do_not_optimize(pin::rnea(pm, pd, x[k], v[k], w[k]));
                       }),
                   0.35});
+  ChainRegressor<N> Y;
+  rows.push_back({robot, "regressor Y(q, qd, qd, qdd)",
+                  bench::time_pair_ns_per_call(
+                      repeats, n,
+                      [&](long i) {
+                        const int k = static_cast<int>(i & mask);
+                        regressor(ours, data, s.q[k], s.qd[k], s.qd[k], s.qdd[k], Y);
+                        bench::do_not_optimize(Y);
+                      },
+                      [&](long i) {
+                        const int k = static_cast<int>(i & mask);
+                        bench::do_not_optimize(pin::computeJointTorqueRegressor(pm, pd, x[k], v[k], w[k]));
+                      }),
+                  0});
+  rows.push_back({robot, "Coriolis matrix C(q, qd)",
+                  bench::time_pair_ns_per_call(
+                      repeats, n,
+                      [&](long i) {
+                        const int k = static_cast<int>(i & mask);
+                        bench::do_not_optimize(coriolis_matrix(ours, data, s.q[k], s.qd[k]));
+                      },
+                      [&](long i) {
+                        const int k = static_cast<int>(i & mask);
+                        bench::do_not_optimize(pin::computeCoriolisMatrix(pm, pd, x[k], v[k]));
+                      }),
+                  0});
   rows.push_back({robot, "mass matrix (CRBA)",
                   bench::time_pair_ns_per_call(
                       repeats, n, [&](long i) { bench::do_not_optimize(mass_matrix(ours, data, s.q[i & mask])); },
