@@ -8,9 +8,12 @@
 //   - with --check also tests/urdf/two_joint_offaxis.urdf (unaligned axes, a
 //     continuous joint, a revolute and a prismatic joint off the chain).
 // First both are checked to agree at random states: M, c, g, inverse and
-// forward dynamics, the frames and the tip pose, to 1e-12 (see Tolerance).
-// Then RNEA, CRBA and forward dynamics (ours CRBA + LLT, Pinocchio ABA) are
-// timed in alternating rounds and the ratios ours/Pinocchio printed.
+// forward dynamics, the Christoffel C (computeCoriolisMatrix), the regressor
+// (computeJointTorqueRegressor: Y theta, and on the PUMA Y entry by entry),
+// the frames and the tip pose, to 1e-12 (see Tolerance).
+// Then RNEA, the regressor, C, CRBA and forward dynamics (ours CRBA + LLT,
+// Pinocchio ABA) are timed in alternating rounds and the ratios
+// ours/Pinocchio printed.
 //
 //   bench_pinocchio [--repeats N] [--json FILE]   agreement, then the timing table
 //   bench_pinocchio --check [--states N]          agreement only; exit 1 on a disagreement
