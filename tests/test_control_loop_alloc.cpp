@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <thread>
@@ -86,7 +87,20 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
       GENERATE(ControllerType::kComputedTorque, ControllerType::kPdGravity, ControllerType::kSlidingMode);
   LoopConfig c = puma ? test::puma_config() : test::default_config();
   c.integrator.method = static_cast<IntegratorMethod>(M);
-  c.controller = law;  // sliding mode with the default gains (lambda 20, k 5, phi 0.5 per joint)
+  c.controller = law;
+  if (law == ControllerType::kSlidingMode) {
+    // k and phi have no default: the tested gains (test_sliding_mode_loop, the shipped configs' comments).
+    c.sliding_mode.lambda = JointVector::Constant(c.dof(), 20.0);
+    if (puma) {
+      c.sliding_mode.k.resize(6);
+      c.sliding_mode.k << 12.0, 15.0, 6.0, 1.0, 3.0, 0.5;  // N m
+      c.sliding_mode.phi = c.sliding_mode.k.cwiseProduct(
+          c.controller_arm_model()->mass_matrix(c.initial.q).inverse().diagonal()) * (c.period_s() / 0.5);  // rad/s
+    } else {
+      c.sliding_mode.k = Vector3(1.5, 0.5, 0.1);        // N m
+      c.sliding_mode.phi = Vector3(0.033, 0.05, 0.04);  // rad/s
+    }
+  }
   c.duration_s = 3.0;
   SpscRing<TickSample> ring(1 << 13);  // larger than the run: offline mode never waits
   ControlLoop loop(c, &ring);
@@ -103,6 +117,23 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
                            << loop.result().ticks << " ticks");
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   CHECK(n == 0);
+  if (law == ControllerType::kSlidingMode) {
+    // The tested gains do not chatter: the torque's total variation
+    // sum_k sum_i |tau_i,k - tau_i,k-1|, N m, stays small.
+    double tv = 0.0;
+    TickSample t, prev;
+    bool first = true;
+    while (ring.try_pop(t)) {
+      if (!first) {
+        for (int i = 0; i < c.dof(); ++i) tv += std::abs(t.tau[i] - prev.tau[i]);
+      }
+      prev = t, first = false;
+    }
+    WARN(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ", sliding mode: torque total variation "
+                      << tv << " N m over " << c.duration_s << " s");
+    // Measured: 3.23 N m (RRR), 52.7 N m (PUMA), every integrator; bound 2x.
+    CHECK(tv < (puma ? 105.0 : 6.5));
+  }
 }
 
 TEMPLATE_TEST_CASE_SIG("no heap allocation per tick with stick-slip friction, sensors, delay and flexible joints",

@@ -157,16 +157,29 @@ TEST_CASE("controller.type sliding_mode reads lambda, k and phi per joint, names
   CHECK(c.sliding_mode.lambda == Vector3(10, 20, 30));
   CHECK(c.sliding_mode.k == Vector3(1, 0, 2));
   CHECK(c.sliding_mode.phi == Vector3(0.1, 0, 0.3));
-  // Left out: the defaults, one per joint of the robot (6 for the PUMA).
-  const LoopConfig puma = parse_loop_config(R"({"robot": "puma560", "controller": {"type": "sliding_mode"}})", "puma");
+  // lambda left out: its default 20 1/s, one per joint of the robot (6 for the PUMA).
+  const LoopConfig puma = parse_loop_config(
+      R"({"robot": "puma560", "controller": {"type": "sliding_mode", "k": [1, 1, 1, 1, 1, 1], "phi": [1, 1, 1, 1, 1, 1]}})",
+      "puma");
   CHECK(puma.sliding_mode.lambda == JointVector::Constant(6, 20.0));
-  CHECK(puma.sliding_mode.k == JointVector::Constant(6, 5.0));
-  CHECK(puma.sliding_mode.phi == JointVector::Constant(6, 0.5));
-  for (auto [text, key] : {std::pair<const char*, const char*>{R"("lambda": [0, 1, 1])", "controller.lambda"},
-                           {R"("lambda": [1, 1])", "controller.lambda"},
-                           {R"("k": [1, -1, 1])", "controller.k"},
-                           {R"("phi": [1, 1, -0.1])", "controller.phi"},
-                           {R"("phi": "wide")", "controller.phi"}}) {
+  // k and phi have no default: a missing one is named, with what it is.
+  CHECK_THROWS_WITH(parse_loop_config(R"({"controller": {"type": "sliding_mode", "phi": [1, 1, 1]}})", "no k"),
+                    Catch::Contains("controller.k: sliding_mode needs the robust gain per joint, N m"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"controller": {"type": "sliding_mode", "k": [1, 1, 1]}})", "no phi"),
+                    Catch::Contains("controller.phi: sliding_mode needs the boundary layer's width per joint, rad/s"));
+  // The PD gains are not sliding mode's: an error, not silently ignored.
+  for (const char* key : {"kp", "kd", "natural_frequency", "damping_ratio"}) {
+    const std::string config = std::string(R"({"controller": {"type": "sliding_mode", "k": [1, 1, 1], "phi": [1, 1, 1], ")") +
+                               key + R"(": [1, 1, 1]}})";
+    INFO(config);
+    CHECK_THROWS_WITH(parse_loop_config(config, "pd"),
+                      Catch::Contains(std::string("controller.") + key + ": not a key of sliding_mode (its gains are lambda, k, phi)"));
+  }
+  for (auto [text, key] : {std::pair<const char*, const char*>{R"("lambda": [0, 1, 1], "k": [1, 1, 1], "phi": [1, 1, 1])", "controller.lambda"},
+                           {R"("lambda": [1, 1], "k": [1, 1, 1], "phi": [1, 1, 1])", "controller.lambda"},
+                           {R"("k": [1, -1, 1], "phi": [1, 1, 1])", "controller.k"},
+                           {R"("k": [1, 1, 1], "phi": [1, 1, -0.1])", "controller.phi"},
+                           {R"("k": [1, 1, 1], "phi": "wide")", "controller.phi"}}) {
     const std::string config = std::string(R"({"controller": {"type": "sliding_mode", )") + text + "}}";
     INFO(config);
     CHECK_THROWS_WITH(parse_loop_config(config, "bad"), Catch::Contains(key));

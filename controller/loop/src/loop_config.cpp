@@ -115,10 +115,13 @@ void set_robot(LoopConfig& c, const RobotDescription& d) {
   // gains wn = 20 rad/s, zeta = 1, i.e. Kp = wn^2, Kd = 2 zeta wn.
   c.gains.kp.setConstant(n, 400.0);  // = JointGains::uniform(n, 400, 40), without GCC 12's false memcpy-bound warning
   c.gains.kd.setConstant(n, 40.0);
-  // Sliding mode (controller.type "sliding_mode"): lambda 20 1/s, k 5 N m, phi 0.5 rad/s.
+  // Sliding mode (controller.type "sliding_mode"): lambda 20 1/s by default;
+  // k and phi have none (they depend on the model error and on M^-1 and dt:
+  // a default unsound on one arm chatters or loses the bound), so they stay
+  // empty until the configuration gives them.
   c.sliding_mode.lambda.setConstant(n, 20.0);
-  c.sliding_mode.k.setConstant(n, 5.0);
-  c.sliding_mode.phi.setConstant(n, 0.5);
+  c.sliding_mode.k.resize(0);
+  c.sliding_mode.phi.resize(0);
   c.limits.tau_max.resize(n);
   c.limits.q_min.resize(n);
   c.limits.q_max.resize(n);
@@ -405,6 +408,14 @@ void validate_loop_config(const LoopConfig& c) {
   joints("controller.kp", c.gains.kp);
   joints("controller.kd", c.gains.kd);
   if (c.controller == ControllerType::kSlidingMode) {
+    if (c.sliding_mode.k.size() == 0) {
+      throw ConfigError("controller.k: sliding_mode needs the robust gain per joint, N m, above the model error's "
+                        "torque (no default)");
+    }
+    if (c.sliding_mode.phi.size() == 0) {
+      throw ConfigError("controller.phi: sliding_mode needs the boundary layer's width per joint, rad/s, "
+                        "phi_i >~ 2 dt k_i (M^-1)_ii so that s does not flip sign every tick (no default)");
+    }
     joints("controller.lambda", c.sliding_mode.lambda);
     joints("controller.k", c.sliding_mode.k);
     joints("controller.phi", c.sliding_mode.phi);
@@ -583,6 +594,12 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         s.joints("lambda", c.sliding_mode.lambda, n, 0.0, 1e5, true);
         s.joints("k", c.sliding_mode.k, n, 0.0, 1e6);
         s.joints("phi", c.sliding_mode.phi, n, 0.0, 1e6);
+        // The PD gains are not this law's: given here they would be read and ignored.
+        for (const char* key : {"kp", "kd", "natural_frequency", "damping_ratio"}) {
+          if (s.has(key)) {
+            throw ConfigError(s.child(key) + ": not a key of sliding_mode (its gains are lambda, k, phi)");
+          }
+        }
       }
       if (const json* m = s.take("model")) controller_model_from_json(*m, c);
       const bool by_frequency = s.has("natural_frequency") || s.has("damping_ratio");

@@ -117,9 +117,11 @@ struct LoopConfig {
   JointGains gains;
   /// controller.type "sliding_mode": "lambda" (1/s, > 0), "k" (N m, >= 0) and
   /// "phi" (rad/s, >= 0; 0 = pure switching), one entry per joint; unused
-  /// by the other laws. Default lambda 20, k 5, phi 0.5 per joint (set for n
-  /// joints when the controller section is read).
-  SlidingModeGains sliding_mode = SlidingModeGains::uniform(3, 20.0, 5.0, 0.5);
+  /// by the other laws. Default lambda 20 per joint (set for n joints when
+  /// the configuration is read); k and phi have no default: empty, and
+  /// validation under sliding_mode names the missing one (exit 2). Tested
+  /// values: controller/rrr_control/config/default.json and puma560.json.
+  SlidingModeGains sliding_mode = {JointVector::Constant(3, 20.0), JointVector(), JointVector()};
   /// Flexible joints: the composite law's gain Kf on thetad - qd, N m s/rad
   /// per joint, tau = tau_rigid - Kf (thetad - qd); empty = rigid computed
   /// torque alone ("controller.motor_velocity_gain").
