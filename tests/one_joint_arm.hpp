@@ -18,6 +18,11 @@ class OneJointArm final : public ArmModel {
     return tau / j_;
   }
   JointMatrix mass_matrix(const JointVector&) const noexcept override { return JointMatrix::Constant(1, 1, j_); }
+  // M = J does not depend on q, so every Christoffel symbol
+  // c_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) / 2 is 0: C = 0 exactly.
+  JointMatrix coriolis_matrix(const JointVector&, const JointVector&) const noexcept override {
+    return JointMatrix::Zero(1, 1);
+  }
   JointVector gravity_terms(const JointVector&) const noexcept override { return JointVector::Zero(1); }
   JointVector friction_terms(const JointVector&) const noexcept override { return JointVector::Zero(1); }
   bool has_analytic_derivatives() const noexcept override { return true; }
@@ -69,6 +74,10 @@ class DraggedJointArm final : public ArmModel {
     m(0, 0) = j_;
     m(1, 1) = 1.0;
     return m;
+  }
+  // M = diag(J, 1) does not depend on q: C = 0 exactly (every dM/dq_k is 0).
+  JointMatrix coriolis_matrix(const JointVector&, const JointVector&) const noexcept override {
+    return JointMatrix::Zero(2, 2);
   }
   JointVector gravity_terms(const JointVector& q) const noexcept override {
     JointVector g(2);

@@ -113,10 +113,9 @@ class ArmModel {
   /// C(q, qd), kg m^2/s: a factorisation of the velocity terms, c = C qd,
   /// for which Mdot - 2C is skew-symmetric (the one from the Christoffel
   /// symbols of M), as the passivity-based laws need.
-  virtual JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept {
-    (void)q, (void)qd;
-    return JointMatrix::Zero(dof(), dof());
-  }
+  /// Pure virtual: a zero default would pass for an exact C on any arm whose
+  /// M depends on q (sliding mode's C^ v_r would silently vanish).
+  virtual JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept = 0;
 
   /// Linearity in the parameters (Slotine and Li):
   ///   M(q) a + C(q, qd) v + g(q) + F(v) = Y(q, qd, v, a) theta,
