@@ -42,8 +42,6 @@ TEST_CASE("on the reference (s = 0, e = 0) sliding mode is the RRR model's inver
   check_on_the_reference_is_inverse_dynamics(RrrArmModel(RrrParameters{}));
 }
 
-// Needs ChainArmModel::coriolis_matrix (the chain regressor's helper): until
-// it lands C^ is zero for a chain and this test fails (c(q, qd) is missing).
 TEST_CASE("on the reference (s = 0, e = 0) sliding mode is the PUMA 560 model's inverse dynamics", "[controller]") {
   check_on_the_reference_is_inverse_dynamics(*make_puma560_arm());
 }
@@ -73,6 +71,52 @@ TEST_CASE("sliding mode on one joint: the hand computation inside and outside th
   x.q[0] = -0.1;
   CHECK(tau(1.0, 0.0) == Approx(3.6 + 1.0).epsilon(1e-14));
   CHECK(tau(1.0, 1.2) == Approx(3.6 + 0.5).epsilon(1e-14));  // inside: -0.6 / 1.2
+}
+
+namespace {
+// One joint of inertia J (kg m^2) with viscous friction b (N m s/rad), no
+// gravity: tau = J qdd + b qd; M constant, so C = 0.
+class ViscousJoint final : public ArmModel {
+ public:
+  ViscousJoint(double j, double b) : j_(j), b_(b) {}
+  int dof() const noexcept override { return 1; }
+  const char* name() const noexcept override { return "viscous_joint"; }
+  JointVector inverse_dynamics(const JointVector&, const JointVector& qd, const JointVector& qdd) const noexcept override {
+    return j_ * qdd + b_ * qd;
+  }
+  JointVector forward_dynamics(const JointVector&, const JointVector& qd, const JointVector& tau) const noexcept override {
+    return (tau - b_ * qd) / j_;
+  }
+  JointMatrix mass_matrix(const JointVector&) const noexcept override { return JointMatrix::Constant(1, 1, j_); }
+  JointMatrix coriolis_matrix(const JointVector&, const JointVector&) const noexcept override {
+    return JointMatrix::Zero(1, 1);
+  }
+  JointVector gravity_terms(const JointVector&) const noexcept override { return JointVector::Zero(1); }
+  JointVector friction_terms(const JointVector& qd) const noexcept override { return b_ * qd; }
+  double potential_energy(const JointVector&) const noexcept override { return 0.0; }
+  TipPose tip_pose(const JointVector&) const noexcept override { return {}; }
+  void tool_jacobian(const JointVector&, ToolJacobian& J) const noexcept override { J.setZero(6, 1); }
+  FrameOrigins frame_origins(const JointVector&) const noexcept override { return {}; }
+  std::unique_ptr<ArmModel> clone() const override { return std::make_unique<ViscousJoint>(j_, b_); }
+
+ private:
+  double j_, b_;
+};
+}  // namespace
+
+TEST_CASE("off the reference (e != 0) the friction term is taken at v_r = qd_d - lambda e, by hand", "[controller]") {
+  // J = 2 kg m^2, b = 0.5 N m s/rad, lambda = 4 1/s, K = 0.
+  // q = 0.1, qd = 0.3, q_d = 0, qd_d = 0.5, qdd_d = 1:
+  //   e = 0.1, e' = -0.2, v_r = 0.5 - 4 (0.1) = 0.1 rad/s, a_r = 1 - 4 (-0.2) = 1.8 rad/s^2,
+  //   tau = J a_r + b v_r = 3.6 + 0.05 = 3.65 N m
+  // (with v_r = qd_d + lambda e it would be 3.6 + 0.45; with b qd, 3.75).
+  const ViscousJoint arm(2.0, 0.5);
+  DesiredState d{JointVector::Constant(1, 0.0), JointVector::Constant(1, 0.5), JointVector::Constant(1, 1.0)};
+  PlantState x(1);
+  x.q[0] = 0.1;
+  x.qd[0] = 0.3;
+  const SlidingModeController law(arm, SlidingModeGains::uniform(1, 4.0, 0.0, 0.1));
+  CHECK(law.compute(d, x)[0] == Approx(3.65).epsilon(1e-14));
 }
 
 TEST_CASE("sat(s / phi) is linear inside the boundary layer, +-1 outside, and sign(s) for phi = 0", "[controller]") {
