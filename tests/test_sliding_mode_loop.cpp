@@ -122,6 +122,8 @@ TEST_CASE("sliding mode keeps the error within phi / lambda under 20 % mass erro
        << " rad, RMS " << sm_rms << " rad; computed torque max |e| " << ct.result.err_max.transpose() << " rad, RMS "
        << ct_rms << " rad");
   CHECK((g.k.array() > mismatch_max.array()).all());  // the premise: K dominates the uncertainty
+  // Measured: last_outside_s = 0 s (the run starts on the reference at rest
+  // and |s_i| never leaves phi_i: no reaching phase at all); 0.5 s is slack.
   CHECK(last_outside_s < 0.5);                         // the reaching phase is short
   CHECK((e_max_after.array() <= bound.array()).all()); // the boundary layer's bound
   CHECK((sm.result.err_max.array() <= bound.array()).all());
@@ -146,6 +148,7 @@ TEST_CASE("pure switching (phi = 0) chatters: its torque's total variation excee
   WARN("torque total variation over " << base.duration_s << " s: phi = 0 " << tv_switching << " N m, phi > 0 " << tv_layer << " N m (ratio " << tv_switching / tv_layer << "); max |e| " << switching.result.err_max.maxCoeff()
        << " and " << layer.result.err_max.maxCoeff() << " rad");
   // Measured: 8297 N m against 4.73 N m, ratio 1755; the bound asks for 10.
+  // phi = 0's max |e| (printed, the README's 6.5e-4 rad): 6.54e-4 rad.
   CHECK(tv_switching > 10.0 * tv_layer);
 }
 
@@ -222,24 +225,33 @@ TEST_CASE("on the PUMA 560 with a 2 kg payload the controller does not know, sli
   const auto plant = c.plant_model();
   const Run sm = run_with_samples(c);
   REQUIRE(sm.result.reason == StopReason::kCompleted);
-  // The premise, K above the mismatch: the inverse-dynamics difference at
-  // (q, qd, a_r), which is (M - M^) a_r + (C - C^) qd + (g - g^), i.e. the
-  // mismatch the robust term meets up to (C - C^) s (small inside the layer).
+  // The premise, K above the mismatch the robust term meets, as on the RRR:
+  // Delta = (M - M^) a_r + (C - C^) v_r + (g - g^) + (F - F^)(v_r) at the
+  // measured state, per joint along the run.
   JointVector mismatch_max = JointVector::Zero(n);
   for (const TickSample& t : sm.samples) {
     const JointVector q = JointVector::Map(t.q, n), qd = JointVector::Map(t.qd, n);
-    const JointVector a_r = JointVector::Map(t.qdd_d, n) - g.lambda.cwiseProduct(qd - JointVector::Map(t.qd_d, n));
-    mismatch_max = mismatch_max.cwiseMax((plant->inverse_dynamics(q, qd, a_r) - model->inverse_dynamics(q, qd, a_r)).cwiseAbs());
+    const JointVector e = q - JointVector::Map(t.q_d, n), ed = qd - JointVector::Map(t.qd_d, n);
+    const JointVector v_r = JointVector::Map(t.qd_d, n) - g.lambda.cwiseProduct(e);
+    const JointVector a_r = JointVector::Map(t.qdd_d, n) - g.lambda.cwiseProduct(ed);
+    const JointVector delta = (plant->mass_matrix(q) - model->mass_matrix(q)) * a_r +
+                              (plant->coriolis_matrix(q, qd) - model->coriolis_matrix(q, qd)) * v_r +
+                              plant->gravity_terms(q) - model->gravity_terms(q) + plant->friction_terms(v_r) -
+                              model->friction_terms(v_r);
+    mismatch_max = mismatch_max.cwiseMax(delta.cwiseAbs());
   }
   const JointVector bound = g.phi.cwiseQuotient(g.lambda);
   const LoopResult ct = test::run_loop(base);
   REQUIRE(ct.reason == StopReason::kCompleted);
   WARN("PUMA, 2 kg payload unknown to the controller: mismatch torque max " << mismatch_max.transpose()
-       << " N m against K " << g.k.transpose() << " N m; sliding mode max |e| " << sm.result.err_max.transpose()
+       << " N m against K " << g.k.transpose() << " N m (margin K / mismatch " << g.k.cwiseQuotient(mismatch_max).transpose()
+       << "); phi " << g.phi.transpose() << " rad/s; sliding mode max |e| " << sm.result.err_max.transpose()
        << " rad against phi / lambda " << bound.transpose() << " rad; computed torque max |e| " << ct.err_max.transpose()
        << " rad");
-  // Measured before the chain's C^ (C^ = 0 for a chain then): max |e| 8.8e-6,
-  // 1.3e-4, 1.7e-4, 6.6e-5, 3.9e-4, 1.5e-7 rad against 2.8e-4, 2.2e-4, 5.2e-4,
+  // Measured (the chain's C^): mismatch max 0.31, 8.56, 1.99, 0.14, 0.71,
+  // 3e-17 N m, so K / mismatch = 38, 1.75, 3.0, 7.3, 4.2, (1e16): the
+  // tightest margin is joint 2's, 1.75. Max |e| 7.3e-6, 1.3e-4, 1.7e-4,
+  // 6.6e-5, 3.9e-4, 1.5e-7 rad against phi / lambda 2.8e-4, 2.2e-4, 5.2e-4,
   // 4.9e-4, 1.65e-3, 2.4e-4; computed torque 3.0e-4, 3.2e-3, 5.0e-3, 1.7e-3,
   // 9.7e-3, 3.2e-6 rad.
   CHECK((g.k.array() > mismatch_max.array()).all());
