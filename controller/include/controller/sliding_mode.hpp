@@ -15,9 +15,11 @@
 /// is the model's inverse dynamics along the reference (v_r = qd when
 /// e = 0). With a perfect model the closed loop is M s' + C s = -K sat(s/phi):
 /// s decays, and once |s_i| <= phi_i the error obeys e_i' + lambda_i e_i =
-/// s_i, so |e_i| tends to within phi_i / lambda_i. With model error the
-/// robust term dominates it where K_i exceeds the bound of the mismatch
-/// (M - M^) a_r + (C - C^) v_r + (g - g^) + (F - F^) in joint i.
+/// s_i, so |e_i(t)| <= |e_i(t0)| exp(-lambda_i (t - t0)) + phi_i / lambda_i
+/// (asymptotic). With model error, K_i above the mismatch
+/// (M - M^) a_r + (C - C^) v_r + (g - g^) + (F - F^)(v_r) in joint i is a
+/// heuristic when M couples the joints (the Lyapunov argument bounds
+/// s^T M s); the tests check it per joint, empirically.
 ///
 /// Stateless: compute() is const, allocates nothing and throws nothing.
 
