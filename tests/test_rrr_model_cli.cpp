@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -743,29 +744,96 @@ TEST_CASE("rrr_model regressor: at v = qd, a = qdd its tau is the dynamics comma
   }
 }
 
-TEST_CASE("rrr_model regressor: a chain has one or says it has none; bad input exits 2 naming the option", "[cli]") {
-  // The PUMA's chain regressor (ArmModel::regressor) may not be there yet:
-  // then one line and exit 2, else tau is the dynamics command's torque.
+TEST_CASE("rrr_model regressor: the PUMA's chain regressor gives the dynamics command's torque; bad input exits 2 naming the option", "[cli]") {
   const std::vector<double> q{0.1, -0.5, 0.3, 0.7, -0.2, 1.1}, qd{0.3, -0.2, 0.5, 1.0, -0.4, 0.6},
       a{1, -2, 0.5, 3, -1, 2};
   const std::string state = " --robot puma560 --q " + csv(q) + " --qd " + csv(qd);
   const Run reg = run_model("regressor" + state + " --v " + csv(qd) + " --a " + csv(a));
   INFO("stderr: " << reg.err);
-  if (reg.exit_code == 2) {
-    CHECK(reg.err == "rrr_model: error: robot puma560 has no regressor (its model has no parameter set yet)\n");
-    CHECK(reg.out.empty());
-  } else {
-    REQUIRE(reg.exit_code == 0);
-    const std::vector<double> tau = regressor_tau(json::parse(reg.out), 6);
-    const Run dyn = run_model("dynamics" + state + " --tau 0,0,0,0,0,0");
-    REQUIRE(dyn.exit_code == 0);
-    const std::vector<double> expected = tau_from_dynamics(json::parse(dyn.out), a);
-    for (int i = 0; i < 6; ++i) CHECK(tau[i] == Approx(expected[i]).epsilon(1e-10).margin(1e-10));
-  }
+  REQUIRE(reg.exit_code == 0);
+  const std::vector<double> tau = regressor_tau(json::parse(reg.out), 6);
+  const Run dyn = run_model("dynamics" + state + " --tau 0,0,0,0,0,0");
+  REQUIRE(dyn.exit_code == 0);
+  const std::vector<double> expected = tau_from_dynamics(json::parse(dyn.out), a);
+  for (int i = 0; i < 6; ++i) CHECK(tau[i] == Approx(expected[i]).epsilon(1e-10).margin(1e-10));
   check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --v 0,0 --a 0,0,0", "--v expects 3");
   check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --v 0,0,0 --a 0,0,0,0", "--a expects 3");
   check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --v 0,x,0 --a 0,0,0", "--v");
   check_usage_error("regressor --q 0,0,0 --qd 0,0,0 --a 0,0,0", "--v is required");
   check_usage_error("regressor --robot puma560 --q 0,0,0,0,0,0 --qd 0,0,0,0,0,0 --v 0,0,0 --a 0,0,0,0,0,0",
                     "--v expects 6");
+}
+
+namespace {
+
+// The dynamics command's velocity term s(x) = C(q, x) x + B x at qd = x
+// (V + F for the RRR, c for a chain), N m.
+std::vector<double> velocity_term(const std::string& model, const std::vector<double>& q,
+                                  const std::vector<double>& x) {
+  const std::string zeros = csv(std::vector<double>(q.size(), 0.0));
+  const Run dyn = run_model("dynamics" + model + " --q " + csv(q) + " --qd " + csv(x) + " --tau " + zeros);
+  INFO("stderr: " << dyn.err);
+  REQUIRE(dyn.exit_code == 0);
+  const json j = json::parse(dyn.out);
+  std::vector<double> s(q.size());
+  for (std::size_t r = 0; r < q.size(); ++r)
+    s[r] = j.contains("V") ? j["V"][r].get<double>() + j["F"][r].get<double>() : j["c"][r].get<double>();
+  return s;
+}
+
+std::vector<double> plus(const std::vector<double>& x, const std::vector<double>& y, double k) {
+  std::vector<double> r(x);
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] += k * y[i];
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("rrr_model regressor: at v != qd its tau is M a + C(q, qd) v + g + B v from the dynamics command (RRR, PUMA)",
+          "[cli]") {
+  // The Christoffel C: C(q, qd) v = Gamma(q; qd, v), Gamma symmetric and
+  // bilinear with c(q, x) = Gamma(q; x, x). Polarization, with the velocity
+  // term s(x) = Gamma(x, x) + B x the dynamics command prints:
+  //   Gamma(qd, v) + B v = [s(qd + v) - s(qd - v) + s(v) - s(-v)] / 4,
+  // so no C matrix and no regressor enter the expected torque.
+  {
+    std::ofstream f("regressor_v_params.json");  // friction on, so B v counts too
+    f << R"({ "m2": 1.3, "m3": 0.7, "L2": 0.45, "L3": 0.3, "I1": 0.03, "b1": 0.1, "b2": 0.2, "b3": 0.05 })";
+  }
+  struct Case {
+    std::string model;
+    std::vector<double> q, qd, v, a;
+  };
+  for (const Case& c :
+       {Case{" --params regressor_v_params.json", {0.1, 0.2, 0.3}, {1, 2, 3}, {-0.4, 1.5, 0.8}, {0.5, -0.2, 0.1}},
+        Case{" --robot puma560",
+             {0.1, -0.5, 0.3, 0.7, -0.2, 1.1},
+             {0.3, -0.2, 0.5, 1.0, -0.4, 0.6},
+             {-0.7, 0.4, 1.2, -0.3, 0.9, -1.1},
+             {1, -2, 0.5, 3, -1, 2}}}) {
+    const std::size_t n = c.q.size();
+    const std::string state = c.model + " --q " + csv(c.q) + " --qd " + csv(c.qd);
+    const Run reg = run_model("regressor" + state + " --v " + csv(c.v) + " --a " + csv(c.a));
+    INFO(state << " --v " << csv(c.v) << "\nstderr: " << reg.err);
+    REQUIRE(reg.exit_code == 0);
+    const std::vector<double> tau = regressor_tau(json::parse(reg.out), n);
+    // M a + g (+ the velocity term at qd = 0, which is zero) from the dynamics command.
+    const std::vector<double> ma_g = tau_from_dynamics(
+        json::parse(run_model("dynamics" + c.model + " --q " + csv(c.q) + " --qd " +
+                              csv(std::vector<double>(n, 0.0)) + " --tau " + csv(std::vector<double>(n, 0.0)))
+                        .out),
+        c.a);
+    const std::vector<double> sp = velocity_term(c.model, c.q, plus(c.qd, c.v, 1.0)),
+                              sm = velocity_term(c.model, c.q, plus(c.qd, c.v, -1.0)),
+                              sv = velocity_term(c.model, c.q, c.v),
+                              snv = velocity_term(c.model, c.q, plus(c.v, c.v, -2.0));
+    // C v + B v must not be negligible here, or the check would say nothing about it.
+    double cv_norm = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double cv_bv = (sp[i] - sm[i] + sv[i] - snv[i]) / 4.0;
+      cv_norm += std::abs(cv_bv);
+      CHECK(tau[i] == Approx(ma_g[i] + cv_bv).epsilon(1e-10).margin(1e-10));
+    }
+    CHECK(cv_norm > 0.1);
+  }
 }
