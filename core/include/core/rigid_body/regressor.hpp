@@ -121,6 +121,8 @@ void regressor(const ChainModel<N>& model, ChainData<N>& data, const typename Ch
     const Vector3& P = data.P[k];
     V = detail::motion_to_child(R, P, V);
     V.w.z() += qd[k - 1];
+    // Joint j's axis re-expressed in {k} (^kX_j S_j); without it row j < k reads
+    // link k's force in the wrong frame (tests/test_chain_regressor.cpp fails).
     for (int j = 0; j < k - 1; ++j) axes[j] = detail::motion_to_child(R, P, axes[j]);
     Vr = detail::motion_to_child(R, P, Vr);
     Vr.w.z() += v[k - 1];
