@@ -223,29 +223,47 @@ TEST_CASE("theta of a body: its mass, first moment and inertia about the frame o
   CHECK(ChainArmModel<2>(model, "two").dynamic_parameters()[21] == 0.0);
 }
 
-TEST_CASE("MotorInertiaArm: Y theta with its Jr columns equals its inverse dynamics, and C is the arm's", "[dynamics][regressor]") {
+TEST_CASE("MotorInertiaArm on a chain: B folds into the G^2 Jm entries, Y theta equals its inverse dynamics, C is the arm's",
+          "[dynamics][regressor]") {
   const auto puma = make_arm_model(puma560_description());
   JointVector b(6);
   b << 0.3, 0.2, 0.1, 0.05, 0.04, 0.03;
   const MotorInertiaArm arm(*puma, b);
-  REQUIRE(arm.parameter_count() == 72 + 6);
-  CHECK(std::string(arm.parameter_name(72 + 2)) == "Jr_3 [kg m^2]");
+  // No appended diag(a) columns: the chain's column 10n + j is already a_j.
+  REQUIRE(arm.parameter_count() == 72);
   CHECK(std::string(arm.parameter_name(0)) == "m_1 [kg]");
-  const ParameterVector theta = arm.dynamic_parameters();
-  CHECK(theta[72 + 5] == 0.03);
+  CHECK(std::string(arm.parameter_name(60 + 2)) == puma->parameter_name(60 + 2));
+  const ParameterVector theta = arm.dynamic_parameters(), theta_puma = puma->dynamic_parameters();
+  CHECK(theta[60 + 5] == theta_puma[60 + 5] + 0.03);
+  CHECK((theta.head(60) - theta_puma.head(60)).norm() == 0.0);
   std::mt19937_64 rng(6);
-  Regressor Y;
+  Regressor Y, Yp;
   for (int s = 0; s < kStates; ++s) {
     const JointVector q = random_joints(rng, 6, M_PI), qd = random_joints(rng, 6, 2.0), qdd = random_joints(rng, 6, 5.0);
     arm.regressor(q, qd, qd, qdd, Y);
-    REQUIRE(Y.cols() == 78);
+    puma->regressor(q, qd, qd, qdd, Yp);
+    REQUIRE(Y.cols() == 72);
+    CHECK((Y - Yp).norm() == 0.0);
     const JointVector tau = arm.inverse_dynamics(q, qd, qdd);
     CHECK((Y * theta - tau).norm() < 1e-12 * tau.norm());
     CHECK((arm.coriolis_matrix(q, qd) - puma->coriolis_matrix(q, qd)).norm() == 0.0);
   }
-  // A 7-joint chain has no room for 7 more columns (84 + 7 > kMaxParameters): no regressor.
+  // A 7-joint (Panda-size) chain keeps its regressor: 84 columns, not 84 + 7.
   std::mt19937_64 rng7(7);
   const ChainArmModel<7> seven(random_seven_joint_chain(rng7), "seven");
   const MotorInertiaArm big(seven, JointVector::Constant(7, 0.1));
-  CHECK(big.parameter_count() == 0);
+  REQUIRE(big.parameter_count() == 84);
+  const ParameterVector theta7 = big.dynamic_parameters();
+  for (int s = 0; s < kStates; ++s) {
+    const JointVector q = random_joints(rng7, 7, M_PI), qd = random_joints(rng7, 7, 2.0),
+                      v = random_joints(rng7, 7, 2.0), a = random_joints(rng7, 7, 5.0);
+    big.regressor(q, qd, qd, a, Y);
+    REQUIRE(Y.cols() == 84);
+    const JointVector tau = big.inverse_dynamics(q, qd, a);
+    CHECK((Y * theta7 - tau).norm() < 1e-12 * tau.norm());
+    big.regressor(q, qd, v, a, Y);
+    const JointVector expected =
+        big.mass_matrix(q) * a + big.coriolis_matrix(q, qd) * v + big.gravity_terms(q) + big.friction_terms(v);
+    CHECK((Y * theta7 - expected).norm() < 1e-12 * expected.norm());
+  }
 }

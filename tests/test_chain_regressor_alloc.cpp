@@ -6,6 +6,7 @@
 
 #include "alloc_counter.hpp"
 #include "core/chain_arm_model.hpp"
+#include "core/motor_inertia_arm.hpp"
 #include "core/robot_description.hpp"
 
 using namespace rrr;
@@ -40,4 +41,28 @@ TEST_CASE("the PUMA's regressor and Coriolis matrix allocate nothing", "[alloc][
   CHECK(probe == 1);
   CHECK((Y * theta).norm() > 0.0);
   CHECK(C.norm() > 0.0);
+}
+
+TEST_CASE("MotorInertiaArm's regressor (B folded into the chain's) allocates nothing", "[alloc][regressor]") {
+  const auto puma = make_arm_model(puma560_description());
+  const MotorInertiaArm arm(*puma, JointVector::Constant(6, 0.2));
+  JointVector q(6), qd(6), v(6), a(6);
+  q << 0.1, -0.4, 0.7, 1.0, -0.3, 0.2;
+  qd << 0.5, -1.0, 0.3, 2.0, 0.1, -0.7;
+  v << -0.2, 0.4, 1.1, -0.5, 0.9, 0.3;
+  a << 1.0, 2.0, -3.0, 0.5, -1.5, 2.5;
+  Regressor Y;
+  arm.regressor(q, qd, v, a, Y);  // a first call outside the scope, as the loop's start-up does
+  long count = -1, probe = -1;
+  {
+    test::AllocationScope scope;
+    for (int i = 0; i < 100; ++i) arm.regressor(q, qd, v, a, Y);
+    count = scope.count();
+    delete new int(1);  // the counter is live in this scope
+    probe = scope.count() - count;
+  }
+  CHECK(count == 0);
+  CHECK(probe == 1);
+  CHECK(Y.cols() == 72);
+  CHECK(Y.norm() > 0.0);
 }
