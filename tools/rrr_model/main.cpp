@@ -251,7 +251,8 @@ json command_regressor(const Flags& f) {
   const int p = arm->parameter_count();
   if (p == 0) {
     const std::string which = !f.robot.empty() ? f.robot : !f.urdf.empty() ? "--urdf " + f.urdf : "--dh " + f.dh;
-    throw UsageError("robot " + which + " has no regressor (its model has no parameter set yet)");
+    // Every built-in model has one now (the RRR's 8, a chain's 12 n); this stays for a model without.
+    throw UsageError("robot " + which + " has no regressor (its model has no parameter set)");
   }
   rrr::Regressor Y;
   arm->regressor(q, qd, v, a, Y);
