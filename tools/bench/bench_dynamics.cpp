@@ -4,6 +4,8 @@
 //   bench_dynamics [--repeats N] [--json FILE]
 #include <Eigen/Dense>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <fstream>
 #include <random>
 
@@ -117,7 +119,6 @@ int main(int argc, char** argv) {
                   })});
   // The regressor Y(q, qd, v, a) (6 x 72) and the Christoffel C, v != qd as in
   // the adaptive law; the target is the regressor within 3x the RNEA.
-  const std::size_t rnea_row = rows.size() - 3;
   ChainRegressor<6> Y6;
   rows.push_back({"PUMA 560 regressor Y (6 x 72)", bench::time_ns_per_call(repeats, n / 4, [&](long i) {
                     const int k = static_cast<int>(i & 1023);
@@ -135,7 +136,15 @@ int main(int argc, char** argv) {
     std::printf("%-34s %10.1f %8.1f %8.1f %14.2f\n", r.name, r.s.median, r.s.min, r.s.max, r.s.median / base);
     out.push_back({{"name", r.name}, {"ns", r.s.json()}, {"ratio_to_block_solve", r.s.median / base}});
   }
-  const double regressor_ratio = rows[rows.size() - 2].s.median / rows[rnea_row].s.median;
+  // The rows by name, not by position: adding a row must not shift the ratio.
+  const auto median_of = [&](const char* name) {
+    for (const auto& r : rows)
+      if (std::string(r.name) == name) return r.s.median;
+    std::fprintf(stderr, "bench_dynamics: no row named '%s'\n", name);
+    std::exit(1);
+  };
+  const double regressor_ratio =
+      median_of("PUMA 560 regressor Y (6 x 72)") / median_of("PUMA 560 inverse_dynamics (RNEA)");
   std::printf("PUMA 560 regressor / RNEA: %.2f (target <= 3)\n", regressor_ratio);
   out.push_back({{"name", "PUMA 560 regressor / RNEA"}, {"ratio", regressor_ratio}});
   if (!f.json.empty()) std::ofstream(f.json) << out.dump(2) << "\n";
