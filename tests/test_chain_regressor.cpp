@@ -17,41 +17,15 @@
 #include "core/chain_arm_model.hpp"
 #include "core/motor_inertia_arm.hpp"
 #include "core/robot_description.hpp"
+#include "random_chain.hpp"
 
 using namespace rrr;
 
 namespace {
 
-JointVector random_joints(std::mt19937_64& rng, int n, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  JointVector v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(rng);
-  return v;
-}
+using test::random_joints;
 
-// Arbitrary placements (random proper rotations E_i, offsets p_i) and random
-// physical bodies (principal moments obeying the triangle inequality, in a
-// random frame), gravity off any axis.
-ChainModel<7> random_seven_joint_chain(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.2, 1.0);
-  ChainModel<7> m;
-  for (int i = 0; i < 7; ++i) {
-    const Vector3 axis = Vector3(u(rng), u(rng), u(rng)).normalized();
-    m.joints[i].E = Eigen::AngleAxisd(M_PI * u(rng), axis).toRotationMatrix();
-    m.joints[i].p = 0.3 * Vector3(u(rng), u(rng), u(rng));
-    DhLinkInertia& b = m.bodies[i];
-    b.m = 1.0 + 2.0 * pos(rng);
-    b.r = 0.1 * Vector3(u(rng), u(rng), u(rng));
-    const Vector3 l(pos(rng), pos(rng), pos(rng));
-    const Matrix3 Q = Eigen::AngleAxisd(M_PI * u(rng), Vector3(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
-    b.I = 0.05 * Q * Vector3(l[1] + l[2], l[0] + l[2], l[0] + l[1]).asDiagonal() * Q.transpose();
-    b.Jm = 1e-4 * pos(rng);
-    b.G = 50.0;
-    b.B = 0.1 * pos(rng);
-  }
-  m.gravity = Vector3(0.5, -1.0, -9.5);
-  return m;
-}
+using test::random_seven_joint_chain;
 
 // The two arms every property is checked on.
 std::vector<std::unique_ptr<ArmModel>> arms() {

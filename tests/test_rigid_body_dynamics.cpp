@@ -16,6 +16,7 @@
 #include "core/rotation.hpp"
 #include "core/rrr_dh_chain.hpp"
 #include "core/rrr_dynamics.hpp"
+#include "random_chain.hpp"
 
 using namespace rrr;
 
@@ -269,34 +270,7 @@ TEST_CASE("PUMA 560: the power balance dE/dt = qd . (tau - B qd) holds along a t
   CHECK(worst < 1e-7);
 }
 
-namespace {
-
-// A 7-joint chain with arbitrary placements (random proper rotations E_i and
-// offsets p_i, as a URDF gives them) and random physical bodies: no DH
-// structure the algorithms could lean on.
-ChainModel<7> random_seven_joint_chain(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.2, 1.0);
-  ChainModel<7> m;
-  for (int i = 0; i < 7; ++i) {
-    const Vector3 axis = Vector3(u(rng), u(rng), u(rng)).normalized();
-    m.joints[i].E = Eigen::AngleAxisd(M_PI * u(rng), axis).toRotationMatrix();
-    m.joints[i].p = 0.3 * Vector3(u(rng), u(rng), u(rng));
-    DhLinkInertia& b = m.bodies[i];
-    b.m = 1.0 + 2.0 * pos(rng);
-    b.r = 0.1 * Vector3(u(rng), u(rng), u(rng));
-    // Principal moments that satisfy the triangle inequality, in a random frame.
-    const Vector3 l(pos(rng), pos(rng), pos(rng));
-    const Matrix3 Q = Eigen::AngleAxisd(M_PI * u(rng), Vector3(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
-    b.I = 0.05 * Q * Vector3(l[1] + l[2], l[0] + l[2], l[0] + l[1]).asDiagonal() * Q.transpose();
-    b.Jm = 1e-4 * pos(rng);
-    b.G = 50.0;
-    b.B = 0.1 * pos(rng);
-  }
-  m.gravity = Vector3(0.5, -1.0, -9.5);
-  return m;
-}
-
-}  // namespace
+using test::random_seven_joint_chain;
 
 TEST_CASE("a 7-joint chain with arbitrary placements: M from link Jacobians, g the gradient of U, round trip",
           "[dynamics][rigid_body]") {
