@@ -13,17 +13,13 @@
 #include "core/robot_description.hpp"
 #include "core/rotation.hpp"
 #include "core/rrr_arm_model.hpp"
+#include "random_chain.hpp"
 
 using namespace rrr;
 
 namespace {
 
-JointVector random_joints(std::mt19937_64& rng, int n, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  JointVector q(n);
-  for (int i = 0; i < n; ++i) q[i] = u(rng);
-  return q;
-}
+using test::random_joints;
 
 // Position in {0} of a point fixed at r in frame {6}, by the seed's chain.
 Vector3 point_on_link6(const JointVector& q, const Vector3& r) {

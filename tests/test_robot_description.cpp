@@ -10,18 +10,14 @@
 #include "core/puma560_arm.hpp"
 #include "core/robot_description.hpp"
 #include "core/rrr_arm_model.hpp"
+#include "random_chain.hpp"
 
 using namespace rrr;
 using Catch::Contains;
 
 namespace {
 
-JointVector random_joints(std::mt19937_64& rng, int n, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  JointVector v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(rng);
-  return v;
-}
+using test::random_joints;
 
 // A 7-joint description from a DH table with plausible bodies.
 RobotDescription seven_joint_arm() {
