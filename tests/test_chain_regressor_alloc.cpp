@@ -11,13 +11,23 @@
 
 using namespace rrr;
 
+namespace {
+// One PUMA state, v != qd (rad, rad/s, rad/s, rad/s^2).
+struct PumaState {
+  JointVector q, qd, v, a;
+  PumaState() : q(6), qd(6), v(6), a(6) {
+    q << 0.1, -0.4, 0.7, 1.0, -0.3, 0.2;
+    qd << 0.5, -1.0, 0.3, 2.0, 0.1, -0.7;
+    v << -0.2, 0.4, 1.1, -0.5, 0.9, 0.3;
+    a << 1.0, 2.0, -3.0, 0.5, -1.5, 2.5;
+  }
+};
+}  // namespace
+
 TEST_CASE("the PUMA's regressor and Coriolis matrix allocate nothing", "[alloc][regressor]") {
   const auto arm = make_arm_model(puma560_description());
-  JointVector q(6), qd(6), v(6), a(6);
-  q << 0.1, -0.4, 0.7, 1.0, -0.3, 0.2;
-  qd << 0.5, -1.0, 0.3, 2.0, 0.1, -0.7;
-  v << -0.2, 0.4, 1.1, -0.5, 0.9, 0.3;
-  a << 1.0, 2.0, -3.0, 0.5, -1.5, 2.5;
+  const PumaState x;
+  const JointVector &q = x.q, &qd = x.qd, &v = x.v, &a = x.a;
   Regressor Y;
   JointMatrix C;
   ParameterVector theta;
@@ -46,11 +56,8 @@ TEST_CASE("the PUMA's regressor and Coriolis matrix allocate nothing", "[alloc][
 TEST_CASE("MotorInertiaArm's regressor (B folded into the chain's) allocates nothing", "[alloc][regressor]") {
   const auto puma = make_arm_model(puma560_description());
   const MotorInertiaArm arm(*puma, JointVector::Constant(6, 0.2));
-  JointVector q(6), qd(6), v(6), a(6);
-  q << 0.1, -0.4, 0.7, 1.0, -0.3, 0.2;
-  qd << 0.5, -1.0, 0.3, 2.0, 0.1, -0.7;
-  v << -0.2, 0.4, 1.1, -0.5, 0.9, 0.3;
-  a << 1.0, 2.0, -3.0, 0.5, -1.5, 2.5;
+  const PumaState x;
+  const JointVector &q = x.q, &qd = x.qd, &v = x.v, &a = x.a;
   Regressor Y;
   arm.regressor(q, qd, v, a, Y);  // a first call outside the scope, as the loop's start-up does
   long count = -1, probe = -1;
