@@ -119,6 +119,33 @@ TEST_CASE("off the reference (e != 0) the friction term is taken at v_r = qd_d -
   CHECK(law.compute(d, x)[0] == Approx(3.65).epsilon(1e-14));
 }
 
+TEST_CASE("off the reference on the RRR, C^ multiplies v_r and M^ a_r, with v_r and a_r by hand", "[controller]") {
+  // K = 0, lambda = 5 1/s; q = (0.4, -0.3, 0.2), qd = (1.0, -0.8, 0.5) and
+  // q_d = (0.3, -0.1, 0), qd_d = (0.6, -0.2, 0.1), qdd_d = (1, 2, -1):
+  //   e = (0.1, -0.2, 0.2), e' = (0.4, -0.6, 0.4),
+  //   v_r = qd_d - 5 e = (0.1, 0.8, -0.9) rad/s,  a_r = qdd_d - 5 e' = (-1, 5, -3) rad/s^2.
+  // qd != v_r and q1 != q2 (C != 0), so C qd in place of C v_r, or F(qd) in
+  // place of F(v_r), changes tau.
+  RrrParameters p;
+  p.b1 = 0.1, p.b2 = 0.2, p.b3 = 0.05;
+  const RrrArmModel arm(p);
+  DesiredState d{JointVector(3), JointVector(3), JointVector(3)};
+  d.q << 0.3, -0.1, 0.0;
+  d.qd << 0.6, -0.2, 0.1;
+  d.qdd << 1.0, 2.0, -1.0;
+  PlantState x(3);
+  x.q << 0.4, -0.3, 0.2;
+  x.qd << 1.0, -0.8, 0.5;
+  const Vector3 v_r(0.1, 0.8, -0.9), a_r(-1.0, 5.0, -3.0);
+  const Vector3 q(0.4, -0.3, 0.2), qd(1.0, -0.8, 0.5);
+  const Vector3 expected = rrr::mass_matrix(p, q) * a_r + rrr::coriolis_matrix(p, q, qd) * v_r +
+                           rrr::gravity_terms(p, q) + Vector3(0.1 * v_r[0], 0.2 * v_r[1], 0.05 * v_r[2]);
+  const SlidingModeController law(arm, SlidingModeGains::uniform(3, 5.0, 0.0, 0.1));
+  const JointVector tau = law.compute(d, x);
+  INFO("tau " << tau.transpose() << ", expected " << expected.transpose());
+  for (int i = 0; i < 3; ++i) CHECK(tau[i] == Approx(expected[i]).epsilon(1e-13).margin(1e-15));
+}
+
 TEST_CASE("sat(s / phi) is linear inside the boundary layer, +-1 outside, and sign(s) for phi = 0", "[controller]") {
   CHECK(sliding_saturation(0.05, 0.1) == Approx(0.5));
   CHECK(sliding_saturation(-0.05, 0.1) == Approx(-0.5));
