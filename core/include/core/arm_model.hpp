@@ -130,6 +130,13 @@ class ArmModel {
     (void)k;
     return "";
   }
+  /// The index k of the theta entry whose Y column is a_j alone (a reference
+  /// acceleration of joint j times 1, a diagonal inertia of joint j), or -1:
+  /// where a joint-side inertia such as a motor's adds to theta (MotorInertiaArm).
+  virtual int joint_inertia_parameter(int j) const noexcept {
+    (void)j;
+    return -1;
+  }
   /// Y(q, qd, v, a) into `Y` (resized to n x p).
   virtual void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
                          Regressor& Y) const noexcept {

@@ -113,6 +113,8 @@ class ChainArmModel final : public ArmModel {
   }
   int parameter_count() const noexcept override { return kChainParameters<N>; }
   ParameterVector dynamic_parameters() const noexcept override { return rrr::dynamic_parameters(model_); }
+  /// G_j^2 Jm_j, theta[10N + j] (regressor.hpp).
+  int joint_inertia_parameter(int j) const noexcept override { return j >= 0 && j < N ? 10 * N + j : -1; }
   const char* parameter_name(int k) const noexcept override {
     return k >= 0 && k < kChainParameters<N> ? parameter_names_[static_cast<std::size_t>(k)].c_str() : "";
   }

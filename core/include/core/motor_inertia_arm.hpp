@@ -9,19 +9,14 @@
 /// Kj grows: the "slow" model a computed-torque controller of that arm uses.
 /// Units: B kg m^2 per joint; the rest as arm_model.hpp.
 ///
-/// C is the arm's (B is constant). B a is linear in B. A chain's theta
-/// (ChainArmModel, 12 n parameters) already has a per-joint motor column,
-/// theta[10n + j] = G_j^2 Jm_j with Y column a_j (its parameter_name starts
-/// "G2Jm_"): there B is added into that entry, Y is the chain's and p stays
-/// 12 n (appending diag(a) would duplicate those columns, and a 7-joint chain
-/// would overflow kMaxParameters: 84 + 7 > 84). Any other arm with a regressor
-/// (the RRR) gets n more: theta = [theta_arm; Jr_1 .. Jr_n], Y = [Y_arm, diag(a)],
-/// so M a + C v + g + F(v) + B a = Y theta; if p + n exceeds kMaxParameters it
-/// reports no regressor (p = 0).
+/// C is the arm's (B is constant). B a is linear in B, and its Y column for
+/// joint j is a_j alone, which the arm's regressor already has
+/// (ArmModel::joint_inertia_parameter: the chain's G^2 Jm_j, the RRR's
+/// theta1/theta3/theta4): B_j is added into that entry, Y is the arm's and p
+/// is unchanged (appended diag(a) columns would duplicate them). An arm
+/// without such an entry for every joint reports no regressor (p = 0).
 
 #include <Eigen/Cholesky>
-#include <array>
-#include <string>
 
 #include "core/arm_model.hpp"
 
@@ -32,11 +27,9 @@ class MotorInertiaArm final : public ArmModel {
   /// `arm` (copied) plus `motor_inertia` B, one entry per joint, kg m^2.
   MotorInertiaArm(const ArmModel& arm, const JointVector& motor_inertia)
       : arm_(arm.clone()), b_(motor_inertia) {
-    for (int k = 0; k < kMaxJoints; ++k) names_[static_cast<std::size_t>(k)] = "Jr_" + std::to_string(k + 1) + " [kg m^2]";
-    // Decided once here, not per tick: does theta have the chain's G^2 Jm columns?
-    const int n = arm_->dof(), p = arm_->parameter_count();
-    fold_ = p == 12 * n;
-    for (int j = 0; fold_ && j < n; ++j) fold_ = std::string(arm_->parameter_name(10 * n + j)).rfind("G2Jm_", 0) == 0;
+    // Decided once here, not per tick.
+    fold_ = arm_->parameter_count() > 0;
+    for (int j = 0; fold_ && j < arm_->dof(); ++j) fold_ = arm_->joint_inertia_parameter(j) >= 0;
   }
 
   int dof() const noexcept override { return arm_->dof(); }
@@ -66,44 +59,23 @@ class MotorInertiaArm final : public ArmModel {
   JointMatrix coriolis_matrix(const JointVector& q, const JointVector& qd) const noexcept override {
     return arm_->coriolis_matrix(q, qd);
   }
-  int parameter_count() const noexcept override {
-    const int p = arm_->parameter_count();
-    if (fold_) return p;
-    return p > 0 && p + dof() <= kMaxParameters ? p + dof() : 0;
-  }
+  int parameter_count() const noexcept override { return fold_ ? arm_->parameter_count() : 0; }
   ParameterVector dynamic_parameters() const noexcept override {
-    if (parameter_count() == 0) return ParameterVector(0);
-    const int p = arm_->parameter_count();
-    if (fold_) {
-      ParameterVector theta = arm_->dynamic_parameters();
-      theta.segment(10 * dof(), dof()) += b_;
-      return theta;
-    }
-    ParameterVector theta(p + dof());
-    theta.head(p) = arm_->dynamic_parameters();
-    theta.tail(dof()) = b_;
+    if (!fold_) return ParameterVector(0);
+    ParameterVector theta = arm_->dynamic_parameters();
+    for (int j = 0; j < dof(); ++j) theta[arm_->joint_inertia_parameter(j)] += b_[j];
     return theta;
   }
-  const char* parameter_name(int k) const noexcept override {
-    if (parameter_count() == 0) return "";
-    const int p = arm_->parameter_count();
-    if (k >= 0 && k < p) return arm_->parameter_name(k);  // folded: G2Jm_j now holds G^2 Jm + Jr
-    if (fold_) return "";
-    if (k >= p && k < p + dof()) return names_[static_cast<std::size_t>(k - p)].c_str();
-    return "";
-  }
+  /// The arm's names: the joint-inertia entries now hold the arm's value + B_j.
+  const char* parameter_name(int k) const noexcept override { return fold_ ? arm_->parameter_name(k) : ""; }
+  int joint_inertia_parameter(int j) const noexcept override { return arm_->joint_inertia_parameter(j); }
   void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
                  Regressor& Y) const noexcept override {
-    if (parameter_count() == 0) {
+    if (!fold_) {
       Y.setZero(dof(), 0);
       return;
     }
-    const int p = arm_->parameter_count();
-    arm_->regressor(q, qd, v, a, Y);  // n x p
-    if (fold_) return;  // column 10n + j is already a_j
-    Y.conservativeResize(dof(), p + dof());  // fixed capacity: no allocation
-    Y.rightCols(dof()).setZero();
-    Y.rightCols(dof()).diagonal() = a;
+    arm_->regressor(q, qd, v, a, Y);  // column joint_inertia_parameter(j) is a_j
   }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<MotorInertiaArm>(*arm_, b_); }
 
@@ -112,8 +84,7 @@ class MotorInertiaArm final : public ArmModel {
  private:
   std::unique_ptr<ArmModel> arm_;
   JointVector b_;
-  bool fold_ = false;  // B folded into the chain's G^2 Jm entries (constructor)
-  std::array<std::string, kMaxJoints> names_;  // "Jr_k [kg m^2]", built once
+  bool fold_ = false;  // B folded into the arm's joint-inertia entries (constructor)
 };
 
 }  // namespace rrr

@@ -49,6 +49,11 @@ class RrrArmModel final : public ArmModel {
   int parameter_count() const noexcept override { return kRrrParameterCount; }
   ParameterVector dynamic_parameters() const noexcept override { return rrr_base_parameters(p_); }
   const char* parameter_name(int k) const noexcept override { return rrr_parameter_name(k); }
+  /// Y's columns a1 e1, a2 e2, a3 e3 are theta1, theta3, theta4 (rrr_regressor.hpp).
+  int joint_inertia_parameter(int j) const noexcept override {
+    constexpr int k[3] = {0, 2, 3};
+    return j >= 0 && j < 3 ? k[j] : -1;
+  }
   void regressor(const JointVector& q, const JointVector& qd, const JointVector& v, const JointVector& a,
                  Regressor& Y) const noexcept override {
     Y = rrr_regressor(p_, v3(q), v3(qd), v3(v), v3(a));
