@@ -9,6 +9,7 @@
 #include <cstring>
 #include <random>
 
+#include "core/motor_inertia_arm.hpp"
 #include "core/rigid_body/inverse_dynamics.hpp"
 #include "core/rrr_arm_model.hpp"
 #include "core/rrr_dh_chain.hpp"
@@ -142,6 +143,31 @@ TEST_CASE("RRR regressor: theta of the shipped parameters is the hand-computed l
   for (int k = 0; k < 8; ++k) CHECK(std::strchr(arm.parameter_name(k), '[') != nullptr);
   CHECK(std::strcmp(arm.parameter_name(8), "") == 0);
   CHECK(std::strcmp(arm.parameter_name(-1), "") == 0);
+}
+
+TEST_CASE("RRR regressor: motor inertia B adds into theta1, theta3, theta4 and Y theta is the inverse dynamics of M + B",
+          "[dynamics][regressor]") {
+  // B a is a_j times B_j in row j: the columns of theta1 (a1 e1), theta3 (a2 e2), theta4 (a3 e3).
+  const RrrArmModel rrr_arm{RrrParameters{}};
+  JointVector b(3);
+  b << 0.05, 0.02, 0.002;
+  const MotorInertiaArm arm(rrr_arm, b);
+  REQUIRE(arm.parameter_count() == 8);
+  const ParameterVector theta = arm.dynamic_parameters();
+  // Shipped: theta1 0.132, theta3 0.0303125, theta4 0.005 (see the hand-computed case above).
+  CHECK(theta[0] == Approx(0.132 + 0.05).epsilon(1e-14));
+  CHECK(theta[2] == Approx(0.0303125 + 0.02).epsilon(1e-14));
+  CHECK(theta[3] == Approx(0.005 + 0.002).epsilon(1e-14));
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  Regressor Y;
+  for (int trial = 0; trial < 50; ++trial) {
+    JointVector q(3), qd(3), qdd(3);
+    for (int i = 0; i < 3; ++i) q[i] = u(rng), qd[i] = u(rng), qdd[i] = u(rng);
+    arm.regressor(q, qd, qd, qdd, Y);
+    const JointVector id = arm.inverse_dynamics(q, qd, qdd);  // rrr closed form + B qdd
+    CHECK((Y * theta - id).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + id.cwiseAbs().maxCoeff()));
+  }
 }
 
 TEST_CASE("RRR regressor: the 8 base parameters are minimal (Y stacked over random states has full column rank)",
