@@ -144,6 +144,18 @@ class ArmModel {
     Y.setZero(dof(), 0);
   }
 
+  /// Moves `theta` (p entries, dynamic_parameters()' order) onto this
+  /// model's physically consistent set, in place: every mass >= 0 and M(q)
+  /// positive definite at every q for the parameters theta (the chain: each
+  /// link's pseudo-inertia, rigid_body/parameter_projection.hpp; the RRR:
+  /// rrr_regressor.hpp). Returns how many constraints it enforced; 0 means
+  /// theta was inside and is unchanged. No allocation. A model with a
+  /// regressor overrides it; p = 0 has nothing to project.
+  virtual int project_parameters(ParameterVector& theta) const noexcept {
+    (void)theta;
+    return 0;
+  }
+
   /// A copy with its own scratch space (for another thread). Start-up only.
   virtual std::unique_ptr<ArmModel> clone() const = 0;
 };

@@ -25,6 +25,7 @@
 #include "core/arm_model.hpp"
 #include "core/rigid_body/bias_terms.hpp"
 #include "core/rigid_body/forward_dynamics.hpp"
+#include "core/rigid_body/parameter_projection.hpp"
 #include "core/rigid_body/regressor.hpp"
 
 namespace rrr {
@@ -122,6 +123,10 @@ class ChainArmModel final : public ArmModel {
                  Regressor& Y) const noexcept override {
     Y.resize(N, kChainParameters<N>);  // within the fixed capacity: no allocation
     rrr::regressor(model_, data_, Fixed(q), Fixed(qd), Fixed(v), Fixed(a), Y);
+  }
+  /// Each link's pseudo-inertia >= 0, G^2 Jm >= 0, B >= 0 (parameter_projection.hpp).
+  int project_parameters(ParameterVector& theta) const noexcept override {
+    return rrr::project_chain_parameters<N>(theta);
   }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<ChainArmModel>(model_, name_, tool_); }
 
