@@ -46,4 +46,28 @@ const char* rrr_parameter_name(int k) noexcept {
   return k >= 0 && k < kRrrParameterCount ? kNames[k] : "";
 }
 
+int project_rrr_parameters(const RrrParameters& p, double* theta) noexcept {
+  int active = 0;
+  auto at_least = [&](int k, double lo) {
+    if (!(theta[k] >= lo)) {  // also catches NaN
+      theta[k] = lo;
+      ++active;
+    }
+  };
+  at_least(0, kRrrInertiaFloor);
+  at_least(2, kRrrInertiaFloor);
+  at_least(3, kRrrInertiaFloor);
+  at_least(1, 0.0);
+  at_least(4, 0.0);
+  for (int k = 5; k < kRrrParameterCount; ++k) at_least(k, 0.0);
+  // det of M's upper 2 x 2 block is theta1 theta3 - (L2 theta2 cos delta)^2 >=
+  // theta1 theta3 - (L2 theta2)^2: keep that strictly positive.
+  const double bound = std::sqrt(theta[0] * theta[2]) / p.L2 * (1.0 - 1e-9);
+  if (theta[1] > bound) {
+    theta[1] = bound;
+    ++active;
+  }
+  return active;
+}
+
 }  // namespace rrr

@@ -65,4 +65,17 @@ RrrRegressor rrr_regressor(const RrrParameters& p, const Vector3& q, const Vecto
 /// "theta1 = I1 + L2^2 (m2/4 + m3) [kg m^2]" etc., k in [0, 8); "" outside.
 const char* rrr_parameter_name(int k) noexcept;
 
+/// The least theta1, theta3, theta4 the projection keeps, kg m^2.
+inline constexpr double kRrrInertiaFloor = 1e-12;
+
+/// Moves `theta` (8 entries) onto the set a physical RRR arm has, in place:
+///   theta1, theta3, theta4 >= kRrrInertiaFloor;  theta2, theta5, b1..b3 >= 0;
+///   L2 theta2 < sqrt(theta1 theta3)   (theta1 >= L2^2 m3 and theta3 >= L3^2
+///   m3 / 4 give theta1 theta3 >= (L2 theta2)^2 for any physical arm),
+/// on which M(q) = [theta1, L2 theta2 cd, 0; L2 theta2 cd, theta3, 0; 0, 0,
+/// theta4] is positive definite at every q. Each violated constraint is
+/// enforced by moving that one entry to its bound (theta2 last, after the
+/// inertias). Returns how many it enforced; 0 = unchanged. Reads p.L2 (m).
+int project_rrr_parameters(const RrrParameters& p, double* theta) noexcept;
+
 }  // namespace rrr
