@@ -20,7 +20,7 @@ void check_on_the_reference_is_inverse_dynamics(const ArmModel& model) {
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   // K is large: at s = 0 it must contribute nothing (sat(0) = 0, sign(0) = 0).
   for (double phi : {0.0, 0.3}) {
-    const SlidingModeController law(model, SlidingModeGains::uniform(n, 15.0, 50.0, phi));
+    SlidingModeController law(model, SlidingModeGains::uniform(n, 15.0, 50.0, phi));
     for (int trial = 0; trial < 20; ++trial) {
       DesiredState d{JointVector(n), JointVector(n), JointVector(n)};
       for (int i = 0; i < n; ++i) d.q[i] = u(rng), d.qd[i] = u(rng), d.qdd[i] = 3 * u(rng);
@@ -115,7 +115,7 @@ TEST_CASE("off the reference (e != 0) the friction term is taken at v_r = qd_d -
   PlantState x(1);
   x.q[0] = 0.1;
   x.qd[0] = 0.3;
-  const SlidingModeController law(arm, SlidingModeGains::uniform(1, 4.0, 0.0, 0.1));
+  SlidingModeController law(arm, SlidingModeGains::uniform(1, 4.0, 0.0, 0.1));
   CHECK(law.compute(d, x)[0] == Approx(3.65).epsilon(1e-14));
 }
 
@@ -140,7 +140,7 @@ TEST_CASE("off the reference on the RRR, C^ multiplies v_r and M^ a_r, with v_r 
   const Vector3 q(0.4, -0.3, 0.2), qd(1.0, -0.8, 0.5);
   const Vector3 expected = rrr::mass_matrix(p, q) * a_r + rrr::coriolis_matrix(p, q, qd) * v_r +
                            rrr::gravity_terms(p, q) + Vector3(0.1 * v_r[0], 0.2 * v_r[1], 0.05 * v_r[2]);
-  const SlidingModeController law(arm, SlidingModeGains::uniform(3, 5.0, 0.0, 0.1));
+  SlidingModeController law(arm, SlidingModeGains::uniform(3, 5.0, 0.0, 0.1));
   const JointVector tau = law.compute(d, x);
   INFO("tau " << tau.transpose() << ", expected " << expected.transpose());
   for (int i = 0; i < 3; ++i) CHECK(tau[i] == Approx(expected[i]).epsilon(1e-13).margin(1e-15));

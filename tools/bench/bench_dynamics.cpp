@@ -66,8 +66,8 @@ int main(int argc, char** argv) {
                     const int k = static_cast<int>(i & 1023);
                     bench::do_not_optimize(inverse_dynamics(p, q[k], qd[k], tau[k]));
                   })});
-  const ComputedTorqueController ct(p, JointGains{});
-  const PdGravityController pd(p, JointGains{});
+  ComputedTorqueController ct(p, JointGains{});
+  PdGravityController pd(p, JointGains{});
   DesiredState d;
   rows.push_back({"computed-torque law", bench::time_ns_per_call(repeats, n, [&](long i) {
                     const int k = static_cast<int>(i & 1023);

@@ -26,7 +26,7 @@ class ComputedTorqueController final : public Controller {
   /// The RRR arm with parameters `p` (validated by the caller).
   ComputedTorqueController(const RrrParameters& p, const JointGains& gains) : ComputedTorqueController(RrrArmModel(p), gains) {}
 
-  JointVector compute(const DesiredState& d, const PlantState& x) const noexcept override {
+  JointVector compute(const DesiredState& d, const PlantState& x) noexcept override {
     const JointVector a = d.qdd + gains_.kd.cwiseProduct(d.qd - x.qd) + gains_.kp.cwiseProduct(d.q - x.q);
     return model_->inverse_dynamics(x.q, x.qd, a);
   }

@@ -1,7 +1,10 @@
 #pragma once
 /// \file controller.hpp
-/// The control-law interface shared by computed torque and PD + gravity.
-/// compute() is real-time safe: no allocation, no exceptions, no I/O.
+/// The control-law interface shared by every law (computed torque, PD +
+/// gravity, sliding mode, adaptive). compute() is real-time safe: no
+/// allocation, no exceptions, no I/O. It is called once per tick, in tick
+/// order, and is not const: a law that carries state from tick to tick (the
+/// adaptive law's parameter estimate) owns it and advances it there.
 ///
 /// Units: q rad, qd rad/s, qdd rad/s^2, tau N m.
 
@@ -42,8 +45,8 @@ struct JointGains {
 class Controller {
  public:
   virtual ~Controller() = default;
-  /// The commanded joint torque (N m), before saturation.
-  virtual JointVector compute(const DesiredState& desired, const PlantState& measured) const noexcept = 0;
+  /// The commanded joint torque (N m), before saturation, for this tick.
+  virtual JointVector compute(const DesiredState& desired, const PlantState& measured) noexcept = 0;
   virtual const char* name() const noexcept = 0;
 };
 

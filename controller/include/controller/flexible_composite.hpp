@@ -25,7 +25,7 @@ class FlexibleCompositeController final : public Controller {
       : rigid_(std::move(rigid)), kf_(kf) {}
 
   /// `measured` must carry theta and thetad (flexible joints).
-  JointVector compute(const DesiredState& d, const PlantState& measured) const noexcept override {
+  JointVector compute(const DesiredState& d, const PlantState& measured) noexcept override {
     return rigid_->compute(d, measured) - kf_.cwiseProduct(measured.thetad - measured.qd);
   }
   const char* name() const noexcept override { return "flexible_composite"; }

@@ -26,7 +26,7 @@ class PdGravityController final : public Controller {
   /// The RRR arm with parameters `p` (validated by the caller).
   PdGravityController(const RrrParameters& p, const JointGains& gains) : PdGravityController(RrrArmModel(p), gains) {}
 
-  JointVector compute(const DesiredState& d, const PlantState& x) const noexcept override {
+  JointVector compute(const DesiredState& d, const PlantState& x) noexcept override {
     return kp_.cwiseProduct(d.q - x.q) + kd_.cwiseProduct(d.qd - x.qd) + model_->gravity_terms(x.q) +
            model_->friction_terms(x.qd);
   }

@@ -21,7 +21,8 @@
 /// heuristic when M couples the joints (the Lyapunov argument bounds
 /// s^T M s); the tests check it per joint, empirically.
 ///
-/// Stateless: compute() is const, allocates nothing and throws nothing.
+/// Stateless (nothing carried between ticks): compute() allocates nothing
+/// and throws nothing.
 
 #include <memory>
 
@@ -61,7 +62,7 @@ class SlidingModeController final : public Controller {
 
   /// Input: the desired point (rad, rad/s, rad/s^2) and the measured state
   /// (rad, rad/s). Output: tau, N m per joint, before saturation.
-  JointVector compute(const DesiredState& d, const PlantState& x) const noexcept override {
+  JointVector compute(const DesiredState& d, const PlantState& x) noexcept override {
     const JointVector e = x.q - d.q;
     const JointVector ed = x.qd - d.qd;
     const JointVector s = ed + gains_.lambda.cwiseProduct(e);
