@@ -122,6 +122,12 @@ void set_robot(LoopConfig& c, const RobotDescription& d) {
   c.sliding_mode.lambda.setConstant(n, 20.0);
   c.sliding_mode.k.resize(0);
   c.sliding_mode.phi.resize(0);
+  // Adaptive (controller.type "adaptive"): lambda 20 1/s; K_D and Gamma have
+  // no default (Gamma's scale is the parameters' own, which differ by orders
+  // of magnitude between a mass and a tool inertia).
+  c.adaptive.lambda.setConstant(n, 20.0);
+  c.adaptive.damping.resize(0);
+  c.adaptive.gamma.clear();
   c.limits.tau_max.resize(n);
   c.limits.q_min.resize(n);
   c.limits.q_max.resize(n);
@@ -310,6 +316,7 @@ const char* controller_type_name(ControllerType t) noexcept {
     case ControllerType::kComputedTorque: return "computed_torque";
     case ControllerType::kPdGravity: return "pd_gravity";
     case ControllerType::kSlidingMode: return "sliding_mode";
+    case ControllerType::kAdaptive: return "adaptive";
   }
   return "unknown";
 }
@@ -426,6 +433,37 @@ void validate_loop_config(const LoopConfig& c) {
     if (!(g.k.array() >= 0).all() || !g.k.allFinite()) throw ConfigError("controller.k: every entry must be finite and >= 0 (N m)");
     if (!(g.phi.array() >= 0).all() || !g.phi.allFinite()) {
       throw ConfigError("controller.phi: every entry must be finite and >= 0 (rad/s)");
+    }
+  }
+  if (c.controller == ControllerType::kAdaptive) {
+    if (c.adaptive.damping.size() == 0) {
+      throw ConfigError("controller.damping: adaptive needs K_D per joint, N m s/rad, > 0 (no default)");
+    }
+    if (c.adaptive.gamma.empty() && c.adaptive.gamma_relative < 0) {
+      throw ConfigError("controller.gamma: adaptive needs the adaptation gain Gamma: one number, one per "
+                        "parameter of the controller's model, or gamma_relative (no default)");
+    }
+    joints("controller.lambda", c.adaptive.lambda);
+    joints("controller.damping", c.adaptive.damping);
+    if (!(c.adaptive.lambda.array() > 0).all() || !c.adaptive.lambda.allFinite()) {
+      throw ConfigError("controller.lambda: every entry must be finite and > 0 (1/s)");
+    }
+    if (!(c.adaptive.damping.array() > 0).all() || !c.adaptive.damping.allFinite()) {
+      throw ConfigError("controller.damping: every entry must be finite and > 0 (N m s/rad)");
+    }
+    for (double g : c.adaptive.gamma) {
+      if (!(g >= 0) || !std::isfinite(g)) throw ConfigError("controller.gamma: every entry must be finite and >= 0");
+    }
+    const int p = c.controller_arm_model()->parameter_count();
+    if (p == 0) {
+      throw ConfigError("controller.type: adaptive needs a controller model with a regressor; the " + c.robot.name +
+                        " model has none");
+    }
+    if (!c.adaptive.gamma.empty() && c.adaptive.gamma.size() != 1 &&
+        c.adaptive.gamma.size() != static_cast<std::size_t>(p)) {
+      throw ConfigError("controller.gamma: " + std::to_string(c.adaptive.gamma.size()) +
+                        " entries for the controller model's " + std::to_string(p) +
+                        " parameters (give one number, or one per parameter: rrr_model regressor lists them)");
     }
   }
   joints("limits.torque", c.limits.tau_max);
@@ -585,9 +623,38 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       if (type == "computed_torque") c.controller = ControllerType::kComputedTorque;
       else if (type == "pd_gravity") c.controller = ControllerType::kPdGravity;
       else if (type == "sliding_mode") c.controller = ControllerType::kSlidingMode;
+      else if (type == "adaptive") c.controller = ControllerType::kAdaptive;
       else {
-        throw ConfigError("controller.type: must be \"computed_torque\", \"pd_gravity\" or \"sliding_mode\" (got \"" +
-                          type + "\")");
+        throw ConfigError("controller.type: must be \"computed_torque\", \"pd_gravity\", \"sliding_mode\" or "
+                          "\"adaptive\" (got \"" + type + "\")");
+      }
+      if (c.controller == ControllerType::kAdaptive) {
+        // Slotine-Li: tau = Y theta^ - K_D s, theta^' = -Gamma Y^T s.
+        s.joints("lambda", c.adaptive.lambda, n, 0.0, 1e5, true);
+        s.joints("damping", c.adaptive.damping, n, 0.0, 1e6, true);
+        if (const json* g = s.take("gamma")) {
+          const std::string where = s.child("gamma");
+          if (g->is_number()) {
+            double x = 0.0;
+            config::Section::read_numbers(json::array({*g}), where, &x, 1, 0.0, 1e12);
+            c.adaptive.gamma.assign(1, x);
+          } else if (g->is_array() && !g->empty() && g->size() <= static_cast<std::size_t>(kMaxParameters)) {
+            c.adaptive.gamma.assign(g->size(), 0.0);
+            config::Section::read_numbers(*g, where, c.adaptive.gamma.data(), static_cast<int>(g->size()), 0.0, 1e12);
+          } else {
+            throw ConfigError(where + ": must be a number (every parameter) or an array of one number per "
+                              "parameter of the controller's model");
+          }
+        }
+        if (s.has("gamma_relative")) {
+          if (s.has("gamma")) throw ConfigError("controller: give gamma or gamma_relative, not both");
+          s.number("gamma_relative", c.adaptive.gamma_relative, 0.0, 1e12);
+        }
+        for (const char* key : {"kp", "kd", "natural_frequency", "damping_ratio", "k", "phi"}) {
+          if (s.has(key)) {
+            throw ConfigError(s.child(key) + ": not a key of adaptive (its gains are lambda, damping, gamma)");
+          }
+        }
       }
       if (c.controller == ControllerType::kSlidingMode) {
         // Slotine-Li sliding mode: s = e' + Lambda e, tau = ... - K sat(s / phi).

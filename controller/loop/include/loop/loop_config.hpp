@@ -22,8 +22,8 @@
 
 namespace rrr {
 
-enum class ControllerType { kComputedTorque, kPdGravity, kSlidingMode };
-/// "computed_torque", "pd_gravity" or "sliding_mode": the law's controller.type.
+enum class ControllerType { kComputedTorque, kPdGravity, kSlidingMode, kAdaptive };
+/// "computed_torque", "pd_gravity", "sliding_mode" or "adaptive": the law's controller.type.
 const char* controller_type_name(ControllerType t) noexcept;
 
 /// Changes to a chain's description for one model of it ("plant.model",
@@ -122,6 +122,21 @@ struct LoopConfig {
   /// validation under sliding_mode names the missing one (exit 2). Tested
   /// values: controller/rrr_control/config/default.json and puma560.json.
   SlidingModeGains sliding_mode = {JointVector::Constant(3, 20.0), JointVector(), JointVector()};
+  /// controller.type "adaptive" (controller/adaptive.hpp): "lambda" (1/s,
+  /// > 0, default 20 per joint), "damping" K_D (N m s/rad, > 0, one per
+  /// joint) and "gamma", Gamma's diagonal (>= 0, [theta_k]^2 / (N m rad)):
+  /// one number for every parameter, or one per parameter of the
+  /// controller's model (`rrr_model regressor` lists them); or instead
+  /// "gamma_relative" c (1/(N m rad), >= 0): Gamma_k = c theta_k(0)^2, each
+  /// estimate adapting in proportion to its nominal size (an entry whose
+  /// nominal is 0 is then not adapted). damping and one of gamma or
+  /// gamma_relative have no default (validation names the missing one, exit 2).
+  struct Adaptive {
+    JointVector lambda = JointVector::Constant(3, 20.0);
+    JointVector damping;
+    std::vector<double> gamma;
+    double gamma_relative = -1.0;  ///< < 0: not given
+  } adaptive;
   /// Flexible joints: the composite law's gain Kf on thetad - qd, N m s/rad
   /// per joint, tau = tau_rigid - Kf (thetad - qd); empty = rigid computed
   /// torque alone ("controller.motor_velocity_gain").
