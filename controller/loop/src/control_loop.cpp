@@ -12,6 +12,7 @@
 #include "controller/computed_torque.hpp"
 #include "controller/flexible_composite.hpp"
 #include "controller/pd_gravity.hpp"
+#include "controller/adaptive.hpp"
 #include "controller/sliding_mode.hpp"
 
 namespace rrr {
@@ -133,6 +134,23 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
   } else if (config_.controller == ControllerType::kSlidingMode) {
     controller_ = std::make_unique<SlidingModeController>(*model, config_.sliding_mode);
+  } else if (config_.controller == ControllerType::kAdaptive) {
+    AdaptiveGains g{config_.adaptive.lambda, config_.adaptive.damping, ParameterVector()};
+    const int p = model->parameter_count();
+    g.gamma.resize(p);
+    const ParameterVector theta0 = model->dynamic_parameters();
+    for (int k = 0; k < p; ++k) {
+      const auto& gamma = config_.adaptive.gamma;
+      g.gamma[k] = gamma.empty() ? config_.adaptive.gamma_relative * theta0[k] * theta0[k]  // Gamma_k = c theta_k(0)^2
+                   : gamma.size() == 1 ? gamma[0] : gamma[static_cast<std::size_t>(k)];
+    }
+    auto law = std::make_unique<AdaptiveController>(*model, g, config_.period_s());
+    adaptive_ = law.get();
+    result_.adaptation.active = true;
+    result_.adaptation.initial = law->initial_estimate();
+    result_.adaptation.final = law->initial_estimate();
+    result_.adaptation.start_projections = law->start_projections();
+    controller_ = std::move(law);
   } else {
     controller_ = std::make_unique<PdGravityController>(*model, config_.gains);
   }
@@ -383,6 +401,11 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
   r.final_state = plant_->state();
   r.sim_s = static_cast<double>(k) * period;
   r.wall_s = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wall_start) * 1e-9;
+  if (adaptive_) {  // fixed-capacity copies: no allocation
+    r.adaptation.final = adaptive_->parameter_estimate();
+    r.adaptation.projection_ticks = adaptive_->projection_count();
+    r.adaptation.projected_constraints = adaptive_->projected_constraints();
+  }
   finish_fault_text();
 }
 

@@ -31,6 +31,8 @@
 
 namespace rrr {
 
+class AdaptiveController;
+
 class ControlLoop {
  public:
   /// Builds plant and controller; throws ConfigError or std::invalid_argument
@@ -60,6 +62,7 @@ class ControlLoop {
   SpscRing<TickSample>* telemetry_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<Controller> controller_;
+  AdaptiveController* adaptive_ = nullptr;  // controller_ (or the law inside it) when the law is adaptive
   JointSensors sensors_;
   JointVector delayed_torque_;  // computed last tick, applied this tick (torque_delay_ticks = 1)
   QuinticTrajectory trajectory_;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/arm_model.hpp"
 #include "core/plant.hpp"
 #include "loop/duration_histogram.hpp"
 
@@ -40,6 +41,16 @@ struct LoopResult {
   bool safe_stop = false;
   PlantState final_state;              ///< the plant at the end (after the safe-stop period), rad, rad/s (theta too if flexible)
   JointVector final_torque;            ///< last applied torque, N m (zero after a safe stop)
+  /// controller.type "adaptive" (AdaptiveController): theta^ at the start
+  /// (after the start-up projection) and at the end, the model's parameter
+  /// order and units; the ticks on which the projection acted and the
+  /// constraints it enforced; the constraints the nominal itself violated.
+  struct Adaptation {
+    bool active = false;
+    ParameterVector initial, final;
+    std::int64_t projection_ticks = 0, projected_constraints = 0;
+    int start_projections = 0;
+  } adaptation;
 };
 
 }  // namespace rrr
