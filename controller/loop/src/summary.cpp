@@ -99,6 +99,10 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   // and phi (rad/s) for sliding mode.
   if (c.controller == ControllerType::kSlidingMode) {
     j["controller_gains"] = {{"lambda", vec(c.sliding_mode.lambda)}, {"k", vec(c.sliding_mode.k)}, {"phi", vec(c.sliding_mode.phi)}};
+  } else if (c.controller == ControllerType::kAdaptive) {
+    j["controller_gains"] = {{"lambda", vec(c.adaptive.lambda)}, {"damping", vec(c.adaptive.damping)}};
+    if (c.adaptive.gamma.empty()) j["controller_gains"]["gamma_relative"] = c.adaptive.gamma_relative;
+    else j["controller_gains"]["gamma"] = c.adaptive.gamma;
   } else {
     j["controller_gains"] = {{"kp", vec(c.gains.kp)}, {"kd", vec(c.gains.kd)}};
   }
@@ -123,6 +127,29 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["controller_model"] = model_json(c, c.controller_robot, c.controller_model_options, c.controller_B());
   j["model_differences"] = model_differences(j["plant_parameters"], j["controller_model"]);
   j["notes"] = c.notes;
+  if (r.adaptation.active) {
+    // theta^ at the start and the end, and the plant's true theta where the
+    // plant's model has the same parameter set (same names), else null.
+    const auto controller_model = c.controller_arm_model();
+    const auto plant_model = c.plant_model();
+    const int p = controller_model->parameter_count();
+    bool comparable = plant_model->parameter_count() == p;
+    for (int k = 0; comparable && k < p; ++k) {
+      comparable = std::string(plant_model->parameter_name(k)) == controller_model->parameter_name(k);
+    }
+    const ParameterVector truth = comparable ? plant_model->dynamic_parameters() : ParameterVector();
+    nlohmann::json params = nlohmann::json::array();
+    for (int k = 0; k < p; ++k) {
+      params.push_back({{"name", controller_model->parameter_name(k)},
+                        {"initial", r.adaptation.initial[k]},
+                        {"final", r.adaptation.final[k]},
+                        {"plant", comparable ? nlohmann::json(truth[k]) : nlohmann::json()}});
+    }
+    j["adaptation"] = {{"projection_ticks", r.adaptation.projection_ticks},
+                       {"projected_constraints", r.adaptation.projected_constraints},
+                       {"start_projections", r.adaptation.start_projections},
+                       {"parameters", params}};
+  }
   // What made the plant realistic, so a study's table can name each run's conditions.
   const PlantOptions& po = c.plant_options;
   nlohmann::json realism = {{"friction", friction_model_name(po.friction.model)},
@@ -197,13 +224,38 @@ std::string summary_text(const nlohmann::json& j) {
   if (j.contains("controller_gains")) {
     // The law and its gains, one group per key (e.g. "lambda 20 20 20 1/s").
     static const std::pair<const char*, const char*> kUnits[] = {
-        {"kp", "1/s^2"}, {"kd", "1/s"}, {"lambda", "1/s"}, {"k", "N m"}, {"phi", "rad/s"}};
+        {"kp", "1/s^2"}, {"kd", "1/s"}, {"lambda", "1/s"}, {"k", "N m"}, {"phi", "rad/s"}, {"damping", "N m s/rad"}};
     std::string gains;
     for (auto [key, unit] : kUnits) {
       if (!j["controller_gains"].contains(key)) continue;
       gains += (gains.empty() ? "" : ", ") + std::string(key) + " " + joints(j["controller_gains"][key], "%g") + " " + unit;
     }
+    if (j["controller_gains"].contains("gamma_relative")) {
+      gains += ", gamma " + j["controller_gains"]["gamma_relative"].dump() + " theta_k(0)^2";
+    }
+    if (j["controller_gains"].contains("gamma")) {
+      const auto& g = j["controller_gains"]["gamma"];
+      gains += ", gamma " + (g.size() == 1 ? g[0].dump() : std::to_string(g.size()) + " entries");
+    }
     os << "  controller gains   " << j["controller"].get<std::string>() << ": " << gains << "\n";
+  }
+  if (j.contains("adaptation")) {
+    // The projection is never silent; then the largest relative moves of theta^.
+    const auto& a = j["adaptation"];
+    os << "  adaptation         projection acted on " << a["projection_ticks"].get<long long>() << " ticks ("
+       << a["projected_constraints"].get<long long>() << " constraints), " << a["start_projections"].get<int>()
+       << " at the start (the nominal's own)\n";
+    for (const auto& e : a["parameters"]) {
+      const double i0 = e["initial"].get<double>(), f = e["final"].get<double>();
+      if (i0 == f) continue;
+      std::snprintf(buf, sizeof buf, "    %-40s %.6g -> %.6g", e["name"].get<std::string>().c_str(), i0, f);
+      os << buf;
+      if (!e["plant"].is_null()) {
+        std::snprintf(buf, sizeof buf, "  (plant %.6g)", e["plant"].get<double>());
+        os << buf;
+      }
+      os << "\n";
+    }
   }
   if (j.contains("plant_parameters") && j.contains("controller_model")) {
     // Both models, then each parameter in which they differ.
