@@ -32,6 +32,7 @@ rrr_add_test(test_rigid_body_dynamics dynamics)
 rrr_add_test(test_arm_model dynamics)
 rrr_add_test(test_robot_description dynamics)
 rrr_add_test(test_chain_regressor dynamics)
+rrr_add_test(test_parameter_projection dynamics)
 rrr_add_test(test_chain_regressor_alloc alloc)  # replaces malloc: not under the sanitizers
 # The arm readers (URDF, DH JSON, shipped names); the UR5 and Panda need
 # example-robot-data (tools/install_deps.sh): without it these tests fail.
@@ -64,12 +65,13 @@ rrr_add_test(test_trajectory controller)
 rrr_add_test(test_task_space_goal controller)
 rrr_add_test(test_puma560_ik controller)
 rrr_add_test(test_sliding_mode controller)
+rrr_add_test(test_adaptive controller)
 rrr_add_test(test_dls_ik controller)
 target_link_libraries(test_dls_ik PRIVATE rrr_loop)  # the trajectory's pose goals (dls_pose_goal)
 target_include_directories(test_dls_ik PRIVATE ${PROJECT_SOURCE_DIR}/controller/loop/src)
 
 # Loop-level tests use the shipped default configuration.
-foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop)
+foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop test_adaptive_loop)
   if(t STREQUAL "test_control_loop_alloc")
     rrr_add_test(${t} alloc)  # replaces malloc: not under the sanitizers
   else()
