@@ -84,7 +84,8 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
                        ((int M), M), 0, 1, 2) {
   const bool puma = GENERATE(false, true);
   const ControllerType law =
-      GENERATE(ControllerType::kComputedTorque, ControllerType::kPdGravity, ControllerType::kSlidingMode);
+      GENERATE(ControllerType::kComputedTorque, ControllerType::kPdGravity, ControllerType::kSlidingMode,
+               ControllerType::kAdaptive);
   LoopConfig c = puma ? test::puma_config() : test::default_config();
   c.integrator.method = static_cast<IntegratorMethod>(M);
   c.controller = law;
@@ -100,6 +101,12 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
       c.sliding_mode.k = Vector3(1.5, 0.5, 0.1);        // N m
       c.sliding_mode.phi = Vector3(0.033, 0.05, 0.04);  // rad/s
     }
+  }
+  if (law == ControllerType::kAdaptive) {
+    // K_D = 20 M^_ii at the start (a 20 1/s bandwidth in s), Gamma_k = 100 theta_k(0)^2 (test_adaptive_loop).
+    c.adaptive.lambda = JointVector::Constant(c.dof(), 20.0);
+    c.adaptive.damping = 20.0 * c.controller_arm_model()->mass_matrix(c.initial.q).diagonal();
+    c.adaptive.gamma_relative = 100.0;
   }
   c.duration_s = 3.0;
   SpscRing<TickSample> ring(1 << 13);  // larger than the run: offline mode never waits
