@@ -68,8 +68,15 @@ TEST_CASE("injected delays overrun exactly the ticks they must, and no others", 
     INFO("tick " << k);
     CHECK(std::find(ticks.begin(), ticks.end(), k) != ticks.end());
   }
+  // Tick 24 starts 10 ms late by the delays alone; its own compute is far
+  // below the other 10 ms of its period unless the machine stalled or the
+  // ticks before ran slow (a sanitizer next to a spinning test: tick 23
+  // started 40.5 ms late once). Such a start, > 5 ms beyond what the delays
+  // explain, excuses an overrun of 24, as the P / 2 rule does for the others.
   for (const std::int64_t k : {24, 60, 61, 62}) {
-    INFO("tick " << k);
+    INFO("tick " << k << ", wake latency " << samples[static_cast<std::size_t>(k)].wake_latency_ns * 1e-6 << " ms");
+    const double explained = k == 24 ? 10e6 : 0.0;
+    if (samples[static_cast<std::size_t>(k)].wake_latency_ns > explained + 5e6) continue;
     CHECK(std::find(ticks.begin(), ticks.end(), k) == ticks.end());
   }
   CHECK(unexplained.empty());
@@ -77,13 +84,22 @@ TEST_CASE("injected delays overrun exactly the ticks they must, and no others", 
   CHECK(r.max_consecutive_overruns >= 4);
   // Phase kept: the ticks after the delays start late by the computed amounts.
   // These are lower bounds by construction (a tick cannot start before the
-  // one before it ends); above them, each late start also carries the ticks'
-  // own compute time, a few ms under the sanitizers on a loaded machine, so
-  // the upper margin is 10 ms.
+  // one before it ends). Above them, each late start also carries the
+  // delayed ticks' own work beyond their 30 ms wait (compute_ns runs from
+  // wake to the end of the tick, wait included): measured per tick, a few ms
+  // under the sanitizers on a loaded machine. The margin left for the
+  // hand-over from one tick to the next is 2 ms, above tick 20's own start.
+  auto extra_ns = [&](int from, int to) {  // work of ticks from..to beyond their 30 ms waits
+    double e = 0.0;
+    for (int k = from; k <= to; ++k) e += samples[static_cast<std::size_t>(k)].compute_ns - 30e6;
+    return e;
+  };
+  INFO("ticks 20..22 worked " << extra_ns(20, 22) * 1e-6 << " ms beyond their waits");
   CHECK(samples[21].wake_latency_ns >= 10e6 - 0.1e6);
-  CHECK(samples[21].wake_latency_ns < 10e6 + 10e6);
+  const double late20 = samples[20].wake_latency_ns;  // tick 20's own start, the chain's origin
+  CHECK(samples[21].wake_latency_ns < 10e6 + late20 + extra_ns(20, 20) + 2e6);
   CHECK(samples[23].wake_latency_ns >= 30e6 - 0.1e6);
-  CHECK(samples[23].wake_latency_ns < 30e6 + 10e6);
+  CHECK(samples[23].wake_latency_ns < 30e6 + late20 + extra_ns(20, 22) + 2e6);
   // ... and 20 ticks later the loop is back on its grid.
   CHECK(samples[45].wake_latency_ns < 5e6);
 }
