@@ -20,7 +20,10 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SRC/tests/tsan.supp"
 if [ "$SAN" = "thread" ]; then
-  ctest --test-dir "$BUILD" -L "ring|loop|faults|lcm|memq" --output-on-failure -j2
+  # One test at a time: the real-time tests' timing (test_faults) is what
+  # they check, and a TSan'd ring test spinning on both cores next to them
+  # made their ticks late (tick 23 started 40.5 ms late, 3 runs in 17).
+  ctest --test-dir "$BUILD" -L "ring|loop|faults|lcm|memq" --output-on-failure -j1
 else
   # memq: under ASan, liblcm's in-process provider crashes inside its own
   # dispatch (reading a pointer whose value is the process id) before any of
