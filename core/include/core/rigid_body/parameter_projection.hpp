@@ -62,17 +62,7 @@ inline bool project_link_parameters(double* pi, double floor) noexcept {
   const PseudoInertia P =
       eig.eigenvectors() * eig.eigenvalues().cwiseMax(floor).asDiagonal() * eig.eigenvectors().transpose();
   const Matrix3 Sigma = 0.5 * (P.topLeftCorner<3, 3>() + P.topLeftCorner<3, 3>().transpose());
-  const Matrix3 IO = Sigma.trace() * Matrix3::Identity() - Sigma;
-  pi[0] = P(3, 3);
-  pi[1] = P(0, 3);
-  pi[2] = P(1, 3);
-  pi[3] = P(2, 3);
-  pi[4] = IO(0, 0);
-  pi[5] = IO(0, 1);
-  pi[6] = IO(1, 1);
-  pi[7] = IO(0, 2);
-  pi[8] = IO(1, 2);
-  pi[9] = IO(2, 2);
+  write_link_parameters(P(3, 3), P.topRightCorner<3, 1>(), Sigma.trace() * Matrix3::Identity() - Sigma, pi);
   return true;
 }
 

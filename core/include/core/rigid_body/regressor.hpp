@@ -43,6 +43,21 @@ using ChainParameterVector = Eigen::Matrix<double, 12 * N, 1>;
 template <int N>
 using ChainRegressor = Eigen::Matrix<double, N, 12 * N>;
 
+/// One link's 10 entries (m kg, h = m r kg m, I_O kg m^2) into `t`, in the
+/// layout above.
+inline void write_link_parameters(double m, const Vector3& h, const Matrix3& IO, double* t) noexcept {
+  t[0] = m;
+  t[1] = h.x();
+  t[2] = h.y();
+  t[3] = h.z();
+  t[4] = IO(0, 0);
+  t[5] = IO(0, 1);
+  t[6] = IO(1, 1);
+  t[7] = IO(0, 2);
+  t[8] = IO(1, 2);
+  t[9] = IO(2, 2);
+}
+
 /// theta of `model` (layout above).
 template <int N>
 ChainParameterVector<N> dynamic_parameters(const ChainModel<N>& model) noexcept {
@@ -50,17 +65,7 @@ ChainParameterVector<N> dynamic_parameters(const ChainModel<N>& model) noexcept 
   for (int k = 0; k < N; ++k) {
     const DhLinkInertia& b = model.bodies[k];
     const Matrix3 IO = b.I + b.m * (b.r.squaredNorm() * Matrix3::Identity() - b.r * b.r.transpose());
-    double* t = theta.data() + 10 * k;
-    t[0] = b.m;
-    t[1] = b.m * b.r.x();
-    t[2] = b.m * b.r.y();
-    t[3] = b.m * b.r.z();
-    t[4] = IO(0, 0);
-    t[5] = IO(0, 1);
-    t[6] = IO(1, 1);
-    t[7] = IO(0, 2);
-    t[8] = IO(1, 2);
-    t[9] = IO(2, 2);
+    write_link_parameters(b.m, b.m * b.r, IO, theta.data() + 10 * k);
   }
   theta.template segment<N>(10 * N) = model.reflected_motor_inertia();
   theta.template segment<N>(11 * N) = model.viscous_friction();
