@@ -150,11 +150,16 @@ class ArmModel {
   /// link's pseudo-inertia, rigid_body/parameter_projection.hpp; the RRR:
   /// rrr_regressor.hpp). Returns how many constraints it enforced; 0 means
   /// theta was inside and is unchanged. No allocation. A model with a
-  /// regressor overrides it; p = 0 has nothing to project.
-  virtual int project_parameters(ParameterVector& theta) const noexcept {
-    (void)theta;
+  /// regressor overrides it; p = 0 has nothing to project. `margin` in
+  /// [0, 1): 0 moves theta just onto the set's boundary (the per-tick use);
+  /// > 0 moves what is outside to a point that far inside (relative, per
+  /// model), for a starting estimate that must not sit on the boundary.
+  /// NaN entries are left as they are (the torque they give is the fault).
+  virtual int project_parameters(ParameterVector& theta, double margin) const noexcept {
+    (void)theta, (void)margin;
     return 0;
   }
+  int project_parameters(ParameterVector& theta) const noexcept { return project_parameters(theta, 0.0); }
 
   /// A copy with its own scratch space (for another thread). Start-up only.
   virtual std::unique_ptr<ArmModel> clone() const = 0;

@@ -124,9 +124,11 @@ class ChainArmModel final : public ArmModel {
     Y.resize(N, kChainParameters<N>);  // within the fixed capacity: no allocation
     rrr::regressor(model_, data_, Fixed(q), Fixed(qd), Fixed(v), Fixed(a), Y);
   }
-  /// Each link's pseudo-inertia >= 0, G^2 Jm >= 0, B >= 0 (parameter_projection.hpp).
-  int project_parameters(ParameterVector& theta) const noexcept override {
-    return rrr::project_chain_parameters<N>(theta);
+  /// Each link's pseudo-inertia >= 0, G^2 Jm >= 0, B >= 0 (parameter_projection.hpp;
+  /// margin: eigenvalues >= margin lambda_max for a link that is outside).
+  using ArmModel::project_parameters;
+  int project_parameters(ParameterVector& theta, double margin) const noexcept override {
+    return rrr::project_chain_parameters<N>(theta, margin);
   }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<ChainArmModel>(model_, name_, tool_); }
 

@@ -78,8 +78,9 @@ class MotorInertiaArm final : public ArmModel {
     arm_->regressor(q, qd, v, a, Y);  // column joint_inertia_parameter(j) is a_j
   }
   /// The arm's set: B adds to its joint-inertia entries, which stay >= 0.
-  int project_parameters(ParameterVector& theta) const noexcept override {
-    return fold_ ? arm_->project_parameters(theta) : 0;
+  using ArmModel::project_parameters;
+  int project_parameters(ParameterVector& theta, double margin) const noexcept override {
+    return fold_ ? arm_->project_parameters(theta, margin) : 0;
   }
   std::unique_ptr<ArmModel> clone() const override { return std::make_unique<MotorInertiaArm>(*arm_, b_); }
 

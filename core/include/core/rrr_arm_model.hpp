@@ -59,8 +59,9 @@ class RrrArmModel final : public ArmModel {
     Y = rrr_regressor(p_, v3(q), v3(qd), v3(v), v3(a));
   }
   /// theta1, theta3, theta4 > 0, theta2, theta5, b >= 0, theta1 theta3 >= (L2 theta2)^2 (rrr_regressor.hpp).
-  int project_parameters(ParameterVector& theta) const noexcept override {
-    return project_rrr_parameters(p_, theta.data());
+  using ArmModel::project_parameters;
+  int project_parameters(ParameterVector& theta, double margin) const noexcept override {
+    return project_rrr_parameters(p_, theta.data(), margin);
   }
   bool has_analytic_derivatives() const noexcept override { return true; }
   void forward_dynamics_derivatives(const JointVector& q, const JointVector& qd, const JointVector& tau,

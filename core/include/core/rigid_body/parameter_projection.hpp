@@ -27,6 +27,7 @@
 /// allocation); the eigen-decomposition runs only for a link that fails it.
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <Eigen/Eigenvalues>
 
 #include "core/rigid_body/regressor.hpp"
@@ -51,16 +52,23 @@ inline PseudoInertia pseudo_inertia(const double* pi) noexcept {
 }
 
 /// Moves one link's parameters `pi` (10 entries) onto J(pi) >= floor 1
-/// (floor in J's units, >= 0). Returns true where pi changed.
-inline bool project_link_parameters(double* pi, double floor) noexcept {
+/// (floor in J's units, >= 0). With `margin` > 0 a link that is outside
+/// goes further in, to eigenvalues >= max(floor, margin lambda_max(J)): an
+/// interior point, for a starting estimate that must not sit on the
+/// boundary. Returns true where pi changed. A non-finite pi is left as it is
+/// (not a projection: the torque it gives is the fault).
+inline bool project_link_parameters(double* pi, double floor, double margin = 0.0) noexcept {
   const PseudoInertia J = pseudo_inertia(pi);
+  if (!J.allFinite()) return false;
   // Inside with half the floor to spare: a J this function returned has
   // eigenvalues at the floor up to rounding, and must test inside next time.
   const Eigen::LLT<PseudoInertia> inside(J - 0.5 * floor * PseudoInertia::Identity());
   if (inside.info() == Eigen::Success) return false;
   const Eigen::SelfAdjointEigenSolver<PseudoInertia> eig(J);
+  if (eig.info() != Eigen::Success) return false;
+  const double least = std::max(floor, margin * eig.eigenvalues().maxCoeff());
   const PseudoInertia P =
-      eig.eigenvectors() * eig.eigenvalues().cwiseMax(floor).asDiagonal() * eig.eigenvectors().transpose();
+      eig.eigenvectors() * eig.eigenvalues().cwiseMax(least).asDiagonal() * eig.eigenvectors().transpose();
   const Matrix3 Sigma = 0.5 * (P.topLeftCorner<3, 3>() + P.topLeftCorner<3, 3>().transpose());
   write_link_parameters(P(3, 3), P.topRightCorner<3, 1>(), Sigma.trace() * Matrix3::Identity() - Sigma, pi);
   return true;
@@ -72,14 +80,16 @@ inline bool project_link_parameters(double* pi, double floor) noexcept {
 inline constexpr double kPseudoInertiaFloor = 1e-12;
 
 /// Projects `theta` (12N entries, regressor.hpp's layout) in place: every
-/// link onto J >= floor 1, every G^2 Jm and B onto >= 0. Returns the number
-/// of constraints it enforced (links moved + entries clamped); 0 = unchanged.
+/// link onto J >= floor 1 (with `margin`, to the interior point above),
+/// every G^2 Jm and B onto >= 0. Returns the number of constraints it
+/// enforced (links moved + entries clamped); 0 = unchanged. NaN entries are
+/// left alone (see project_link_parameters).
 template <int N, typename Vec>
-int project_chain_parameters(Vec& theta, double floor = kPseudoInertiaFloor) noexcept {
+int project_chain_parameters(Vec& theta, double margin = 0.0, double floor = kPseudoInertiaFloor) noexcept {
   int active = 0;
-  for (int k = 0; k < N; ++k) active += project_link_parameters(theta.data() + 10 * k, floor) ? 1 : 0;
+  for (int k = 0; k < N; ++k) active += project_link_parameters(theta.data() + 10 * k, floor, margin) ? 1 : 0;
   for (int j = 10 * N; j < 12 * N; ++j) {
-    if (!(theta[j] >= 0.0)) {
+    if (theta[j] < 0.0) {
       theta[j] = 0.0;
       ++active;
     }
