@@ -1,5 +1,6 @@
 #include "core/rrr_regressor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rrr {
@@ -46,10 +47,10 @@ const char* rrr_parameter_name(int k) noexcept {
   return k >= 0 && k < kRrrParameterCount ? kNames[k] : "";
 }
 
-int project_rrr_parameters(const RrrParameters& p, double* theta) noexcept {
+int project_rrr_parameters(const RrrParameters& p, double* theta, double margin) noexcept {
   int active = 0;
   auto at_least = [&](int k, double lo) {
-    if (!(theta[k] >= lo)) {  // also catches NaN
+    if (theta[k] < lo) {  // NaN is left alone: its torque is the fault
       theta[k] = lo;
       ++active;
     }
@@ -62,7 +63,7 @@ int project_rrr_parameters(const RrrParameters& p, double* theta) noexcept {
   for (int k = 5; k < kRrrParameterCount; ++k) at_least(k, 0.0);
   // det of M's upper 2 x 2 block is theta1 theta3 - (L2 theta2 cos delta)^2 >=
   // theta1 theta3 - (L2 theta2)^2: keep that strictly positive.
-  const double bound = std::sqrt(theta[0] * theta[2]) / p.L2 * (1.0 - 1e-9);
+  const double bound = std::sqrt(theta[0] * theta[2]) / p.L2 * (1.0 - std::max(1e-9, margin));
   if (theta[1] > bound) {
     theta[1] = bound;
     ++active;

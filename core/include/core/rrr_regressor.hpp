@@ -75,7 +75,9 @@ inline constexpr double kRrrInertiaFloor = 1e-12;
 /// on which M(q) = [theta1, L2 theta2 cd, 0; L2 theta2 cd, theta3, 0; 0, 0,
 /// theta4] is positive definite at every q. Each violated constraint is
 /// enforced by moving that one entry to its bound (theta2 last, after the
-/// inertias). Returns how many it enforced; 0 = unchanged. Reads p.L2 (m).
-int project_rrr_parameters(const RrrParameters& p, double* theta) noexcept;
+/// inertias); with `margin` in [0, 1), theta2 goes to (1 - margin) times its
+/// bound instead (an interior point). Returns how many it enforced; 0 =
+/// unchanged. NaN entries are left as they are. Reads p.L2 (m).
+int project_rrr_parameters(const RrrParameters& p, double* theta, double margin = 0.0) noexcept;
 
 }  // namespace rrr
