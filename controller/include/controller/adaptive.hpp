@@ -25,10 +25,19 @@
 /// moved back onto the model's physical set (every mass >= 0, M^(q)
 /// positive definite at every q). It is never silent: projection_count()
 /// counts the ticks on which a constraint was enforced, and
-/// start_projections() the constraints the nominal itself violated (such a
-/// nominal is projected once, at construction, e.g. the PUMA's link 1, which
-/// Armstrong gives as Izz alone: the projection adds Ixx = Iyy = Izz / 2,
-/// which no joint can feel, so the model's torques do not change).
+/// start_projections() the constraints the nominal itself violated. Such a
+/// nominal is projected once, at construction, to a point 10 % inside the
+/// set (kStartMargin), so that the estimate does not start on the boundary:
+/// e.g. the PUMA's link 1, which Armstrong gives as Izz alone, gets Ixx =
+/// Iyy = 0.1925 kg m^2 and a 0.0175 kg mass at its origin on the joint
+/// axis, which no joint can feel, so the model's torques do not change.
+///
+/// The Lyapunov argument above holds while the projection is idle. The
+/// clamps of single entries (a mass, a B, an RRR inertia at its floor) are
+/// projections in Gamma^-1's metric for a diagonal Gamma and do not raise
+/// V; the pseudo-inertia projection of a chain link and the RRR's theta2
+/// bound are not (nearest in another metric), and while they act V may
+/// rise. The summary counts the ticks on which that can have happened.
 ///
 /// compute() allocates nothing and throws nothing (fixed-capacity Y and
 /// theta^); it must be called once per tick, in order, with the tick period
@@ -54,9 +63,13 @@ class AdaptiveController final : public Controller {
   /// dynamic_parameters() give Y and theta^(0); it must have a regressor.
   /// `gains`: validated by the caller (sizes dof and parameter_count).
   /// `dt`: the tick period, s (> 0).
+  /// How far inside the set an unphysical nominal is moved at start-up
+  /// (ArmModel::project_parameters' margin).
+  static constexpr double kStartMargin = 0.1;
+
   AdaptiveController(const ArmModel& model, const AdaptiveGains& gains, double dt)
       : model_(model.clone()), gains_(gains), dt_(dt), theta_(model.dynamic_parameters()) {
-    start_projections_ = model_->project_parameters(theta_);
+    start_projections_ = model_->project_parameters(theta_, kStartMargin);
     theta_start_ = theta_;
     s_.setZero(model.dof());
     Y_.setZero(model.dof(), model.parameter_count());
