@@ -439,6 +439,12 @@ void validate_loop_config(const LoopConfig& c) {
     if (c.adaptive.damping.size() == 0) {
       throw ConfigError("controller.damping: adaptive needs K_D per joint, N m s/rad, > 0 (no default)");
     }
+    if (!c.adaptive.gamma.empty() && !(c.adaptive.gamma_relative < 0)) {
+      throw ConfigError("controller: give gamma or gamma_relative, not both");
+    }
+    if (c.adaptive.gamma.empty() && !(c.adaptive.gamma_relative < 0) && !std::isfinite(c.adaptive.gamma_relative)) {
+      throw ConfigError("controller.gamma_relative: must be finite and >= 0");
+    }
     if (c.adaptive.gamma.empty() && c.adaptive.gamma_relative < 0) {
       throw ConfigError("controller.gamma: adaptive needs the adaptation gain Gamma: one number, one per "
                         "parameter of the controller's model, or gamma_relative (no default)");
@@ -456,8 +462,8 @@ void validate_loop_config(const LoopConfig& c) {
     }
     const int p = c.controller_arm_model()->parameter_count();
     if (p == 0) {
-      throw ConfigError("controller.type: adaptive needs a controller model with a regressor; the " + c.robot.name +
-                        " model has none");
+      throw ConfigError("controller.type: adaptive needs a controller model with a regressor; the " +
+                        c.controller_robot.name + " model has none");
     }
     if (!c.adaptive.gamma.empty() && c.adaptive.gamma.size() != 1 &&
         c.adaptive.gamma.size() != static_cast<std::size_t>(p)) {
