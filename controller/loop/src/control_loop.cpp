@@ -138,6 +138,8 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     AdaptiveGains g{config_.adaptive.lambda, config_.adaptive.damping, ParameterVector()};
     const int p = model->parameter_count();
     g.gamma.resize(p);
+    // Gamma_k = c theta_k(0)^2 from the nominal as given (before the start-up
+    // projection: an entry the nominal has as 0 stays unadapted).
     const ParameterVector theta0 = model->dynamic_parameters();
     for (int k = 0; k < p; ++k) {
       const auto& gamma = config_.adaptive.gamma;
@@ -150,6 +152,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     result_.adaptation.initial = law->initial_estimate();
     result_.adaptation.final = law->initial_estimate();
     result_.adaptation.start_projections = law->start_projections();
+    result_.adaptation.adapted = static_cast<int>((g.gamma.array() > 0).count());
     controller_ = std::move(law);
   } else {
     controller_ = std::make_unique<PdGravityController>(*model, config_.gains);

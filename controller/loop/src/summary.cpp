@@ -128,15 +128,34 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["model_differences"] = model_differences(j["plant_parameters"], j["controller_model"]);
   j["notes"] = c.notes;
   if (r.adaptation.active) {
-    // theta^ at the start and the end, and the plant's true theta where the
-    // plant's model has the same parameter set (same names), else null.
+    // theta^ at the start and the end, and the plant's true theta where it
+    // is the target the estimate converges to: the same parameter set (same
+    // names), nothing in the plant outside its rigid-body model (elastic
+    // joints, whose B the controller folds into theta; friction, whose
+    // viscous part is not the model's b), and for the RRR the same known
+    // constants L2 and g, which Y takes as given. Otherwise null, and why.
     const auto controller_model = c.controller_arm_model();
     const auto plant_model = c.plant_model();
     const int p = controller_model->parameter_count();
-    bool comparable = plant_model->parameter_count() == p;
-    for (int k = 0; comparable && k < p; ++k) {
-      comparable = std::string(plant_model->parameter_name(k)) == controller_model->parameter_name(k);
+    std::string not_comparable;
+    if (plant_model->parameter_count() != p) not_comparable = "the plant's model has another parameter set";
+    for (int k = 0; not_comparable.empty() && k < p; ++k) {
+      if (std::string(plant_model->parameter_name(k)) != controller_model->parameter_name(k)) {
+        not_comparable = "the plant's model has another parameter set";
+      }
     }
+    if (not_comparable.empty() && c.plant_options.flexible) {
+      not_comparable = "elastic joints: the controller's theta holds the motors' B, the plant's rigid model does not";
+    }
+    if (not_comparable.empty() && c.plant_options.friction.model != FrictionModel::kNone) {
+      not_comparable = "plant friction is not in the plant's model parameters";
+    }
+    if (not_comparable.empty() && c.robot.rrr_closed_form && c.controller_robot.rrr_closed_form &&
+        (c.robot.rrr_closed_form->L2 != c.controller_robot.rrr_closed_form->L2 ||
+         c.robot.rrr_closed_form->g != c.controller_robot.rrr_closed_form->g)) {
+      not_comparable = "L2 or g differ: the controller's Y takes its own as known";
+    }
+    const bool comparable = not_comparable.empty();
     const ParameterVector truth = comparable ? plant_model->dynamic_parameters() : ParameterVector();
     nlohmann::json params = nlohmann::json::array();
     for (int k = 0; k < p; ++k) {
@@ -148,7 +167,9 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
     j["adaptation"] = {{"projection_ticks", r.adaptation.projection_ticks},
                        {"projected_constraints", r.adaptation.projected_constraints},
                        {"start_projections", r.adaptation.start_projections},
+                       {"adapted_parameters", r.adaptation.adapted},
                        {"parameters", params}};
+    if (!comparable) j["adaptation"]["plant_values"] = "not shown: " + not_comparable;
   }
   // What made the plant realistic, so a study's table can name each run's conditions.
   const PlantOptions& po = c.plant_options;
@@ -242,12 +263,18 @@ std::string summary_text(const nlohmann::json& j) {
   if (j.contains("adaptation")) {
     // The projection is never silent; then the largest relative moves of theta^.
     const auto& a = j["adaptation"];
-    os << "  adaptation         projection acted on " << a["projection_ticks"].get<long long>() << " ticks ("
-       << a["projected_constraints"].get<long long>() << " constraints), " << a["start_projections"].get<int>()
-       << " at the start (the nominal's own)\n";
+    os << "  adaptation         " << a["adapted_parameters"].get<int>() << " of " << a["parameters"].size()
+       << " parameters adapted (Gamma_k > 0); projection acted on " << a["projection_ticks"].get<long long>()
+       << " ticks (" << a["projected_constraints"].get<long long>() << " constraints), "
+       << a["start_projections"].get<int>() << " at the start (the nominal's own)\n";
+    if (a.contains("plant_values")) os << "    plant values " << a["plant_values"].get<std::string>() << "\n";
+    // The moved estimates, at most 12 lines (a 7-joint chain has 84): the rest are in the JSON.
+    int shown = 0, moved = 0;
     for (const auto& e : a["parameters"]) {
       const double i0 = e["initial"].get<double>(), f = e["final"].get<double>();
       if (i0 == f) continue;
+      if (++moved > 12) continue;
+      ++shown;
       std::snprintf(buf, sizeof buf, "    %-40s %.6g -> %.6g", e["name"].get<std::string>().c_str(), i0, f);
       os << buf;
       if (!e["plant"].is_null()) {
@@ -256,6 +283,7 @@ std::string summary_text(const nlohmann::json& j) {
       }
       os << "\n";
     }
+    if (moved > shown) os << "    ... " << moved - shown << " more moved (the summary JSON's adaptation.parameters)\n";
   }
   if (j.contains("plant_parameters") && j.contains("controller_model")) {
     // Both models, then each parameter in which they differ.

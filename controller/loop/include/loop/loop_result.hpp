@@ -50,6 +50,7 @@ struct LoopResult {
     ParameterVector initial, final;
     std::int64_t projection_ticks = 0, projected_constraints = 0;
     int start_projections = 0;
+    int adapted = 0;  ///< parameters with Gamma_k > 0 (the others stay at their start)
   } adaptation;
 };
 
