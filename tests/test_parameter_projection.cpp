@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <memory>
 #include <random>
 
@@ -56,7 +57,8 @@ TEST_CASE("an unphysical link comes back with a positive-semidefinite pseudo-ine
     theta[10 * 7 + 1] = -1e-3;                                          // G2Jm_2 < 0
     theta[11 * 7 + 3] = -0.2;                                           // B_4 < 0
     CHECK(arm.project_parameters(theta) == 3);
-    CHECK(min_eigenvalue(pseudo_inertia(theta.data() + 40)) >= -1e-12);
+    // At the floor (1e-12), up to rounding: above the inside test's floor / 2.
+    CHECK(min_eigenvalue(pseudo_inertia(theta.data() + 40)) >= 0.5 * kPseudoInertiaFloor);
     CHECK(theta[10 * 7 + 1] == 0.0);
     CHECK(theta[11 * 7 + 3] == 0.0);
     // Projecting again changes nothing: the result is inside.
@@ -65,9 +67,15 @@ TEST_CASE("an unphysical link comes back with a positive-semidefinite pseudo-ine
     CHECK((theta - once).cwiseAbs().maxCoeff() == 0.0);
   }
   SECTION("the projected estimate gives a positive-definite M at random configurations") {
-    // A thoroughly unphysical estimate: every link's mass and moments negative.
-    ParameterVector theta = -nominal;
-    CHECK(arm.project_parameters(theta) > 0);
+    // A thoroughly unphysical estimate: every entry perturbed by up to twice
+    // its own size, both signs (mixed-sign pseudo-inertias, negative masses
+    // and motor inertias), not only the nominal's mirror image.
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    ParameterVector theta = nominal;
+    for (int k = 0; k < theta.size(); ++k) theta[k] += u(rng) * (std::abs(nominal[k]) + 0.01);
+    const int moved = arm.project_parameters(theta);
+    INFO(moved << " constraints enforced");
+    CHECK(moved >= 3);
     // M(q; theta) column j = Y(q, 0, 0, e_j) theta - Y(q, 0, 0, 0) theta.
     Regressor Y0, Yj;
     for (int trial = 0; trial < 20; ++trial) {
@@ -80,6 +88,8 @@ TEST_CASE("an unphysical link comes back with a positive-semidefinite pseudo-ine
       }
       CHECK((M - M.transpose()).cwiseAbs().maxCoeff() < 1e-12);
       CHECK(Eigen::LLT<JointMatrix>(M).info() == Eigen::Success);
+      const Eigen::SelfAdjointEigenSolver<JointMatrix> eig(M);
+      CHECK(eig.eigenvalues().minCoeff() > 0.0);
     }
   }
 }
@@ -114,6 +124,48 @@ TEST_CASE("the PUMA's link 1 as Armstrong gives it (Izz alone) moves only in wha
     worst = std::max(worst, (Y * theta - Y * nominal).cwiseAbs().maxCoeff());
   }
   CHECK(worst < 1e-12);  // N m
+  SECTION("with a margin it goes 10 % inside, still unfelt") {
+    // Eigenvalues >= 0.1 lambda_max = 0.0175: J_1 = diag(0.175, 0.175,
+    // 0.0175, 0.0175), so m = 0.0175 kg at the origin (on joint 1's axis),
+    // I_O = 0.3675 1 - diag(0.175, 0.175, 0.0175) = diag(0.1925, 0.1925, 0.35).
+    ParameterVector inner = nominal;
+    CHECK(puma->project_parameters(inner, 0.1) == 1);
+    CHECK(inner[0] == Approx(0.0175).margin(1e-12));
+    CHECK(inner[4] == Approx(0.1925).margin(1e-12));
+    CHECK(inner[6] == Approx(0.1925).margin(1e-12));
+    CHECK(inner[9] == Approx(0.35).margin(1e-12));
+    CHECK(inner.segment(1, 3).cwiseAbs().maxCoeff() < 1e-12);  // h = 0: the mass sits on the axis
+    double felt = 0.0;
+    for (int trial = 0; trial < 50; ++trial) {
+      const JointVector q = test::random_joints(rng, 6, 3.0), qd = test::random_joints(rng, 6, 2.0),
+                        v = test::random_joints(rng, 6, 2.0), a = test::random_joints(rng, 6, 5.0);
+      puma->regressor(q, qd, v, a, Y);
+      felt = std::max(felt, (Y * inner - Y * nominal).cwiseAbs().maxCoeff());
+    }
+    CHECK(felt < 1e-12);  // N m
+    // Izz_1 can now move 10 % (to Ixx + Iyy = 0.385) before the set's edge.
+    inner[9] = 0.38;
+    CHECK(puma->project_parameters(inner) == 0);
+  }
+}
+
+TEST_CASE("a NaN estimate is left as it is, not counted as a projection (its torque is the fault)",
+          "[dynamics][projection]") {
+  const auto puma = make_arm_model(puma560_description());
+  ParameterVector theta = puma->dynamic_parameters();
+  (void)puma->project_parameters(theta, 0.1);
+  theta[10 * 2 + 4] = std::nan("");  // Ixx_3
+  theta[11 * 6 + 1] = std::nan("");  // B_2
+  CHECK(puma->project_parameters(theta) == 0);
+  CHECK(std::isnan(theta[10 * 2 + 4]));
+  CHECK(std::isnan(theta[11 * 6 + 1]));
+  const RrrArmModel rrr{RrrParameters{}};
+  ParameterVector r = rrr.dynamic_parameters();
+  r[0] = std::nan("");
+  r[5] = std::nan("");
+  CHECK(rrr.project_parameters(r) == 0);
+  CHECK(std::isnan(r[0]));
+  CHECK(std::isnan(r[5]));
 }
 
 TEST_CASE("the RRR's projection keeps theta1 theta3 > (L2 theta2)^2 and every sign, so M stays positive definite",
