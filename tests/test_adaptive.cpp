@@ -1,8 +1,8 @@
 // The Slotine-Li adaptive law (controller/adaptive.hpp) on its own, against
 // the plant integrated here: the law is the model's inverse dynamics on the
 // reference, and its Lyapunov function V = 1/2 s^T M s + 1/2 theta~^T
-// Gamma^-1 theta~ falls exactly as fast as -s^T K_D s says, on the RRR and on
-// the PUMA, with masses the controller does not know.
+// Gamma^-1 theta~ falls as fast as -s^T (K_D + B) s says (to 1 %), on the
+// RRR and on a 7-joint chain, with masses the controller does not know.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -118,47 +118,56 @@ TEST_CASE("on the reference with its own parameters the adaptive law is the mode
 TEST_CASE("the adaptive law's Lyapunov function falls as -s^T (K_D + B) s, to 1 % of its integral, under mass error",
           "[controller][adaptive]") {
   SECTION("RRR, plant masses 20 % above the controller's") {
-    RrrParameters truth;
+    // Viscous friction known to both (b not adapted), a fifth to a quarter
+    // of K_D: the balance must count it.
+    RrrParameters nominal;
+    nominal.b1 = 0.5, nominal.b2 = 0.15, nominal.b3 = 0.02;  // N m s/rad
+    RrrParameters truth = nominal;
     truth.m2 *= 1.2;
     truth.m3 *= 1.2;
     truth.I1 *= 1.2;
-    const RrrArmModel plant(truth), model{RrrParameters{}};
+    const RrrArmModel plant(truth), model(nominal);
     AdaptiveGains g{JointVector::Constant(3, 10.0), JointVector(3), ParameterVector()};
     g.damping << 2.0, 0.6, 0.1;  // N m s/rad
     // Gamma_k = c theta_k^2, c 1/(N m rad): each estimate moves in proportion
-    // to its own size (b1..b3 are 0 in both: not adapted, left out of V); c
+    // to its own size (b1..b3, the same in both: not adapted, left out of V); c
     // = 20 moves them well within the run and none leaves the physical set
     // (the projection, not a move in Gamma's metric, stays idle).
     g.gamma = 20.0 * model.dynamic_parameters().cwiseAbs2();
+    g.gamma.tail(3).setZero();
     const Balance b = lyapunov_balance(plant, model, g, 1e-4, 3.0);
-    INFO("V(0) " << b.v0 << ", V(T) " << b.v_end << ", dissipated " << b.dissipated << ", worst rise " << b.worst_rise);
-    REQUIRE(b.projections == 0);         // the projection would remove energy on its own
-    CHECK(b.v_end < 0.5 * b.v0);         // it did decrease: measured 0.013 V(0) after 3 s
-    // Measured 5.1e-3 of the integral here and 2.7e-3 on the chain at dt =
-    // 1e-4 s, halving with dt (the Euler step of theta^ and the held tau):
-    // the bound is 1e-2, twice the larger. A sign error in the adaptation, a
-    // C that is not Christoffel's, or Y theta != M a + C v + g + B v break it
-    // by orders of magnitude.
+    WARN("RRR: V(0) " << b.v0 << ", V(T) " << b.v_end << ", dissipated " << b.dissipated << ", imbalance "
+         << std::abs(b.v_end - b.v0 + b.dissipated) / b.dissipated << " of it, worst rise " << b.worst_rise);
+    REQUIRE(b.projections == 0);         // the argument is for the law without projection (adaptive.hpp)
+    CHECK(b.v_end < 0.5 * b.v0);         // it did decrease: measured 0.015 V(0) after 3 s
+    // Measured 4.5e-3 of the integral here and 2.4e-3 on the chain at dt =
+    // 1e-4 s (the Euler step of theta^ and the held tau; at 5e-5 s it halved,
+    // measured once without B): the bound is 1e-2, twice the larger. Leaving
+    // B out of the balance gives 0.24 on both; a sign error in the adaptation
+    // makes V grow a thousandfold.
     CHECK(std::abs(b.v_end - b.v0 + b.dissipated) < 1e-2 * b.dissipated);
-    CHECK(b.worst_rise < 1e-6 * b.v0);   // never rises beyond the steps' rounding
+    CHECK(b.worst_rise < 1e-6 * b.v0);   // never rises: measured 0 (no step of 30000 raised V)
   }
   SECTION("7-joint chain with random placements, every link 20 % heavier than the controller's") {
     std::mt19937_64 rng(11);
     const ChainModel<7> nominal = test::random_seven_joint_chain(rng);
-    ChainModel<7> heavy = nominal;
+    ChainModel<7> nominal_b = nominal;
+    for (auto& body : nominal_b.bodies) body.B = 0.5;  // N m s/rad: a fifth of the dissipation, known to both
+    ChainModel<7> heavy = nominal_b;
     for (auto& body : heavy.bodies) {
       body.m *= 1.2;
       body.I *= 1.2;
     }
-    const ChainArmModel<7> plant(heavy, "heavy"), model(nominal, "nominal");
+    const ChainArmModel<7> plant(heavy, "heavy"), model(nominal_b, "nominal");
     AdaptiveGains g{JointVector::Constant(7, 10.0), JointVector::Constant(7, 2.0), ParameterVector()};
     g.gamma = 1.0 * model.dynamic_parameters().cwiseAbs2();  // c = 20 here leaves the set (8027 projections)
     g.gamma.tail(14).setZero();  // G^2 Jm and B: the same in both, left out of V
     const Balance b = lyapunov_balance(plant, model, g, 1e-4, 1.5);
-    INFO("V(0) " << b.v0 << ", V(T) " << b.v_end << ", dissipated " << b.dissipated << ", worst rise " << b.worst_rise);
+    WARN("7-joint chain: V(0) " << b.v0 << ", V(T) " << b.v_end << ", dissipated " << b.dissipated << ", imbalance "
+         << std::abs(b.v_end - b.v0 + b.dissipated) / b.dissipated << " of it, worst rise " << b.worst_rise);
     REQUIRE(b.projections == 0);
-    CHECK(b.v_end < 0.8 * b.v0);  // measured 0.64 V(0) after 1.5 s
+    CHECK(b.v_end < 0.8 * b.v0);  // measured 0.62 V(0) after 1.5 s
     CHECK(std::abs(b.v_end - b.v0 + b.dissipated) < 1e-2 * b.dissipated);
-    CHECK(b.worst_rise < 1e-6 * b.v0);
+    CHECK(b.worst_rise < 1e-6 * b.v0);  // measured 0
   }
 }
