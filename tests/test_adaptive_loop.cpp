@@ -56,7 +56,7 @@ std::vector<TickSample> run(const LoopConfig& c, LoopResult& r) {
 
 }  // namespace
 
-TEST_CASE("under a 20 % mass error it does not know, the adaptive law holds the goal below 1e-5 rad; computed torque misses by 1e-2",
+TEST_CASE("under a 20 % mass error it does not know, the adaptive law holds the goal below 1e-5 rad; computed torque misses by more than 1e-3",
           "[control][adaptive]") {
   const LoopConfig base = mismatched_rrr();
   REQUIRE(base.controller_robot.rrr_closed_form->m2 != base.robot.rrr_closed_form->m2);  // the controller does not know
@@ -115,4 +115,82 @@ TEST_CASE("the adaptive law's own keys: a missing damping or gamma, and a wrong 
   CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("2 entries for the controller model's 8 parameters"));
   c.adaptive.gamma = {1.0};
   CHECK_NOTHROW(validate_loop_config(c));
+  c.adaptive.gamma_relative = 5.0;  // both, set in code
+  CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("give gamma or gamma_relative, not both"));
+  c.adaptive.gamma.clear();
+  c.adaptive.gamma_relative = std::nan("");
+  CHECK_THROWS_WITH(validate_loop_config(c), Catch::Contains("controller.gamma_relative: must be finite"));
+}
+
+TEST_CASE("the projection is never silent: where it acts the result, the JSON and the text all count it",
+          "[control][adaptive]") {
+  // A uniform Gamma = 10 adapts b1..b3 too, whose truth (0) is on the set's
+  // edge: every dip below 0 is clamped (measured: 2583 of 10000 ticks).
+  LoopConfig c = adaptive(mismatched_rrr());
+  c.adaptive.gamma_relative = -1.0;
+  c.adaptive.gamma = {10.0};
+  LoopResult r;
+  (void)run(c, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.adaptation.projection_ticks > 100);
+  CHECK(r.adaptation.projected_constraints >= r.adaptation.projection_ticks);
+  CHECK(r.adaptation.adapted == 8);
+  for (int k = 5; k < 8; ++k) CHECK(r.adaptation.final[k] >= 0.0);  // b^ kept physical
+  const nlohmann::json j = summary_json(c, r);
+  CHECK(j["adaptation"]["projection_ticks"] == r.adaptation.projection_ticks);
+  const std::string text = summary_text(j);
+  CHECK(text.find("8 of 8 parameters adapted (Gamma_k > 0); projection acted on " +
+                  std::to_string(r.adaptation.projection_ticks) + " ticks") != std::string::npos);
+}
+
+TEST_CASE("on the PUMA the nominal's link 1 (Izz alone) is projected once at the start, 10 % inside, and reported",
+          "[control][adaptive]") {
+  LoopConfig c = test::puma_config();
+  c.duration_s = 0.5;
+  c.controller = ControllerType::kAdaptive;
+  c.adaptive.lambda = JointVector::Constant(6, 20.0);
+  c.adaptive.damping = 20.0 * c.controller_arm_model()->mass_matrix(c.initial.q).diagonal();
+  c.adaptive.gamma_relative = 100.0;
+  LoopResult r;
+  (void)run(c, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.adaptation.start_projections == 1);
+  CHECK(r.adaptation.initial[4] == Approx(0.1925).margin(1e-12));  // Ixx_1 (test_parameter_projection by hand)
+  CHECK(r.adaptation.initial[9] == Approx(0.35).margin(1e-12));    // Izz_1 kept
+  // The nominal's zero entries (link 1's mass and products, every B, ...) are not adapted under gamma_relative.
+  CHECK(r.adaptation.adapted < 72);
+  const nlohmann::json j = summary_json(c, r);
+  CHECK(j["adaptation"]["start_projections"] == 1);
+  CHECK(j["adaptation"]["parameters"][4]["plant"].get<double>() == 0.0);  // the plant's own Ixx_1, as Armstrong gives it
+  CHECK(summary_text(j).find("1 at the start (the nominal's own)") != std::string::npos);
+}
+
+TEST_CASE("the plant's values are left out where they are not what theta^ converges to, and the summary says why",
+          "[control][adaptive]") {
+  LoopConfig c = adaptive(mismatched_rrr());
+  c.duration_s = 0.2;
+  c.robot.rrr_closed_form->L2 = 0.45;  // the plant's L2; the controller's Y takes its own 0.4 as known
+  LoopResult r;
+  (void)run(c, r);
+  const nlohmann::json j = summary_json(c, r);
+  CHECK(j["adaptation"]["parameters"][0]["plant"].is_null());
+  CHECK(j["adaptation"]["plant_values"].get<std::string>().find("L2 or g differ") != std::string::npos);
+}
+
+TEST_CASE("the adaptive keys from JSON reach the law: lambda, damping and one gamma per parameter",
+          "[control][adaptive]") {
+  const LoopConfig c = parse_loop_config(
+      R"({"controller": {"type": "adaptive", "lambda": [10, 12, 14], "damping": [2.6, 0.6, 0.1],
+                         "gamma": [1, 2, 3, 4, 5, 6, 7, 8]}})",
+      "test");
+  CHECK(c.controller == ControllerType::kAdaptive);
+  CHECK(c.adaptive.lambda[1] == 12.0);
+  CHECK(c.adaptive.damping[2] == 0.1);
+  REQUIRE(c.adaptive.gamma.size() == 8);
+  CHECK(c.adaptive.gamma[7] == 8.0);
+  const LoopConfig r = parse_loop_config(
+      R"({"controller": {"type": "adaptive", "damping": [2.6, 0.6, 0.1], "gamma_relative": 50}})", "test");
+  CHECK(r.adaptive.gamma_relative == 50.0);
+  CHECK(r.adaptive.gamma.empty());
+  CHECK(r.adaptive.lambda == JointVector::Constant(3, 20.0));  // the default
 }
