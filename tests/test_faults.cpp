@@ -84,11 +84,14 @@ TEST_CASE("injected delays overrun exactly the ticks they must, and no others", 
   CHECK(r.max_consecutive_overruns >= 4);
   // Phase kept: the ticks after the delays start late by the computed amounts.
   // These are lower bounds by construction (a tick cannot start before the
-  // one before it ends). Above them, each late start also carries the
-  // delayed ticks' own work beyond their 30 ms wait (compute_ns runs from
-  // wake to the end of the tick, wait included): measured per tick, a few ms
-  // under the sanitizers on a loaded machine. The margin left for the
-  // hand-over from one tick to the next is 2 ms, above tick 20's own start.
+  // one before it ends): what fails if the loop reset its deadlines. Above
+  // them, each late start also carries the delayed ticks' own work beyond
+  // their 30 ms wait (compute_ns runs from wake to the end of the tick, wait
+  // included), measured per tick: a few ms under the sanitizers on a loaded
+  // machine. So the upper bounds check that a late tick starts straight
+  // after the one before (no sleep between overrunning ticks), with 2 ms for
+  // that hand-over (the telemetry hand-off and the next wake), above tick
+  // 20's own start.
   auto extra_ns = [&](int from, int to) {  // work of ticks from..to beyond their 30 ms waits
     double e = 0.0;
     for (int k = from; k <= to; ++k) e += samples[static_cast<std::size_t>(k)].compute_ns - 30e6;
