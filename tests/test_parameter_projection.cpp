@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -22,6 +23,21 @@ using namespace rrr;
 
 namespace {
 double min_eigenvalue(const Eigen::Matrix4d& J) { return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(J).eigenvalues()[0]; }
+
+// max |Y (a - b)| over 50 random states of `arm`, N m: how much the joints feel a change of theta.
+double max_torque_difference(const ArmModel& arm, const ParameterVector& a, const ParameterVector& b,
+                             std::mt19937_64& rng) {
+  const int n = arm.dof();
+  Regressor Y;
+  double worst = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const JointVector q = test::random_joints(rng, n, 3.0), qd = test::random_joints(rng, n, 2.0),
+                      v = test::random_joints(rng, n, 2.0), acc = test::random_joints(rng, n, 5.0);
+    arm.regressor(q, qd, v, acc, Y);
+    worst = std::max(worst, (Y * a - Y * b).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
 }  // namespace
 
 TEST_CASE("a physical chain's parameters are inside the set: the projection leaves them bit for bit",
@@ -115,15 +131,7 @@ TEST_CASE("the PUMA's link 1 as Armstrong gives it (Izz alone) moves only in wha
   // Joint 1's axis is z_1 through frame {1}'s origin and link 1 turns about it
   // alone: the torques are the same at every state.
   std::mt19937_64 rng(7);
-  Regressor Y;
-  double worst = 0.0;
-  for (int trial = 0; trial < 50; ++trial) {
-    const JointVector q = test::random_joints(rng, 6, 3.0), qd = test::random_joints(rng, 6, 2.0),
-                      v = test::random_joints(rng, 6, 2.0), a = test::random_joints(rng, 6, 5.0);
-    puma->regressor(q, qd, v, a, Y);
-    worst = std::max(worst, (Y * theta - Y * nominal).cwiseAbs().maxCoeff());
-  }
-  CHECK(worst < 1e-12);  // N m
+  CHECK(max_torque_difference(*puma, theta, nominal, rng) < 1e-12);  // N m
   SECTION("with a margin it goes 10 % inside, still unfelt") {
     // Eigenvalues >= 0.1 lambda_max = 0.0175: J_1 = diag(0.175, 0.175,
     // 0.0175, 0.0175), so m = 0.0175 kg at the origin (on joint 1's axis),
@@ -135,14 +143,7 @@ TEST_CASE("the PUMA's link 1 as Armstrong gives it (Izz alone) moves only in wha
     CHECK(inner[6] == Approx(0.1925).margin(1e-12));
     CHECK(inner[9] == Approx(0.35).margin(1e-12));
     CHECK(inner.segment(1, 3).cwiseAbs().maxCoeff() < 1e-12);  // h = 0: the mass sits on the axis
-    double felt = 0.0;
-    for (int trial = 0; trial < 50; ++trial) {
-      const JointVector q = test::random_joints(rng, 6, 3.0), qd = test::random_joints(rng, 6, 2.0),
-                        v = test::random_joints(rng, 6, 2.0), a = test::random_joints(rng, 6, 5.0);
-      puma->regressor(q, qd, v, a, Y);
-      felt = std::max(felt, (Y * inner - Y * nominal).cwiseAbs().maxCoeff());
-    }
-    CHECK(felt < 1e-12);  // N m
+    CHECK(max_torque_difference(*puma, inner, nominal, rng) < 1e-12);  // N m
     // Izz_1 can now move 10 % (to Ixx + Iyy = 0.385) before the set's edge.
     inner[9] = 0.38;
     CHECK(puma->project_parameters(inner) == 0);
