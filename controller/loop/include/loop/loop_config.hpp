@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "controller/controller.hpp"
+#include "controller/friction_compensation.hpp"
 #include "controller/limits.hpp"
 #include "controller/sliding_mode.hpp"
 #include "controller/task_space_goal.hpp"
@@ -141,6 +142,21 @@ struct LoopConfig {
   /// per joint, tau = tau_rigid - Kf (thetad - qd); empty = rigid computed
   /// torque alone ("controller.motor_velocity_gain").
   JointVector motor_velocity_gain;
+  /// Friction feed-forward for any law ("controller.friction_compensation",
+  /// controller/friction_compensation.hpp): tau += b v + c(v) tanh(v / v_eps)
+  /// from the controller's own smooth model, at v = qd_d ("velocity":
+  /// "desired", the default) or the measured qd ("measured"). The model is
+  /// the robot's sourced table (the PUMA's, puma560_friction) unless
+  /// "viscous" (N m s/rad), "coulomb_positive", "coulomb_negative" (N m) are
+  /// given; a robot without one needs coulomb_positive. "smooth_velocity"
+  /// v_eps (rad/s, default 1e-3) and "scale" (every b and c times it, (0, 10],
+  /// default 1: a model 20 % off is 0.8 or 1.2). Rigid joints only.
+  struct FrictionCompensationSettings {
+    JointFriction model;  ///< kSmooth, n entries per vector, scale applied
+    CompensationVelocity velocity = CompensationVelocity::kDesired;
+    double scale = 1.0;   ///< as given (already in `model`)
+  };
+  std::optional<FrictionCompensationSettings> friction_compensation;  ///< none: off
   /// Ticks between computing a torque and applying it: 0, or 1 as a real
   /// controller that applies at the next sample ("controller.torque_delay_ticks").
   int torque_delay_ticks = 0;
