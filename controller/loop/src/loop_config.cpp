@@ -174,6 +174,39 @@ JointFriction friction_from_json(const json& j, const LoopConfig& c) {
   return f;
 }
 
+// "controller.friction_compensation": the controller's own smooth friction
+// model, from the robot's sourced table unless the values are given.
+LoopConfig::FrictionCompensationSettings compensation_from_json(const json& j, const LoopConfig& c) {
+  Section s(j, "controller.friction_compensation");
+  const int n = c.dof();
+  LoopConfig::FrictionCompensationSettings fc;
+  const std::optional<JointFriction> sourced = sourced_friction(c.controller_robot, FrictionModel::kSmooth);
+  JointFriction f = sourced.value_or(JointFriction{});
+  f.model = FrictionModel::kSmooth;
+  f = f.resized(n);
+  const bool positive_given = s.has("coulomb_positive"), negative_given = s.has("coulomb_negative");
+  if (!sourced && !positive_given) {
+    throw ConfigError("controller.friction_compensation.coulomb_positive: required for robot " +
+                      quoted(c.controller_robot.name) + " (it has no sourced friction values)");
+  }
+  s.joints("viscous", f.viscous, n, 0.0, 1e6);
+  s.joints("coulomb_positive", f.coulomb_positive, n, 0.0, 1e6);
+  s.joints("coulomb_negative", f.coulomb_negative, n, 0.0, 1e6);
+  if (positive_given && !negative_given) f.coulomb_negative = f.coulomb_positive;  // symmetric unless told
+  s.number("smooth_velocity", f.smooth_velocity, 0.0, 10.0, true);
+  s.number("scale", fc.scale, 0.0, 10.0, true);
+  f.viscous *= fc.scale;
+  f.coulomb_positive *= fc.scale;
+  f.coulomb_negative *= fc.scale;
+  std::string velocity = "desired";
+  s.string("velocity", velocity);
+  if (velocity == "desired") fc.velocity = CompensationVelocity::kDesired;
+  else if (velocity == "measured") fc.velocity = CompensationVelocity::kMeasured;
+  else throw ConfigError("controller.friction_compensation.velocity: must be \"desired\" or \"measured\" (got \"" + velocity + "\")");
+  fc.model = f;
+  return fc;
+}
+
 // Why `d` has no nominal B, for the error of a key that is then required.
 std::string no_nominal_b(const RobotDescription& d) {
   for (int i = 0; i < d.dof(); ++i) {
@@ -386,6 +419,15 @@ void validate_loop_config(const LoopConfig& c) {
   if (auto err = validate(c.sensing, n)) throw ConfigError("sensing." + *err);
   if (c.motor_velocity_gain.size() != 0 && !c.plant_options.flexible) {
     throw ConfigError("controller.motor_velocity_gain: for flexible joints only (plant.flexible)");
+  }
+  if (c.friction_compensation) {
+    if (c.plant_options.flexible) {
+      throw ConfigError("controller.friction_compensation: for rigid joints only (with plant.flexible the "
+                        "friction acts on the motors, which this feed-forward does not model)");
+    }
+    if (auto err = validate(c.friction_compensation->model, n)) {
+      throw ConfigError("controller.friction_compensation." + *err);
+    }
   }
   if (c.torque_delay_ticks < 0 || c.torque_delay_ticks > 1) {
     throw ConfigError("controller.torque_delay_ticks: must be 0 or 1");
@@ -675,6 +717,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         }
       }
       if (const json* m = s.take("model")) controller_model_from_json(*m, c);
+      // After the model: the sourced table is the controller's robot's.
+      if (const json* f = s.take("friction_compensation")) c.friction_compensation = compensation_from_json(*f, c);
       const bool by_frequency = s.has("natural_frequency") || s.has("damping_ratio");
       const bool direct = s.has("kp") || s.has("kd");
       if (by_frequency && direct) {
