@@ -11,6 +11,7 @@
 
 #include "controller/computed_torque.hpp"
 #include "controller/flexible_composite.hpp"
+#include "controller/friction_compensation.hpp"
 #include "controller/pd_gravity.hpp"
 #include "controller/adaptive.hpp"
 #include "controller/sliding_mode.hpp"
@@ -159,6 +160,10 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   }
   if (config_.motor_velocity_gain.size() != 0) {
     controller_ = std::make_unique<FlexibleCompositeController>(std::move(controller_), config_.motor_velocity_gain);
+  }
+  if (config_.friction_compensation) {
+    controller_ = std::make_unique<FrictionCompensatedController>(
+        std::move(controller_), config_.friction_compensation->model, config_.friction_compensation->velocity);
   }
   if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
     throw std::invalid_argument("trajectory: " + *err);
