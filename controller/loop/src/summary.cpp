@@ -106,6 +106,16 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   } else {
     j["controller_gains"] = {{"kp", vec(c.gains.kp)}, {"kd", vec(c.gains.kd)}};
   }
+  if (c.friction_compensation) {
+    // The controller's friction model (scale already applied), N m s/rad and N m.
+    const auto& fc = *c.friction_compensation;
+    j["friction_compensation"] = {{"velocity", compensation_velocity_name(fc.velocity)},
+                                  {"scale", fc.scale},
+                                  {"viscous", vec(fc.model.viscous)},
+                                  {"coulomb_positive", vec(fc.model.coulomb_positive)},
+                                  {"coulomb_negative", vec(fc.model.coulomb_negative)},
+                                  {"smooth_velocity", fc.model.smooth_velocity}};
+  }
   j["ticks"] = r.ticks;
   j["ticks_planned"] = c.ticks();
   j["simulated_s"] = r.sim_s;
@@ -259,6 +269,13 @@ std::string summary_text(const nlohmann::json& j) {
       gains += ", gamma " + (g.size() == 1 ? g[0].dump() : std::to_string(g.size()) + " entries");
     }
     os << "  controller gains   " << j["controller"].get<std::string>() << ": " << gains << "\n";
+  }
+  if (j.contains("friction_compensation")) {
+    const auto& f = j["friction_compensation"];
+    os << "  friction feed-fwd  at the " << f["velocity"].get<std::string>() << " velocity, scale "
+       << f["scale"].dump() << ": b " << joints(f["viscous"], "%.3g") << " N m s/rad, c+ "
+       << joints(f["coulomb_positive"], "%.3g") << " N m, c- " << joints(f["coulomb_negative"], "%.3g")
+       << " N m, v_eps " << f["smooth_velocity"].dump() << " rad/s\n";
   }
   if (j.contains("adaptation")) {
     // The projection is never silent; then the largest relative moves of theta^.
