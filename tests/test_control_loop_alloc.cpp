@@ -108,6 +108,16 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     c.adaptive.damping = 20.0 * c.controller_arm_model()->mass_matrix(c.initial.q).diagonal();
     c.adaptive.gamma_relative = 100.0;
   }
+  if (puma && law != ControllerType::kSlidingMode) {
+    // The PUMA's runs carry the friction feed-forward (its sourced table, at
+    // the measured velocity), the RRR's do not. Not under sliding mode, whose
+    // chattering check below is the law's alone: the feed-forward on this
+    // frictionless plant adds its own 2 c steps at each reversal of qd.
+    LoopConfig::FrictionCompensationSettings fc;
+    fc.model = puma560_friction(FrictionModel::kSmooth).resized(6);
+    fc.velocity = CompensationVelocity::kMeasured;
+    c.friction_compensation = fc;
+  }
   c.duration_s = 3.0;
   SpscRing<TickSample> ring(1 << 13);  // larger than the run: offline mode never waits
   ControlLoop loop(c, &ring);
@@ -120,7 +130,8 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     loop.run(stop);
     n = scope.count();
   }
-  INFO(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ", " << controller_type_name(law) << ": "
+  INFO(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ", " << controller_type_name(law)
+                    << (c.friction_compensation ? " + friction feed-forward" : "") << ": "
                            << loop.result().ticks << " ticks");
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   CHECK(n == 0);
