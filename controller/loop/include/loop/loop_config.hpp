@@ -157,6 +157,15 @@ struct LoopConfig {
     double scale = 1.0;   ///< as given (already in `model`)
   };
   std::optional<FrictionCompensationSettings> friction_compensation;  ///< none: off
+  /// The momentum observer (controller/momentum_observer.hpp) on the
+  /// controller's model: "controller.observer": {"gain": K_O per joint, 1/s,
+  /// in (0, rate_hz]}, the bandwidth of its estimate r of the torque the model
+  /// does not explain; empty = off. Rigid joints only.
+  JointVector observer_gain;
+  /// "controller.disturbance_feedforward": true subtracts r from the law's
+  /// torque (tau = tau_law - r, cancelling the estimated disturbance); needs
+  /// the observer. Default false: r is estimated and reported only.
+  bool disturbance_feedforward = false;
   /// Ticks between computing a torque and applying it: 0, or 1 as a real
   /// controller that applies at the next sample ("controller.torque_delay_ticks").
   int torque_delay_ticks = 0;
