@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -429,6 +430,25 @@ void validate_loop_config(const LoopConfig& c) {
       throw ConfigError("controller.friction_compensation." + *err);
     }
   }
+  if (c.observer_gain.size() != 0) {
+    if (c.plant_options.flexible) {
+      throw ConfigError("controller.observer: for rigid joints only (with plant.flexible the controller's model is "
+                        "the rigid limit, whose momentum the joints' springs do not conserve)");
+    }
+    if (c.observer_gain.size() != n) throw ConfigError("controller.observer.gain: must have one entry per joint");
+    for (int i = 0; i < n; ++i) {
+      // r_k+1 = r_k + K_O dt (tau_ext - r_k): monotone for K_O dt <= 1.
+      if (!(c.observer_gain[i] > 0) || !(c.observer_gain[i] <= c.rate_hz)) {
+        char rate[32];
+        std::snprintf(rate, sizeof rate, "%g", c.rate_hz);
+        throw ConfigError("controller.observer.gain[" + std::to_string(i) + "]: must be in (0, loop.rate_hz = " + rate +
+                          "] 1/s (K_O dt <= 1, or the discrete estimate oscillates)");
+      }
+    }
+  }
+  if (c.disturbance_feedforward && c.observer_gain.size() == 0) {
+    throw ConfigError("controller.disturbance_feedforward: needs controller.observer (the estimate it feeds forward)");
+  }
   if (c.torque_delay_ticks < 0 || c.torque_delay_ticks > 1) {
     throw ConfigError("controller.torque_delay_ticks: must be 0 or 1");
   }
@@ -717,6 +737,12 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         }
       }
       if (const json* m = s.take("model")) controller_model_from_json(*m, c);
+      if (const json* o = s.take("observer")) {
+        Section so(*o, "controller.observer");
+        if (!so.has("gain")) throw ConfigError("controller.observer.gain: required (K_O, 1/s per joint)");
+        so.joints("gain", c.observer_gain, n, 0.0, 1e6, true);
+      }
+      s.boolean("disturbance_feedforward", c.disturbance_feedforward);
       // After the model: the sourced table is the controller's robot's.
       if (const json* f = s.take("friction_compensation")) c.friction_compensation = compensation_from_json(*f, c);
       const bool by_frequency = s.has("natural_frequency") || s.has("damping_ratio");
