@@ -52,6 +52,13 @@ struct LoopResult {
     int start_projections = 0;
     int adapted = 0;  ///< parameters with Gamma_k > 0 (the others stay at their start)
   } adaptation;
+  /// The momentum observer ("controller.observer"): its residual r, N m per
+  /// joint: the sum of squares over the ticks (RMS = sqrt(sum / ticks)), the
+  /// largest |r| and the last r.
+  struct Observer {
+    bool active = false;
+    JointVector r_sq_sum, r_max, r_final;
+  } observer;
 };
 
 }  // namespace rrr
