@@ -36,6 +36,10 @@ struct TickSample {
   double q_d[kMaxJoints], qd_d[kMaxJoints], qdd_d[kMaxJoints];  ///< desired at t_k (rad, rad/s, rad/s^2)
   double tau_cmd[kMaxJoints], tau[kMaxJoints];  ///< commanded (before saturation) and applied torque, N m
   double error[kMaxJoints];           ///< tracking error q_d - q_true, rad
+  /// The momentum observer's r at t_k (controller.observer), N m: its
+  /// estimate of the torque the controller's model does not explain, with
+  /// the sign of tau. 0 without an observer.
+  double disturbance[kMaxJoints];
   double tip_position[3];             ///< derived (TickDerivation::fill): tool frame origin in {0} at t_k, m
   double tip_orientation[4];          ///< derived: tool frame orientation in {0}, unit quaternion (w, x, y, z)
   double wake_latency_ns = 0.0;       ///< wake time minus deadline, ns (0 offline)
