@@ -161,6 +161,12 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   if (config_.motor_velocity_gain.size() != 0) {
     controller_ = std::make_unique<FlexibleCompositeController>(std::move(controller_), config_.motor_velocity_gain);
   }
+  if (config_.observer_gain.size() != 0) {
+    // With the friction feed-forward, its model is part of the observer's: r is what it misses.
+    const JointFriction* f = config_.friction_compensation ? &config_.friction_compensation->model : nullptr;
+    observer_ = std::make_unique<MomentumObserver>(*model, config_.observer_gain, config_.period_s(), f);
+    result_.observer.active = true;
+  }
   if (config_.friction_compensation) {
     controller_ = std::make_unique<FrictionCompensatedController>(
         std::move(controller_), config_.friction_compensation->model, config_.friction_compensation->velocity);
@@ -172,6 +178,8 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   result_.final_state = config_.initial;
   result_.err_sq_sum = result_.err_max = result_.final_error = JointVector::Zero(n);
   result_.peak_torque = result_.final_torque = JointVector::Zero(n);
+  result_.observer.r_sq_sum = result_.observer.r_max = result_.observer.r_final = JointVector::Zero(n);
+  applied_prev_ = JointVector::Zero(n);
 }
 
 ControlLoop::~ControlLoop() = default;
@@ -297,6 +305,12 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     }
     const DesiredState d = trajectory_.evaluate(t);
     JointVector tau_cmd = controller_->compute(d, x);
+    if (observer_) {
+      // r(t_k) from the state now and the torque applied over the tick just ended.
+      if (k == 0) observer_->reset(x);
+      else observer_->update(x, applied_prev_);
+      if (c.disturbance_feedforward) tau_cmd -= observer_->residual();  // cancel the estimated tau_ext
+    }
     if (k == c.faults.nan_torque_tick) tau_cmd[0] = std::numeric_limits<double>::quiet_NaN();
     if (!all_finite(truth)) {
       fault_kind_ = kNanState;
@@ -338,6 +352,13 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     if (step.stats.steps > r.max_steps_tick) r.max_steps_tick = step.stats.steps;
     if (step.stats.rhs_evals > r.max_rhs_tick) r.max_rhs_tick = step.stats.rhs_evals;
     assign(r.final_torque, applied);
+    if (observer_) {
+      assign(applied_prev_, applied);
+      const JointVector& res = observer_->residual();
+      r.observer.r_sq_sum += res.cwiseProduct(res);
+      r.observer.r_max = r.observer.r_max.cwiseMax(res.cwiseAbs());
+      assign(r.observer.r_final, res);
+    }
     r.friction_events += step.stats.events;
 
     const std::int64_t done = now_ns(CLOCK_MONOTONIC);
@@ -367,6 +388,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
         s.dropped = r.telemetry_dropped;
         s.steps = static_cast<std::int32_t>(step.stats.steps);
         s.rhs_evals = static_cast<std::int32_t>(step.stats.rhs_evals);
+        for (int i = 0; i < c.dof(); ++i) s.disturbance[i] = observer_ ? observer_->residual()[i] : 0.0;
         s.safe_stop = false;
         telemetry_->commit();
       } else {
@@ -472,6 +494,8 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   s.dropped = r.telemetry_dropped;
   s.steps = static_cast<std::int32_t>(stats.steps);
   s.rhs_evals = static_cast<std::int32_t>(stats.rhs_evals);
+  // The observer's last estimate (it is not updated by the safe stop).
+  for (int i = 0; i < config_.dof(); ++i) s.disturbance[i] = observer_ ? observer_->residual()[i] : 0.0;
   s.safe_stop = true;
   telemetry_->commit();
 }
