@@ -116,6 +116,16 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
                                   {"coulomb_negative", vec(fc.model.coulomb_negative)},
                                   {"smooth_velocity", fc.model.smooth_velocity}};
   }
+  if (r.observer.active) {
+    // The momentum observer's residual r, N m: RMS over the ticks, max |r|, last.
+    JointVector rms = r.observer.r_sq_sum;
+    for (int i = 0; i < rms.size(); ++i) rms[i] = r.ticks > 0 ? std::sqrt(rms[i] / static_cast<double>(r.ticks)) : 0.0;
+    j["observer"] = {{"gain", vec(c.observer_gain)},
+                     {"feedforward", c.disturbance_feedforward},
+                     {"rms_nm", vec(rms)},
+                     {"max_nm", vec(r.observer.r_max)},
+                     {"final_nm", vec(r.observer.r_final)}};
+  }
   j["ticks"] = r.ticks;
   j["ticks_planned"] = c.ticks();
   j["simulated_s"] = r.sim_s;
@@ -269,6 +279,12 @@ std::string summary_text(const nlohmann::json& j) {
       gains += ", gamma " + (g.size() == 1 ? g[0].dump() : std::to_string(g.size()) + " entries");
     }
     os << "  controller gains   " << j["controller"].get<std::string>() << ": " << gains << "\n";
+  }
+  if (j.contains("observer")) {
+    const auto& o = j["observer"];
+    os << "  observer r         rms " << joints(o["rms_nm"], "%.3g") << " N m, max " << joints(o["max_nm"], "%.3g")
+       << " N m (K_O " << joints(o["gain"], "%g") << " 1/s; "
+       << (o["feedforward"].get<bool>() ? "fed forward: tau = tau_law - r" : "estimated only") << ")\n";
   }
   if (j.contains("friction_compensation")) {
     const auto& f = j["friction_compensation"];
