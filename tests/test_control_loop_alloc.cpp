@@ -118,6 +118,9 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     fc.velocity = CompensationVelocity::kMeasured;
     c.friction_compensation = fc;
   }
+  // The momentum observer on every run, fed forward on the PUMA's.
+  c.observer_gain = JointVector::Constant(c.dof(), 200.0);
+  c.disturbance_feedforward = puma;
   c.duration_s = 3.0;
   SpscRing<TickSample> ring(1 << 13);  // larger than the run: offline mode never waits
   ControlLoop loop(c, &ring);
@@ -131,7 +134,8 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     n = scope.count();
   }
   INFO(c.robot.name << ", " << integrator_method_name(c.integrator.method) << ", " << controller_type_name(law)
-                    << (c.friction_compensation ? " + friction feed-forward" : "") << ": "
+                    << (c.friction_compensation ? " + friction feed-forward" : "") << " + observer"
+                    << (c.disturbance_feedforward ? " fed forward" : "") << ": "
                            << loop.result().ticks << " ticks");
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   CHECK(n == 0);
