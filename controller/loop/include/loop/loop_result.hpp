@@ -34,6 +34,9 @@ struct LoopResult {
   // Per joint (n entries, sized by the loop):
   JointVector err_sq_sum, err_max, final_error;  ///< rad^2, rad, rad
   JointVector peak_torque;                       ///< N m
+  /// The applied torque's total variation, sum over ticks k >= 1 of
+  /// |tau_k - tau_(k-1)|, N m per joint: how much the law chatters.
+  JointVector torque_variation;
   std::int64_t steps = 0, rhs_evals = 0, max_steps_tick = 0, max_rhs_tick = 0;
   std::int64_t friction_events = 0;   ///< stick and breakaway events the plant located (stick-slip friction)
   /// The safe stop: zero torque was commanded at tick `ticks` (sample
