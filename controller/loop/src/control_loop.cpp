@@ -131,6 +131,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   ideal_sensors_ = config_.sensing.ideal();
   plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
+  const int n_joints = config_.dof();
   if (config_.controller == ControllerType::kComputedTorque) {
     controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
   } else if (config_.controller == ControllerType::kSlidingMode) {
@@ -163,13 +164,17 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   }
   if (config_.observer_gain.size() != 0) {
     // With the friction feed-forward, its model is part of the observer's: r is what it misses.
-    const JointFriction* f = config_.friction_compensation ? &config_.friction_compensation->model : nullptr;
-    observer_ = std::make_unique<MomentumObserver>(*model, config_.observer_gain, config_.period_s(), f);
+    const JointFriction f = config_.friction_compensation ? config_.friction_compensation->model.resized(n_joints)
+                                                          : JointFriction{};
+    observer_ = std::make_unique<MomentumObserver>(*model, config_.observer_gain, config_.period_s(),
+                                                   config_.friction_compensation ? &f : nullptr);
     result_.observer.active = true;
   }
   if (config_.friction_compensation) {
+    // resized: every vector filled (a configuration built in code may leave one empty).
     controller_ = std::make_unique<FrictionCompensatedController>(
-        std::move(controller_), config_.friction_compensation->model, config_.friction_compensation->velocity);
+        std::move(controller_), config_.friction_compensation->model.resized(n_joints),
+        config_.friction_compensation->velocity);
   }
   if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
     throw std::invalid_argument("trajectory: " + *err);
@@ -177,7 +182,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   const int n = config_.dof();
   result_.final_state = config_.initial;
   result_.err_sq_sum = result_.err_max = result_.final_error = JointVector::Zero(n);
-  result_.peak_torque = result_.final_torque = JointVector::Zero(n);
+  result_.peak_torque = result_.final_torque = result_.torque_variation = JointVector::Zero(n);
   result_.observer.r_sq_sum = result_.observer.r_max = result_.observer.r_final = JointVector::Zero(n);
   applied_prev_ = JointVector::Zero(n);
 }
@@ -345,6 +350,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     r.err_max = r.err_max.cwiseMax(e.cwiseAbs());
     assign(r.final_error, e);
     r.peak_torque = r.peak_torque.cwiseMax(applied.cwiseAbs());
+    if (k > 0) r.torque_variation += (applied - r.final_torque).cwiseAbs();  // final_torque: tick k - 1's, still
     r.saturation_count += sat.saturated_joints;
     if (sat.saturated_joints) ++r.saturated_ticks;
     r.steps += step.stats.steps;
