@@ -140,6 +140,7 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
                              {"max", vec(r.err_max)},
                              {"final", vec(r.final_error)}};
   j["peak_torque_nm"] = vec(r.peak_torque);
+  j["torque_total_variation_nm"] = vec(r.torque_variation);  // sum_k |tau_k - tau_(k-1)| per joint
   j["torque_limit_nm"] = vec(c.limits.tau_max);
   // The simulated arm and the controller's model of it, and where they differ
   // (the controller's is the nominal model unless controller.model says otherwise).
@@ -364,6 +365,9 @@ std::string summary_text(const nlohmann::json& j) {
   os << "  final error        " << joints(j["tracking_error_rad"]["final"], "%.3e") << " rad\n";
   os << "  peak torque        " << joints(j["peak_torque_nm"], "%.3f") << " N m  (limits "
      << joints(j["torque_limit_nm"], "%.1f") << ")\n";
+  if (j.contains("torque_total_variation_nm")) {
+    os << "  torque variation   " << joints(j["torque_total_variation_nm"], "%.4g") << " N m (sum of |tau_k - tau_k-1|)\n";
+  }
   std::snprintf(buf, sizeof buf,
                 "  saturation         %lld joint-ticks\n"
                 "  integrator         %.2f steps, %.2f RHS evaluations per tick (max %lld, %lld)\n"
