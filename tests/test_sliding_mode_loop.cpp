@@ -145,6 +145,10 @@ TEST_CASE("pure switching (phi = 0) chatters: its torque's total variation excee
   REQUIRE(switching.result.reason == StopReason::kCompleted);
   const double tv_layer = torque_total_variation(layer.samples, base.dof());
   const double tv_switching = torque_total_variation(switching.samples, base.dof());
+  // The loop's own count (LoopResult::torque_variation, the summary's
+  // torque_total_variation_nm) is the samples' sum, joint by joint summed.
+  CHECK(layer.result.torque_variation.sum() == Approx(tv_layer).epsilon(1e-12));
+  CHECK(switching.result.torque_variation.sum() == Approx(tv_switching).epsilon(1e-12));
   WARN("torque total variation over " << base.duration_s << " s: phi = 0 " << tv_switching << " N m, phi > 0 " << tv_layer << " N m (ratio " << tv_switching / tv_layer << "); max |e| " << switching.result.err_max.maxCoeff()
        << " and " << layer.result.err_max.maxCoeff() << " rad");
   // Measured: 8297 N m against 4.73 N m, ratio 1755; the bound asks for 10.
