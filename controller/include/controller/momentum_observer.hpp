@@ -14,8 +14,12 @@
 /// first-order low-pass of bandwidth K_O,i (1/s). Discretised at the tick:
 /// the integral takes one forward-Euler step per tick with the torque
 /// applied over it and beta = C^T qd - g - F at its start, so a constant
-/// tau_ext = d on an exactly integrated plant gives r_k = d (1 - (1 - K_O dt)^k)
-/// (stable for K_O dt < 2; monotone for K_O dt <= 1).
+/// tau_ext = d, on an exactly integrated plant whose beta is constant over
+/// each tick, gives r_k = d (1 - (1 - K_O dt)^k) (otherwise plus the Euler
+/// error of beta). Stable for K_O dt < 2, monotone for K_O dt <= 1; at
+/// K_O dt = 1 it is a one-tick (deadbeat) estimate that differences the
+/// momentum, so it passes the velocity's noise with a gain of about 1 / dt:
+/// with noisy sensors, a K_O well below the rate.
 ///
 /// The controller's friction model f^ (controller.friction_compensation),
 /// when given, is part of the model: F becomes F + f^(qd), so that r is the
