@@ -449,6 +449,12 @@ void validate_loop_config(const LoopConfig& c) {
   if (c.disturbance_feedforward && c.observer_gain.size() == 0) {
     throw ConfigError("controller.disturbance_feedforward: needs controller.observer (the estimate it feeds forward)");
   }
+  if (c.disturbance_feedforward && c.controller == ControllerType::kAdaptive) {
+    // The observer runs on the nominal model, not theta^: its r would cancel
+    // the very error the adaptation learns from.
+    throw ConfigError("controller.disturbance_feedforward: not with the adaptive law (r, from the nominal model, "
+                      "would cancel the tracking error theta^ adapts on); the observer may still estimate");
+  }
   if (c.torque_delay_ticks < 0 || c.torque_delay_ticks > 1) {
     throw ConfigError("controller.torque_delay_ticks: must be 0 or 1");
   }
