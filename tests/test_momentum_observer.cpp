@@ -73,6 +73,26 @@ TEST_CASE("with the exact model and no disturbance the PUMA's residual stays nea
   CHECK(r_max < 2e-2);
 }
 
+TEST_CASE("the observer is fed the torque the arm got: after saturation, and a tick late under the one-tick delay",
+          "[control][observer][loop]") {
+  // The exact model again, so r should stay near zero, now with joint 2's
+  // torque clipped at its peak and the torque applied one tick late: an
+  // observer told the commanded torque instead would see the difference as
+  // a disturbance.
+  LoopConfig c = test::puma_config();
+  c.observer_gain = JointVector::Constant(6, 200.0);
+  c.limits.tau_max[1] = 40.0;  // N m: the demo's joint 2 peaks at 42.7
+  c.torque_delay_ticks = 1;
+  LoopResult r;
+  run_with_samples(c, &r);
+  REQUIRE(r.saturated_ticks > 0);  // the premise: the limit clips
+  const double r_max = r.observer.r_max.maxCoeff();
+  WARN("exact model, joint 2 clipped at 40 N m (" << r.saturated_ticks << " ticks), one tick of delay: max |r| "
+                                                   << r_max << " N m");
+  // Measured: 8.2e-3 N m. Bound 2e-2 N m (2.4x), as without clipping and delay.
+  CHECK(r_max < 2e-2);
+}
+
 TEST_CASE("the observer finds the PUMA's unmodelled friction: r follows -f(qd) within the lag of K_O",
           "[control][observer][loop]") {
   LoopConfig c = puma_with_smooth_friction();
@@ -110,15 +130,19 @@ TEST_CASE("fed forward beside a friction model 20 % off, the observer brings the
     fc.scale = scale;
     c.friction_compensation = fc;
     c.observer_gain = JointVector::Constant(6, 1000.0);
-    LoopConfig without = c;
+    LoopConfig estimated_only = c, no_observer = c;
+    no_observer.observer_gain = JointVector();
     c.disturbance_feedforward = true;
     const double e_ff = test::run_loop(c).err_max.maxCoeff();
-    const double e_estimated_only = test::run_loop(without).err_max.maxCoeff();
+    const LoopResult r_estimated = test::run_loop(estimated_only), r_none = test::run_loop(no_observer);
+    const double e_estimated_only = r_estimated.err_max.maxCoeff();
     WARN("friction model x" << scale << ": max error " << e_ff << " rad fed forward, " << e_estimated_only
                             << " rad estimated only; ideal plant " << e_ideal << " rad");
     // Measured: 4.4e-6 (x0.8) and 5.05e-5 (x1.2) fed forward, 4.5e-3 without,
     // ideal 7.6e-6. The issue's goal: within 10x the ideal (1.5x over the x1.2 figure).
     CHECK(e_ff < 10.0 * e_ideal);
-    CHECK(e_estimated_only > 100.0 * e_ideal);  // estimating alone changes nothing
+    // Estimating alone changes nothing: the same run, bit for bit.
+    CHECK(r_estimated.err_max == r_none.err_max);
+    CHECK(r_estimated.final_state.q == r_none.final_state.q);
   }
 }
