@@ -118,9 +118,10 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
     fc.velocity = CompensationVelocity::kMeasured;
     c.friction_compensation = fc;
   }
-  // The momentum observer on every run, fed forward on the PUMA's.
+  // The momentum observer on every run, fed forward on the PUMA's (but
+  // under the adaptive law, which refuses the feed-forward).
   c.observer_gain = JointVector::Constant(c.dof(), 200.0);
-  c.disturbance_feedforward = puma;
+  c.disturbance_feedforward = puma && law != ControllerType::kAdaptive;
   c.duration_s = 3.0;
   SpscRing<TickSample> ring(1 << 13);  // larger than the run: offline mode never waits
   ControlLoop loop(c, &ring);
