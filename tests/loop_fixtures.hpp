@@ -83,4 +83,16 @@ inline LoopResult run_loop(const LoopConfig& c, SpscRing<TickSample>* ring = nul
   return loop.result();
 }
 
+/// run_loop with a ring large enough for every sample: the samples in tick
+/// order (the safe-stop sample last, if any), and the result in `result`.
+inline std::vector<TickSample> run_loop_samples(const LoopConfig& c, LoopResult* result = nullptr) {
+  SpscRing<TickSample> ring(static_cast<std::size_t>(c.ticks()) + 16);
+  const LoopResult r = run_loop(c, &ring);
+  if (result) *result = r;
+  std::vector<TickSample> out;
+  TickSample s;
+  while (ring.try_pop(s)) out.push_back(s);
+  return out;
+}
+
 }  // namespace rrr::test
