@@ -13,14 +13,12 @@
 using namespace rrr;
 
 namespace {
+// The run's samples; it must complete.
 std::vector<TickSample> run_with_samples(const LoopConfig& c, LoopResult* result = nullptr) {
-  SpscRing<TickSample> ring(static_cast<std::size_t>(c.ticks()) + 2);
-  const LoopResult r = test::run_loop(c, &ring);
+  LoopResult r;
+  std::vector<TickSample> samples = test::run_loop_samples(c, &r);
   REQUIRE(r.reason == StopReason::kCompleted);
   if (result) *result = r;
-  std::vector<TickSample> samples;
-  TickSample s;
-  while (ring.try_pop(s)) samples.push_back(s);
   return samples;
 }
 

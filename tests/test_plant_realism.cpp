@@ -14,13 +14,7 @@ using namespace rrr;
 namespace {
 
 std::vector<TickSample> run_samples(const LoopConfig& c, LoopResult* result = nullptr) {
-  SpscRing<TickSample> ring(static_cast<std::size_t>(c.ticks()) + 16);
-  const LoopResult r = test::run_loop(c, &ring);
-  if (result) *result = r;
-  std::vector<TickSample> out;
-  TickSample s;
-  while (ring.try_pop(s)) out.push_back(s);
-  return out;
+  return test::run_loop_samples(c, result);
 }
 
 LoopConfig realistic_rrr() {
