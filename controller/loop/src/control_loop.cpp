@@ -131,7 +131,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   ideal_sensors_ = config_.sensing.ideal();
   plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
-  const int n_joints = config_.dof();
+  const int n = config_.dof();
   if (config_.controller == ControllerType::kComputedTorque) {
     controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
   } else if (config_.controller == ControllerType::kSlidingMode) {
@@ -162,29 +162,27 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   if (config_.motor_velocity_gain.size() != 0) {
     controller_ = std::make_unique<FlexibleCompositeController>(std::move(controller_), config_.motor_velocity_gain);
   }
+  // The friction feed-forward's model, every vector filled (a configuration
+  // built in code may leave one empty).
+  const JointFriction friction_model =
+      config_.friction_compensation ? config_.friction_compensation->model.resized(n) : JointFriction{};
   if (config_.observer_gain.size() != 0) {
     // With the friction feed-forward, its model is part of the observer's: r is what it misses.
-    const JointFriction f = config_.friction_compensation ? config_.friction_compensation->model.resized(n_joints)
-                                                          : JointFriction{};
     observer_ = std::make_unique<MomentumObserver>(*model, config_.observer_gain, config_.period_s(),
-                                                   config_.friction_compensation ? &f : nullptr);
+                                                   config_.friction_compensation ? &friction_model : nullptr);
     result_.observer.active = true;
   }
   if (config_.friction_compensation) {
-    // resized: every vector filled (a configuration built in code may leave one empty).
-    controller_ = std::make_unique<FrictionCompensatedController>(
-        std::move(controller_), config_.friction_compensation->model.resized(n_joints),
-        config_.friction_compensation->velocity);
+    controller_ = std::make_unique<FrictionCompensatedController>(std::move(controller_), friction_model,
+                                                                  config_.friction_compensation->velocity);
   }
   if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
     throw std::invalid_argument("trajectory: " + *err);
   }
-  const int n = config_.dof();
   result_.final_state = config_.initial;
   result_.err_sq_sum = result_.err_max = result_.final_error = JointVector::Zero(n);
   result_.peak_torque = result_.final_torque = result_.torque_variation = JointVector::Zero(n);
   result_.observer.r_sq_sum = result_.observer.r_max = result_.observer.r_final = JointVector::Zero(n);
-  applied_prev_ = JointVector::Zero(n);
 }
 
 ControlLoop::~ControlLoop() = default;
@@ -311,9 +309,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const DesiredState d = trajectory_.evaluate(t);
     JointVector tau_cmd = controller_->compute(d, x);
     if (observer_) {
-      // r(t_k) from the state now and the torque applied over the tick just ended.
+      // r(t_k) from the state now and the torque applied over the tick just
+      // ended (r.final_torque: still tick k - 1's here).
       if (k == 0) observer_->reset(x);
-      else observer_->update(x, applied_prev_);
+      else observer_->update(x, r.final_torque);
       if (c.disturbance_feedforward) tau_cmd -= observer_->residual();  // cancel the estimated tau_ext
     }
     if (k == c.faults.nan_torque_tick) tau_cmd[0] = std::numeric_limits<double>::quiet_NaN();
@@ -359,7 +358,6 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     if (step.stats.rhs_evals > r.max_rhs_tick) r.max_rhs_tick = step.stats.rhs_evals;
     assign(r.final_torque, applied);
     if (observer_) {
-      assign(applied_prev_, applied);
       const JointVector& res = observer_->residual();
       r.observer.r_sq_sum += res.cwiseProduct(res);
       r.observer.r_max = r.observer.r_max.cwiseMax(res.cwiseAbs());

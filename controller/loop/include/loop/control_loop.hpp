@@ -64,7 +64,6 @@ class ControlLoop {
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<MomentumObserver> observer_;  // "controller.observer": null when off
-  JointVector applied_prev_;  // the torque applied over the tick just ended (the observer's input), N m
   AdaptiveController* adaptive_ = nullptr;  // controller_ (or the law inside it) when the law is adaptive
   JointSensors sensors_;
   JointVector delayed_torque_;  // computed last tick, applied this tick (torque_delay_ticks = 1)
