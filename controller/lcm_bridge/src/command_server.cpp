@@ -70,6 +70,10 @@ void CommandServer::on_message(const lcm::ReceiveBuffer* rbuf, const std::string
     status_.publish_status(seq, true, "");
     return;
   }
+  // The answer's tick is read before the loop can see the command: the loop
+  // applies it at a later tick, never at this one (the publisher's last-seen
+  // tick, read after the push, could already be the tick that applied it).
+  const std::int64_t tick_before = status_.last_tick();
   if (v == CommandVerdict::kAccepted && !commands_.try_push(scratch_)) {
     reason = "command queue full (the loop applies at most 8 commands per tick)";
     counters_.rejected.fetch_add(1);
@@ -82,7 +86,7 @@ void CommandServer::on_message(const lcm::ReceiveBuffer* rbuf, const std::string
     return;
   }
   counters_.accepted.fetch_add(1);
-  status_.publish_status(seq, true, "");
+  status_.publish_status(seq, true, "", tick_before);
 }
 
 }  // namespace rrr

@@ -38,8 +38,11 @@ class TelemetryPublisher {
   /// After finish(): the final status, with the fault text and the loop's
   /// own loss counters (events and samples dropped).
   void publish_final(const LoopResult& result);
-  /// Publishes a status message now (command answers; any thread).
-  void publish_status(std::int64_t command_seq, bool accepted, const std::string& reason);
+  /// Publishes a status message now (command answers; any thread). `tick`:
+  /// the status's tick, or -1 for the last tick this thread has seen.
+  void publish_status(std::int64_t command_seq, bool accepted, const std::string& reason, std::int64_t tick = -1);
+  /// The last tick this thread has seen (a sample or an event), any thread.
+  std::int64_t last_tick() const noexcept { return last_tick_.load(); }
 
  private:
   void run();
