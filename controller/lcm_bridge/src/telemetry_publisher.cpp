@@ -32,6 +32,10 @@ TelemetryPublisher::TelemetryPublisher(lcm::LCM* lcm, const LoopConfig& config, 
                    ? std::chrono::duration<double>(1.0 / config.lcm.effective_max_messages_per_s(config.offline))
                    : std::chrono::duration<double>(0)) {
   batch_.samples.reserve(static_cast<std::size_t>(batch_size_));
+  if (config.observer_gain.size() != 0) {  // the observer's model, for the true disturbance it estimates
+    const std::optional<JointFriction> f = config.compensation_friction_model();
+    derive_.set_observer_model(*config.controller_arm_model(), f ? &*f : nullptr);
+  }
 }
 
 TelemetryPublisher::~TelemetryPublisher() { finish(); }
@@ -63,11 +67,12 @@ void TelemetryPublisher::publish_final(const LoopResult& result) {
   publish_status(-1, true, "");
 }
 
-void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted, const std::string& reason) {
+void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted, const std::string& reason,
+                                        std::int64_t tick) {
   if (!lcm_) return;
   rrr_msgs::status_t st;
   st.utime = wall_us();
-  st.tick = last_tick_.load();
+  st.tick = tick >= 0 ? tick : last_tick_.load();
   st.mode = static_cast<std::int8_t>(mode_.load());
   {
     std::lock_guard<std::mutex> lock(final_mutex_);
@@ -150,7 +155,9 @@ void TelemetryPublisher::run() {
         if (lcm_ && batch_size_ > 1) flush_batch();
       }
       mode_.store(static_cast<int>(e.mode));
-      publish_status(e.kind == LoopEvent::kCommandApplied ? e.seq : -1, true, "");
+      // A command's second answer, once applied: at the tick that applied it.
+      const bool applied = e.kind == LoopEvent::kCommandApplied;
+      publish_status(applied ? e.seq : -1, true, "", applied ? e.tick : -1);
     }
     if (lcm_ && std::chrono::steady_clock::now() >= next_heartbeat) {
       next_heartbeat += std::chrono::seconds(1);
