@@ -162,6 +162,24 @@ TEST_CASE("commands over LCM: applied, rejected with reasons, emergency stop", "
   }
   REQUIRE(answer(1) != nullptr);
   CHECK(answer(1)->command_accepted);
+  // The trajectory is answered twice: on acceptance, at a tick before the
+  // loop could see it; once applied, at the tick that applied it, where the
+  // new trajectory starts from the measured q (ideal sensors: q_des = q
+  // exactly there, and not the tick before, still on the old trajectory).
+  std::vector<std::int64_t> answer_ticks;
+  for (const auto& st : col.statuses)
+    if (st.command_seq == 1 && st.command_accepted) answer_ticks.push_back(st.tick);
+  REQUIRE(answer_ticks.size() == 2);
+  const std::int64_t accepted_at = std::min(answer_ticks[0], answer_ticks[1]);
+  const std::int64_t applied_at = std::max(answer_ticks[0], answer_ticks[1]);
+  CHECK(accepted_at < applied_at);
+  REQUIRE(applied_at >= 1);
+  REQUIRE(applied_at < static_cast<std::int64_t>(col.states.size()));
+  const auto& at = col.states[static_cast<std::size_t>(applied_at)];
+  const auto& before = col.states[static_cast<std::size_t>(applied_at - 1)];
+  REQUIRE(at.tick == applied_at);
+  CHECK(at.q_des == at.q);
+  CHECK(before.q_des != before.q);
   REQUIRE(answer(6) != nullptr);
   CHECK(answer(6)->command_accepted);
   CHECK(static_cast<int>(col.statuses.back().mode) == int{rrr_msgs::status_t::EMERGENCY_STOPPED});
