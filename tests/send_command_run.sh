@@ -114,16 +114,19 @@ near = min(max(abs(a - b) for a, b in zip(qdes(by_tick[k]), [0.1, 0.2, 0.3])) fo
 if near > 0.05:
     fail(f"the desired path never came within 0.05 rad of the first waypoint (closest {near:.3f} rad)")
 # HOLD: q_des freezes at one tick and stays there to the end, mid-way from
-# goal1 to traj2's goal. The tick in an answer is the publisher's last-seen
-# tick, which lags the loop (3 ticks measured), so the freeze comes after it,
-# within 100 ticks (0.1 s; margin over the 3 measured for a loaded machine).
+# goal1 to traj2's goal. The tool prints the first answer to come
+# (status_t.tick): the acceptance, whose tick is the last one before the loop
+# could see the command, or, on a loaded machine, the application, whose tick
+# is the one that applied it (seen: 2 in 45 runs under a parallel build or
+# two busy loops). So the freeze is at or after it, within 100 ticks (0.1 s;
+# the lag measured is 3 ticks, the margin is for a loaded machine).
 goal2 = [0.6, -0.4, 1.0]
 held = qdes(by_tick[ts])
 k = ts
 while k - 1 in by_tick and qdes(by_tick[k - 1]) == held:
     k -= 1
-if not th < k <= th + 100:
-    fail(f"q_des froze at tick {k}, HOLD answered at tick {th}: expected within (th, th + 100]")
+if not th <= k <= th + 100:
+    fail(f"q_des froze at tick {k}, HOLD answered at tick {th}: expected within [th, th + 100]")
 for i in range(3):
     lo, hi = sorted((goal1[i], goal2[i]))
     if not lo + 0.01 < held[i] < hi - 0.01:
