@@ -370,6 +370,11 @@ std::unique_ptr<ArmModel> LoopConfig::controller_arm_model() const {
   return std::make_unique<MotorInertiaArm>(*links, controller_B());
 }
 
+std::optional<JointFriction> LoopConfig::compensation_friction_model() const {
+  if (!friction_compensation) return std::nullopt;
+  return friction_compensation->model.resized(dof());
+}
+
 LoopConfig loop_config_for(const RobotDescription& d) {
   LoopConfig c;
   set_robot(c, d);

@@ -191,6 +191,10 @@ struct LoopConfig {
   /// Start-up only.
   std::unique_ptr<ArmModel> plant_model() const;
   std::unique_ptr<ArmModel> controller_arm_model() const;
+  /// The friction feed-forward's model f^ with every vector filled for n
+  /// joints (a configuration built in code may leave one empty): the law's
+  /// and the observer's. Empty when friction_compensation is off.
+  std::optional<JointFriction> compensation_friction_model() const;
   /// The controller's B (flexible joints): controller_motor_inertia, or the
   /// nominal one when that is empty. kg m^2 per joint.
   JointVector controller_B() const;
