@@ -12,6 +12,12 @@ using Map = Eigen::Map<const JointVector>;
 TickDerivation::TickDerivation(const ArmModel& plant_model, const PlantOptions& options)
     : acc_(plant_model, options) {}
 
+void TickDerivation::set_observer_model(const ArmModel& controller_model, const JointFriction* friction) {
+  observer_model_ = controller_model.clone();
+  observer_friction_ = friction != nullptr;
+  if (friction) observer_friction_model_ = *friction;
+}
+
 void TickDerivation::fill(TickSample& s) noexcept {
   const int n = s.joints;
   PlantState x(Map(s.q_true, n), Map(s.qd_true, n));
@@ -22,6 +28,16 @@ void TickDerivation::fill(TickSample& s) noexcept {
   const bool finite = x.q.allFinite() && x.qd.allFinite();
   const JointVector qdd = acc_.at_tick_start(x, Map(s.tau, n), s.friction_modes);
   for (int i = 0; i < n; ++i) s.qdd[i] = qdd[i];
+  if (observer_model_ && s.observer_joints == n) {
+    // tau_ext = M^ qdd + C^ qd + g^ + F^ (+ f^) - tau: what the observer's
+    // model lacks to explain the plant's true motion under the applied tau.
+    JointVector ext = finite ? observer_model_->inverse_dynamics(x.q, x.qd, qdd)
+                             : JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN());
+    for (int i = 0; i < n; ++i) {
+      if (observer_friction_) ext[i] += observer_friction_model_.smooth_torque(i, x.qd[i]);
+      s.disturbance_true[i] = ext[i] - s.tau[i];
+    }
+  }
   const TipPose tip = finite ? acc_.model().tip_pose(x.q) : TipPose{};
   for (int i = 0; i < 3; ++i) s.tip_position[i] = tip.position[i];
   s.tip_orientation[0] = tip.orientation.w();

@@ -9,7 +9,9 @@
 /// by TickDerivation::fill, the one function the publisher and the trace use.
 
 #include <cstdint>
+#include <memory>
 
+#include "core/joint_friction.hpp"
 #include "core/joint_vector.hpp"
 #include "core/plant.hpp"
 
@@ -36,10 +38,21 @@ struct TickSample {
   double q_d[kMaxJoints], qd_d[kMaxJoints], qdd_d[kMaxJoints];  ///< desired at t_k (rad, rad/s, rad/s^2)
   double tau_cmd[kMaxJoints], tau[kMaxJoints];  ///< commanded (before saturation) and applied torque, N m
   double error[kMaxJoints];           ///< tracking error q_d - q_true, rad
+  /// The law's sliding variable at t_k, s = (qd - qd_d) + Lambda (q - q_d)
+  /// at the measured state, rad/s (sliding_mode and adaptive; sliding_joints
+  /// = n, else 0 and the array unused).
+  std::int32_t sliding_joints = 0;
+  double sliding[kMaxJoints];
   /// The momentum observer's r at t_k (controller.observer), N m: its
   /// estimate of the torque the controller's model does not explain, with
-  /// the sign of tau. 0 without an observer.
+  /// the sign of tau. observer_joints = n with an observer, else 0 (and r 0).
+  std::int32_t observer_joints = 0;
   double disturbance[kMaxJoints];
+  /// Derived (TickDerivation::fill, with an observer): the torque r
+  /// estimates, from the plant's truth: tau_ext = M^ qdd + C^ qd + g^ + F^
+  /// + f^ - tau at q_true, qd_true and the plant's qdd, N m, with the
+  /// controller's model (and friction feed-forward model f^).
+  double disturbance_true[kMaxJoints];
   double tip_position[3];             ///< derived (TickDerivation::fill): tool frame origin in {0} at t_k, m
   double tip_orientation[4];          ///< derived: tool frame orientation in {0}, unit quaternion (w, x, y, z)
   double wake_latency_ns = 0.0;       ///< wake time minus deadline, ns (0 offline)
@@ -69,8 +82,13 @@ class TickDerivation {
   /// `plant_model`: the simulated arm (LoopConfig::plant_model()); `options`:
   /// the plant's (LoopConfig::plant_options).
   TickDerivation(const ArmModel& plant_model, const PlantOptions& options);
-  /// Fills s.qdd, s.tip_position and s.tip_orientation. A non-finite state
-  /// gets NaN qdd and the base frame as its tip pose.
+  /// The observer's model (the controller's, and its friction feed-forward
+  /// model f^ or null), copied: with it, fill() also gives a sample with an
+  /// observer its disturbance_true. Start-up only (allocates).
+  void set_observer_model(const ArmModel& controller_model, const JointFriction* friction);
+  /// Fills s.qdd, s.tip_position and s.tip_orientation, and with an observer
+  /// model and s.observer_joints > 0 s.disturbance_true. A non-finite state
+  /// gets NaN qdd (and NaN disturbance_true) and the base frame as its tip pose.
   void fill(TickSample& s) noexcept;
   /// The drawing's points of a sample (TickFrames), from its q_true, q and
   /// q_d with this derivation's own model copy; kept out of TickSample so
@@ -79,6 +97,9 @@ class TickDerivation {
 
  private:
   PlantAccelerations acc_;
+  std::unique_ptr<ArmModel> observer_model_;  // null: no disturbance_true
+  bool observer_friction_ = false;
+  JointFriction observer_friction_model_;
 };
 
 }  // namespace rrr
