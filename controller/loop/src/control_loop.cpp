@@ -103,6 +103,18 @@ void fill_motion(TickSample& s, int n, std::int64_t k, double t, std::int64_t ut
   copy_joints(s.error, e);
 }
 
+// The law's s = (qd - qd_d) + Lambda (q - q_d) at the measured state (the
+// one the law saw), and the observer's r; each marked absent with a count 0.
+void fill_estimates(TickSample& s, int n, const JointVector& lambda, const PlantState& measured,
+                    const DesiredState& d, const MomentumObserver* observer) noexcept {
+  s.sliding_joints = lambda.size() == n ? n : 0;
+  for (int i = 0; i < s.sliding_joints; ++i) {
+    s.sliding[i] = (measured.qd[i] - d.qd[i]) + lambda[i] * (measured.q[i] - d.q[i]);
+  }
+  s.observer_joints = observer ? n : 0;
+  for (int i = 0; i < n; ++i) s.disturbance[i] = observer ? observer->residual()[i] : 0.0;
+}
+
 }  // namespace
 
 const char* stop_reason_name(StopReason r) noexcept {
@@ -136,6 +148,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
   } else if (config_.controller == ControllerType::kSlidingMode) {
     controller_ = std::make_unique<SlidingModeController>(*model, config_.sliding_mode);
+    sliding_lambda_ = config_.sliding_mode.lambda;
   } else if (config_.controller == ControllerType::kAdaptive) {
     AdaptiveGains g{config_.adaptive.lambda, config_.adaptive.damping, ParameterVector()};
     const int p = model->parameter_count();
@@ -150,6 +163,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     }
     auto law = std::make_unique<AdaptiveController>(*model, g, config_.period_s());
     adaptive_ = law.get();
+    sliding_lambda_ = config_.adaptive.lambda;
     result_.adaptation.active = true;
     result_.adaptation.initial = law->initial_estimate();
     result_.adaptation.final = law->initial_estimate();
@@ -162,18 +176,15 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   if (config_.motor_velocity_gain.size() != 0) {
     controller_ = std::make_unique<FlexibleCompositeController>(std::move(controller_), config_.motor_velocity_gain);
   }
-  // The friction feed-forward's model, every vector filled (a configuration
-  // built in code may leave one empty).
-  const JointFriction friction_model =
-      config_.friction_compensation ? config_.friction_compensation->model.resized(n) : JointFriction{};
+  const std::optional<JointFriction> friction_model = config_.compensation_friction_model();
   if (config_.observer_gain.size() != 0) {
     // With the friction feed-forward, its model is part of the observer's: r is what it misses.
     observer_ = std::make_unique<MomentumObserver>(*model, config_.observer_gain, config_.period_s(),
-                                                   config_.friction_compensation ? &friction_model : nullptr);
+                                                   friction_model ? &*friction_model : nullptr);
     result_.observer.active = true;
   }
-  if (config_.friction_compensation) {
-    controller_ = std::make_unique<FrictionCompensatedController>(std::move(controller_), friction_model,
+  if (friction_model) {
+    controller_ = std::make_unique<FrictionCompensatedController>(std::move(controller_), *friction_model,
                                                                   config_.friction_compensation->velocity);
   }
   if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
@@ -392,7 +403,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
         s.dropped = r.telemetry_dropped;
         s.steps = static_cast<std::int32_t>(step.stats.steps);
         s.rhs_evals = static_cast<std::int32_t>(step.stats.rhs_evals);
-        for (int i = 0; i < c.dof(); ++i) s.disturbance[i] = observer_ ? observer_->residual()[i] : 0.0;
+        fill_estimates(s, c.dof(), sliding_lambda_, x, d, observer_.get());
         s.safe_stop = false;
         telemetry_->commit();
       } else {
@@ -490,16 +501,17 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
     return;
   }
   TickSample& s = *slot;
-  fill_motion(s, config_.dof(), k, t, (wake / 1000) + epoch_offset_us, x, sensors_.measure(x), modes_before, d, zero,
-              zero, d.q - x.q);
+  const PlantState measured = sensors_.measure(x);
+  fill_motion(s, config_.dof(), k, t, (wake / 1000) + epoch_offset_us, x, measured, modes_before, d, zero, zero,
+              d.q - x.q);
   s.wake_latency_ns = 0.0;
   s.compute_ns = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wake);
   s.overruns = r.overruns;
   s.dropped = r.telemetry_dropped;
   s.steps = static_cast<std::int32_t>(stats.steps);
   s.rhs_evals = static_cast<std::int32_t>(stats.rhs_evals);
-  // The observer's last estimate (it is not updated by the safe stop).
-  for (int i = 0; i < config_.dof(); ++i) s.disturbance[i] = observer_ ? observer_->residual()[i] : 0.0;
+  // s at this state; the observer's last estimate (it is not updated by the safe stop).
+  fill_estimates(s, config_.dof(), sliding_lambda_, measured, d, observer_.get());
   s.safe_stop = true;
   telemetry_->commit();
 }

@@ -66,6 +66,9 @@ class ControlLoop {
   std::unique_ptr<MomentumObserver> observer_;  // "controller.observer": null when off
   AdaptiveController* adaptive_ = nullptr;  // controller_ (or the law inside it) when the law is adaptive
   JointSensors sensors_;
+  // Lambda of a law with a sliding variable (sliding_mode, adaptive), 1/s;
+  // empty for the others. The telemetry's s is formed with it.
+  JointVector sliding_lambda_;
   JointVector delayed_torque_;  // computed last tick, applied this tick (torque_delay_ticks = 1)
   QuinticTrajectory trajectory_;
   LoopResult result_;
