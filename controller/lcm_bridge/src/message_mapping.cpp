@@ -44,6 +44,11 @@ rrr_msgs::arm_state_t to_state_message(const TickSample& s, const TickFrames& fr
   m.qd_des = joints(s.qd_d, n);
   m.qdd_des = joints(s.qdd_d, n);
   m.error = joints(s.error, n);
+  m.num_sliding = s.sliding_joints;
+  m.sliding = joints(s.sliding, s.sliding_joints);
+  m.num_disturbance = s.observer_joints;
+  m.disturbance = joints(s.disturbance, s.observer_joints);
+  m.disturbance_true = joints(s.disturbance_true, s.observer_joints);
   std::memcpy(m.tip_position, s.tip_position, sizeof m.tip_position);
   std::memcpy(m.tip_orientation, s.tip_orientation, sizeof m.tip_orientation);
   std::memcpy(m.tip_position_des, frames.tip_position_des, sizeof m.tip_position_des);
