@@ -71,8 +71,13 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
     s.qd_true[i] = 0.25 + 20 * i;
     s.theta[i] = 0.35 + 3 * i;
     s.thetad[i] = 0.45 + 30 * i;
+    s.sliding[i] = 0.55 + 40 * i;
+    s.disturbance[i] = 0.65 + 50 * i;
+    s.disturbance_true[i] = 0.75 + 60 * i;
   }
   s.motors = 6;
+  s.sliding_joints = 6;
+  s.observer_joints = 6;
   for (int i = 0; i < 3; ++i) s.tip_position[i] = 0.4 - 0.3 * i;
   for (int i = 0; i < 4; ++i) s.tip_orientation[i] = 0.1 + 0.2 * i;
   s.wake_latency_ns = 51234;
@@ -111,8 +116,10 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   CHECK(m.t == 0.007);
   REQUIRE(m.num_joints == 6);
   REQUIRE(m.num_motors == 6);
+  REQUIRE(m.num_sliding == 6);
+  REQUIRE(m.num_disturbance == 6);
   for (const auto* v : {&m.q, &m.qd, &m.q_true, &m.qd_true, &m.qdd, &m.q_des, &m.qd_des, &m.qdd_des, &m.tau_cmd,
-                        &m.tau, &m.error, &m.theta, &m.thetad}) {
+                        &m.tau, &m.error, &m.theta, &m.thetad, &m.sliding, &m.disturbance, &m.disturbance_true}) {
     CHECK(v->size() == 6);
   }
   for (int i = 0; i < 6; ++i) {
@@ -128,6 +135,9 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
     CHECK(m.error[i] == s.error[i]);
     CHECK(m.q_true[i] == s.q_true[i]);
     CHECK(m.qd_true[i] == s.qd_true[i]);
+    CHECK(m.sliding[i] == s.sliding[i]);
+    CHECK(m.disturbance[i] == s.disturbance[i]);
+    CHECK(m.disturbance_true[i] == s.disturbance_true[i]);
     CHECK(m.theta[i] == s.theta[i]);
     CHECK(m.thetad[i] == s.thetad[i]);
   }
