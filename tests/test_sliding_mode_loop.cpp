@@ -262,3 +262,49 @@ TEST_CASE("on the PUMA 560 with a 2 kg payload the controller does not know, sli
   CHECK((sm.result.err_max.array() <= bound.array()).all());
   CHECK(ct.err_max.maxCoeff() > 10.0 * sm.result.err_max.maxCoeff());
 }
+
+TEST_CASE("started off the surface, the telemetry's s is e' + Lambda e of the arm's own motion and reaches the layer",
+          "[control][sliding_mode][telemetry]") {
+  // The 20 % mass error run, but started with joint rates the reference does
+  // not have (it starts at rest): s(0) = qd(0), well outside phi.
+  LoopConfig c = sliding(mismatched_rrr(), 1.0);
+  c.duration_s = 1.0;
+  c.initial.qd = Eigen::Vector3d(0.4, -0.4, 0.4);
+  const int n = c.dof();
+  const SlidingModeGains& g = c.sliding_mode;
+  const Run r = run_with_samples(c);
+  REQUIRE(r.result.reason == StopReason::kCompleted);
+  REQUIRE(r.samples.size() > 10);
+  const double dt = c.period_s();
+  // s from the true motion alone (ideal sensors: measured = true): the
+  // central difference of e = q_true - q_d, not the rates the loop used.
+  double diff_max = 0.0, s_max = 0.0, reached = -1.0;
+  for (std::size_t k = 1; k + 1 < r.samples.size(); ++k) {
+    const TickSample &a = r.samples[k - 1], &t = r.samples[k], &b = r.samples[k + 1];
+    REQUIRE(t.sliding_joints == n);
+    bool inside = true;
+    for (int i = 0; i < n; ++i) {
+      const double e = t.q_true[i] - t.q_d[i];
+      const double ed = ((b.q_true[i] - b.q_d[i]) - (a.q_true[i] - a.q_d[i])) / (2 * dt);
+      diff_max = std::max(diff_max, std::abs(t.sliding[i] - (ed + g.lambda[i] * e)));
+      s_max = std::max(s_max, std::abs(t.sliding[i]));
+      inside = inside && std::abs(t.sliding[i]) <= g.phi[i];
+    }
+    if (inside && reached < 0) reached = t.t;
+    if (reached >= 0) CHECK(inside);  // the layer, once reached, holds (K dominates the mismatch)
+  }
+  for (int i = 0; i < n; ++i) CHECK(std::abs(r.samples[0].sliding[i] - c.initial.qd[i]) < 1e-12);  // s(0) = qd(0)
+  WARN("max |s - (e' + Lambda e)| " << diff_max << " rad/s of max |s| " << s_max << " rad/s; in the layer from t = "
+                                     << reached << " s");
+  // Measured: differences 4.2e-3 rad/s (the central difference's error
+  // while s slides in, e'' ~ 20 rad/s^2) of max |s| 0.38 rad/s from tick 1
+  // on; bound 1e-2 rad/s (2.4x). e taken as q_d - q in the loop's s gives
+  // 0.13 rad/s (tried).
+  CHECK(s_max > 0.3);
+  CHECK(diff_max < 1e-2);
+  // The reaching phase: |s| falls from 0.4 rad/s to phi at a rate of about
+  // K_i (M^-1)_ii (16 to 24 rad/s^2 on joints 1 and 2): about 20 ms.
+  // Measured: in the layer from 0.018 s; bound 0.1 s.
+  CHECK(reached > 0.0);
+  CHECK(reached < 0.1);
+}
