@@ -3,6 +3,7 @@
 // it sees the friction the model lacks, and what feeding it forward buys.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -143,4 +144,38 @@ TEST_CASE("fed forward beside a friction model 20 % off, the observer brings the
     CHECK(r_estimated.err_max == r_none.err_max);
     CHECK(r_estimated.final_state.q == r_none.final_state.q);
   }
+}
+
+TEST_CASE("the telemetry's true disturbance is the PUMA's friction the model lacks, and a run without an observer has none",
+          "[control][observer][loop][telemetry]") {
+  LoopConfig c = puma_with_smooth_friction();
+  c.observer_gain = JointVector::Constant(6, 1000.0);
+  std::vector<TickSample> samples = run_with_samples(c);
+  // As the publisher derives it: with the observer's (the controller's) model.
+  TickDerivation derive(*c.plant_model(), c.plant_options);
+  derive.set_observer_model(*c.controller_arm_model(), nullptr);
+  const JointFriction f = c.plant_options.friction;
+  double worst = 0.0, f_max = 0.0;
+  for (TickSample& s : samples) {
+    REQUIRE(s.observer_joints == 6);
+    derive.fill(s);
+    for (int i = 0; i < 6; ++i) {
+      // The model is the plant's but for friction: what it lacks is -f(qd_true) exactly.
+      const double tau_ext = -f.smooth_torque(i, s.qd_true[i]);
+      worst = std::max(worst, std::abs(s.disturbance_true[i] - tau_ext));
+      f_max = std::max(f_max, std::abs(tau_ext));
+    }
+  }
+  WARN("max |disturbance_true + f| " << worst << " N m, max |f| " << f_max << " N m");
+  // Measured 3.0e-14 N m (rounding); bound 1e-9 N m. Without the plant's
+  // friction (or with its sign wrong) the miss is max |f|, 30.5 N m (or 2x).
+  CHECK(f_max > 1.0);
+  CHECK(worst < 1e-9);
+
+  LoopConfig none = test::puma_config();
+  none.duration_s = 0.1;
+  const std::vector<TickSample> plain = run_with_samples(none);
+  REQUIRE(!plain.empty());
+  CHECK(plain.front().observer_joints == 0);
+  CHECK(plain.front().sliding_joints == 0);  // computed torque has no sliding surface
 }
