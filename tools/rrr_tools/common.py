@@ -64,22 +64,33 @@ JOINT_FIELDS = [("q", "rad"), ("qd", "rad_s"), ("q_true", "rad"), ("qd_true", "r
                 ("error", "rad")]
 # Flexible joints only (arm_state_t.num_motors > 0): the motors' true state.
 MOTOR_FIELDS = [("theta", "rad"), ("thetad", "rad_s")]
+# A law with a sliding surface (num_sliding > 0): s; the momentum observer
+# (num_disturbance > 0): its estimate r and the true torque it estimates.
+SLIDING_FIELDS = [("sliding", "rad_s")]
+DISTURBANCE_FIELDS = [("disturbance", "nm"), ("disturbance_true", "nm")]
 
 
 XYZ = ("x", "y", "z")
 
 
-def state_columns(n, motors=0, frames=0):
+def state_columns(n, motors=0, frames=0, sliding=0, disturbance=0):
     """The state CSV's header for n joints, `motors` motors and `frames`
     frame origins (arm_state_t.num_frames): the frames at q_true as
     frame{k}_{x,y,z}_m and at the measured q as frame{k}_measured_{x,y,z}_m
-    (empty while q equals q_true), k = 0 the base, last the tool."""
+    (empty while q equals q_true), k = 0 the base, last the tool. `sliding`
+    and `disturbance`: the message's num_sliding and num_disturbance (n or 0)."""
     cols = ["utime_us", "tick", "t_s", "num_joints"]
     for name, unit in JOINT_FIELDS:
         cols += [f"{name}{i}_{unit}" for i in range(1, n + 1)]
     cols += ["num_motors"]
     for name, unit in MOTOR_FIELDS:
         cols += [f"{name}{i}_{unit}" for i in range(1, motors + 1)]
+    cols += ["num_sliding"]
+    for name, unit in SLIDING_FIELDS:
+        cols += [f"{name}{i}_{unit}" for i in range(1, sliding + 1)]
+    cols += ["num_disturbance"]
+    for name, unit in DISTURBANCE_FIELDS:
+        cols += [f"{name}{i}_{unit}" for i in range(1, disturbance + 1)]
     cols += ["tip_x_m", "tip_y_m", "tip_z_m", "tip_qw", "tip_qx", "tip_qy", "tip_qz"]
     cols += ["tip_des_x_m", "tip_des_y_m", "tip_des_z_m", "num_frames"]
     cols += [f"frame{k}_{c}_m" for k in range(frames) for c in XYZ]
@@ -95,12 +106,23 @@ def frame_cells(points, frames):
     return cells + [""] * (3 * frames - len(cells))
 
 
+def state_columns_of(m, frames=0):
+    """state_columns for the arm, motors and estimates of message m."""
+    return state_columns(m.num_joints, m.num_motors, frames, m.num_sliding, m.num_disturbance)
+
+
 def state_row(m, frames=0):
     row = [m.utime, m.tick, repr(m.t), m.num_joints]
     for name, _ in JOINT_FIELDS:
         row += [repr(x) for x in getattr(m, name)]
     row += [m.num_motors]
     for name, _ in MOTOR_FIELDS:
+        row += [repr(x) for x in getattr(m, name)]
+    row += [m.num_sliding]
+    for name, _ in SLIDING_FIELDS:
+        row += [repr(x) for x in getattr(m, name)]
+    row += [m.num_disturbance]
+    for name, _ in DISTURBANCE_FIELDS:
         row += [repr(x) for x in getattr(m, name)]
     row += [repr(x) for x in m.tip_position] + [repr(x) for x in m.tip_orientation]
     row += [*(repr(x) for x in m.tip_position_des), m.num_frames, *frame_cells(m.frame_origins, frames)]
