@@ -25,7 +25,7 @@ def convert(log_path, out_dir, rrr_msgs):
     dec = common.decoders(rrr_msgs)
     os.makedirs(out_dir, exist_ok=True)
     writers, files, counts, unknown, malformed = {}, {}, {}, {}, {}
-    joints = {}  # state channel -> the joint count of its CSV header
+    joints = {}  # state channel -> the (joints, motors, sliding, disturbance) counts of its CSV header
     frames = {}  # state channel -> the frame origins of its CSV header (the arm's, from its first sample)
     gaps = {}  # state channel -> the ticks seen on it, in log order
 
@@ -57,20 +57,21 @@ def convert(log_path, out_dir, rrr_msgs):
                 malformed[event.channel] = malformed.get(event.channel, 0) + 1
                 continue
             samples = [msg] if kind == "state" else msg.samples if kind == "state_batch" else []
-            if samples and joints.setdefault(event.channel, samples[0].num_joints) != samples[0].num_joints:
-                # One table per channel: a message for an arm of another size does not fit it.
+            if samples and joints.setdefault(event.channel, shape(samples[0])) != shape(samples[0]):
+                # One table per channel: a message for an arm of another size (or
+                # other estimates) does not fit it.
                 malformed[event.channel] = malformed.get(event.channel, 0) + 1
                 continue
             if samples:
                 nf = frames.setdefault(event.channel, samples[0].num_frames)
             if kind == "state":
-                columns = common.state_columns(msg.num_joints, msg.num_motors, nf)
+                columns = common.state_columns_of(msg, nf)
                 writer(event.channel, columns).writerow(common.state_row(msg, nf))
                 note_tick(gaps, event.channel, msg.tick)
             elif kind == "state_batch":
                 if not samples:
                     continue
-                w = writer(event.channel, common.state_columns(samples[0].num_joints, samples[0].num_motors, nf))
+                w = writer(event.channel, common.state_columns_of(samples[0], nf))
                 for s in msg.samples:
                     w.writerow(common.state_row(s, nf))
                     note_tick(gaps, event.channel, s.tick)
@@ -90,6 +91,11 @@ def convert(log_path, out_dir, rrr_msgs):
         for f in files.values():
             f.close()
     return counts, unknown, malformed, gaps
+
+
+def shape(m):
+    """What fixes a state CSV's columns: the joint, motor, sliding and observer counts."""
+    return (m.num_joints, m.num_motors, m.num_sliding, m.num_disturbance)
 
 
 def note_tick(ticks, channel, tick):
