@@ -13,6 +13,12 @@ of joints (the messages' num_joints):
                       origin lies in z = 0 (the RRR arm), else in 3-D
   timing.png          histograms of wake latency and compute time, deadline marked,
                       p99 as the summary defines it (its 2 % bin)
+  sliding.png         (sliding_mode, adaptive: num_sliding > 0) the sliding
+                      variable s = e' + Lambda e per joint, the boundary layer
+                      +-phi marked when the summary gives it
+  disturbance.png     (controller.observer: num_disturbance > 0) the
+                      observer's estimate r per joint over the true torque it
+                      estimates (disturbance_true), and the estimate's error
   arm.gif             (with --gif) an animation of the arm at its true angles
                       (the messages' frame origins): 25 frames/s, 500 px in
                       2-D; 12.5 frames/s, 320 px in 3-D
@@ -44,12 +50,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 STATE_FIELDS = ["q", "qd", "q_true", "tau_cmd", "tau", "q_des", "qd_des", "error"]
+# Present only with some laws or an observer (num_sliding, num_disturbance > 0).
+OPTIONAL_FIELDS = ["sliding", "disturbance", "disturbance_true"]
 
 
 def read_log(path, rrr_msgs):
     import lcm
     dec = common.decoders(rrr_msgs)
-    rows = {k: [] for k in [*STATE_FIELDS, "t", "tick", "tip", "tip_des", "frames"]}
+    rows = {k: [] for k in [*STATE_FIELDS, *OPTIONAL_FIELDS, "t", "tick", "tip", "tip_des", "frames"]}
     lat, comp, period = [], [], None
     skipped = 0
 
@@ -59,7 +67,7 @@ def read_log(path, rrr_msgs):
         rows["tip"].append(list(m.tip_position))
         rows["tip_des"].append(list(m.tip_position_des))
         rows["frames"].append(common.arm_points(m))  # the arm as the loop's model placed it at q_true
-        for k in STATE_FIELDS:
+        for k in (*STATE_FIELDS, *OPTIONAL_FIELDS):
             rows[k].append(list(getattr(m, k)))
 
     for event in lcm.EventLog(path, "r"):
@@ -87,7 +95,11 @@ def read_log(path, rrr_msgs):
     sizes = {len(q) for q in rows["q"]}
     if len(sizes) != 1:
         sys.exit(f"error: {path} mixes arms of {sorted(sizes)} joints; plot one run at a time")
-    data = {k: np.asarray(v) for k, v in rows.items() if k != "frames"}
+    n = sizes.pop()
+    for k in OPTIONAL_FIELDS:  # an estimate is drawn only when every sample has it
+        if any(len(v) != n for v in rows[k]):
+            rows[k] = None
+    data = {k: np.asarray(v) for k, v in rows.items() if k != "frames" and v is not None}
     data["frames"] = rows["frames"]  # per sample: a list of points (none for a non-finite state)
     data["planar"] = common.is_planar(rows["frames"])
     # How far the arm can reach: the sum of its drawn links' lengths (for the
@@ -95,7 +107,7 @@ def read_log(path, rrr_msgs):
     drawn = [np.asarray(pts, dtype=float) for pts in rows["frames"] if len(pts) > 1]
     data["reach"] = max(float(np.linalg.norm(np.diff(drawn[0], axis=0), axis=1).sum()) if drawn else 0.0, 1e-3)
     data["extent"] = max([float(np.linalg.norm(p, axis=1).max()) for p in drawn] + [1e-3])
-    data["joints"] = sizes.pop()
+    data["joints"] = n
     data["latency_us"], data["compute_us"], data["period_us"] = np.asarray(lat), np.asarray(comp), period
     return data
 
@@ -166,6 +178,44 @@ def plot_error(d, out, fmt):
     ax.legend()
     ax.set_title("Tracking error")
     return save(fig, out, "tracking_error", fmt)
+
+
+def plot_sliding(d, out, fmt, summary=None):
+    """s per joint; with the sliding-mode law's phi from the summary, the
+    boundary layer |s| <= phi, inside which the law is linear."""
+    fig, axes = joint_axes(d["joints"])
+    gains = (summary or {}).get("controller_gains") or {}
+    phi = gains.get("phi") if (summary or {}).get("controller") == "sliding_mode" else None
+    for i, ax in enumerate(axes):
+        ax.plot(d["t"], d["sliding"][:, i], color=f"C{i}", lw=0.8)
+        if phi is not None and phi[i] > 0:
+            ax.axhspan(-phi[i], phi[i], color="0.85", label="boundary layer |s| <= phi")
+        ax.axhline(0.0, color="0.4", lw=0.5)
+        ax.set_ylabel(f"s{i + 1} (rad/s)")
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
+        ax.grid(alpha=0.3)
+    if phi is not None and any(p > 0 for p in phi):
+        axes[0].legend(loc="upper right")
+    label_time_axis(axes)
+    fig.suptitle("Sliding variable s = (qd - qd_des) + Lambda (q - q_des)")
+    return save(fig, out, "sliding", fmt)
+
+
+def plot_disturbance(d, out, fmt):
+    """The observer's r over the true torque it estimates, per joint, and
+    r - true: a first-order lag of bandwidth K_O behind the truth."""
+    fig, axes = joint_axes(d["joints"])
+    for i, ax in enumerate(axes):
+        ax.plot(d["t"], d["disturbance_true"][:, i], color="0.4", lw=1.6, label="true (plant)")
+        ax.plot(d["t"], d["disturbance"][:, i], "--", color=f"C{i}", lw=1.0, label="estimate r")
+        err = d["disturbance"][:, i] - d["disturbance_true"][:, i]
+        ax.plot(d["t"], err, color="C3", lw=0.6, alpha=0.7, label="r - true")
+        ax.set_ylabel(f"joint {i + 1} (N m)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right")
+    label_time_axis(axes)
+    fig.suptitle("Momentum observer: the estimated unmodelled torque against the plant's")
+    return save(fig, out, "disturbance", fmt)
 
 
 def torque_fractions(d, limits):
@@ -604,6 +654,10 @@ def main():
     paths = [plot_joints(d, a.out, a.format), plot_error(d, a.out, a.format),
              plot_torques(d, a.out, a.format, s["limits"]), plot_tip(d, a.out, a.format, s),
              plot_timing(d, a.out, a.format, s["summary"])]
+    if "sliding" in d:
+        paths.append(plot_sliding(d, a.out, a.format, s["summary"]))
+    if "disturbance" in d:
+        paths.append(plot_disturbance(d, a.out, a.format))
     if a.gif:
         paths.append(animate(d, a.out, s))
     for p in paths:
