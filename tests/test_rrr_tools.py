@@ -1,6 +1,8 @@
 """The shared package of the Python tools (tools/rrr_tools): the arm drawn
 from the messages' frame origins (plot_run, the Foxglove scene), the CSV columns,
 the gap finder, and the schema derivation. Run by CTest through pytest."""
+import json
+import math
 import os
 import subprocess
 import sys
@@ -18,11 +20,13 @@ rrr_msgs = common.import_types()
 
 
 def test_state_columns_have_one_column_per_joint_and_unit():
-    for n, motors, frames, measured in ((3, 0, 3, 0), (6, 0, 8, 8), (3, 3, 3, 3), (7, 0, 9, 0)):
-        cols = common.state_columns(n, motors, frames)
-        # utime, tick, t, num_joints; 11 joint fields; num_motors, 2 motor fields; tip pose (7); desired tip (3);
-        # num_frames and 3 per frame, twice (at q_true, at q); safe_stop.
-        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + 7 + 3 + 2 * (1 + 3 * frames) + 1
+    for n, motors, frames, measured, sliding, observer in ((3, 0, 3, 0, 0, 0), (6, 0, 8, 8, 6, 6), (3, 3, 3, 3, 3, 0),
+                                                           (7, 0, 9, 0, 0, 7)):
+        cols = common.state_columns(n, motors, frames, sliding, observer)
+        # utime, tick, t, num_joints; 11 joint fields; num_motors, 2 motor fields; num_sliding, s; num_disturbance,
+        # r and its true value; tip pose (7); desired tip (3); num_frames and 3 per frame, twice (at q_true, at q);
+        # safe_stop.
+        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + 1 + sliding + 1 + 2 * observer + 7 + 3 + 2 * (1 + 3 * frames) + 1
         assert f"q{n}_rad" in cols and f"q{n + 1}_rad" not in cols and "tau_cmd1_nm" in cols
         assert "q_true1_rad" in cols and ("theta1_rad" in cols) == (motors > 0)
         assert f"frame{frames - 1}_z_m" in cols and f"frame{frames}_x_m" not in cols and cols[-1] == "safe_stop"
@@ -31,6 +35,9 @@ def test_state_columns_have_one_column_per_joint_and_unit():
         for name, _ in common.JOINT_FIELDS:
             setattr(s, name, [0.5] * n)
         s.theta, s.thetad = [0.25] * motors, [0.75] * motors
+        s.num_sliding, s.sliding = sliding, [-0.125] * sliding
+        s.num_disturbance, s.disturbance, s.disturbance_true = observer, [1.5] * observer, [2.5] * observer
+        assert common.state_columns_of(s, frames) == cols
         s.tip_position, s.tip_orientation = [0.0] * 3, [1.0, 0.0, 0.0, 0.0]
         s.tip_position_des = [0.1, 0.2, 0.3]
         s.num_frames, s.frame_origins = frames, [[k, 10.0 * k, -1.0 * k] for k in range(frames)]
@@ -40,6 +47,12 @@ def test_state_columns_have_one_column_per_joint_and_unit():
         assert len(row) == len(cols)
         if motors:
             assert row[cols.index("thetad3_rad_s")] == repr(0.75)
+        assert (f"sliding{n}_rad_s" in cols) == (sliding > 0) and (f"disturbance_true{n}_nm" in cols) == (observer > 0)
+        if sliding:
+            assert row[cols.index(f"sliding{n}_rad_s")] == repr(-0.125)
+        if observer:
+            assert row[cols.index("disturbance1_nm")] == repr(1.5)
+            assert row[cols.index(f"disturbance_true{n}_nm")] == repr(2.5)
         last = frames - 1
         assert [row[cols.index(f"frame{last}_{c}_m")] for c in "xyz"] == [repr(x) for x in s.frame_origins[last]]
         assert row[cols.index("tip_des_y_m")] == repr(0.2)
@@ -105,11 +118,11 @@ BUILD = os.environ.get("RRR_BUILD_DIR", os.path.join(ROOT, "build"))
 CONFIG_DIR = os.path.join(ROOT, "controller", "rrr_control", "config")
 
 
-def logged_run(tmp, config, duration):
+def logged_run(tmp, config, duration, *extra):
     log, summary = str(tmp / "run.lcmlog"), str(tmp / "summary.json")
     subprocess.run([os.path.join(BUILD, "bin", "rrr_control"), "--config", os.path.join(CONFIG_DIR, config),
                     "--duration", str(duration), "--quiet", "--lcm-url", f"file://{log}?mode=w",
-                    "--summary", summary], check=True, capture_output=True, timeout=60)
+                    "--summary", summary, *extra], check=True, capture_output=True, timeout=60)
     return log, summary
 
 
@@ -283,3 +296,53 @@ def test_the_foxglove_scene_is_the_messages_frame_origins(rrr_run, puma_run):
         ents = {e["id"]: e for e in foxglove_bridge.scene_update(m)["entities"]}
         assert [[p["x"], p["y"], p["z"]] for p in ents["arm_measured"]["lines"][0]["points"]] == \
             m.frame_origins_measured
+
+
+def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log_csv_and_plots(tmp_path, figures):
+    """The PUMA under sliding mode with smooth friction its model lacks and
+    the observer's estimate fed forward, logged through LCM's file provider:
+    the CSV carries s, r and the true unmodelled torque, r follows that truth
+    (the publisher's own derivation), s stays in the boundary layer, and
+    plot_run draws both."""
+    import csv
+    plot_run, kept = figures
+    cfg = common.read_jsonc(os.path.join(CONFIG_DIR, "puma560.json"))
+    cfg["plant"]["friction"] = {"model": "smooth"}  # the PUMA's sourced table, unknown to the controller
+    ctl = cfg["controller"]
+    for key in ("natural_frequency", "damping_ratio"):
+        ctl.pop(key)
+    ctl.update({"type": "sliding_mode", "lambda": [20.0] * 6, "k": [12.0, 15.0, 6.0, 1.0, 3.0, 0.5],
+                "phi": [0.0056, 0.0045, 0.0103, 0.0098, 0.033, 0.0049], "observer": {"gain": [500.0] * 6},
+                "disturbance_feedforward": True})
+    path = tmp_path / "puma_sliding_observer.json"
+    path.write_text(json.dumps(cfg))
+    log, summary = logged_run(tmp_path, str(path), 1.5, "--offline")  # offline: no sample dropped
+    lcmlog_to_csv.convert(log, str(tmp_path / "csv"), rrr_msgs)
+    with open(tmp_path / "csv" / "RRR_STATE_BATCH.csv") as f:  # offline: batched states
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 1500  # every tick, none lost through the file provider
+    assert {r["num_sliding"] for r in rows} == {"6"} and {r["num_disturbance"] for r in rows} == {"6"}
+    miss = sum((float(r[f"disturbance{i}_nm"]) - float(r[f"disturbance_true{i}_nm"])) ** 2
+               for r in rows[1:] for i in range(1, 7))
+    truth = sum(float(r[f"disturbance_true{i}_nm"]) ** 2 for r in rows[1:] for i in range(1, 7))
+    # The truth is the plant's friction (RMS 12.9 N m over the joints) less
+    # nothing, r lagging it by 1 / K_O = 2 ms. Measured: RMS(r - true) /
+    # RMS(true) = 5.6e-3; bound 0.05 (9x). A truth the publisher leaves unset
+    # (no observer model) is 0, an r of the wrong sign gives 2.
+    assert truth / (len(rows) * 6) > 1.0
+    assert math.sqrt(miss / truth) < 0.05
+    d = plot_run.read_log(log, rrr_msgs)
+    assert d["sliding"].shape == d["disturbance"].shape == d["disturbance_true"].shape == (1500, 6)
+    # s on the CSV is the law's: inside the boundary layer phi on every joint once it has slid in.
+    phi = ctl["phi"]
+    late = [r for r in rows if float(r["t_s"]) >= 0.5]
+    ratio = max(abs(float(r[f"sliding{i + 1}_rad_s"])) / phi[i] for r in late for i in range(6))
+    # Measured 1.3e-3 (without the feed-forward the friction, up to 30 N m
+    # against k = 12, drives s to 965 phi); bound 1, the layer itself.
+    assert ratio < 1.0
+    s = plot_run.settings(summary, d["joints"])
+    plot_run.plot_sliding(d, str(tmp_path), "png", s["summary"])
+    plot_run.plot_disturbance(d, str(tmp_path), "png")
+    assert {"sliding", "disturbance"} <= set(kept)
+    bands = [p for p in kept["sliding"].axes[0].patches]  # the layer |s| <= phi, drawn from the summary
+    assert len(bands) == 1
