@@ -26,7 +26,8 @@ def test_state_columns_have_one_column_per_joint_and_unit():
         # utime, tick, t, num_joints; 11 joint fields; num_motors, 2 motor fields; num_sliding, s; num_disturbance,
         # r and its true value; tip pose (7); desired tip (3); num_frames and 3 per frame, twice (at q_true, at q);
         # safe_stop.
-        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + 1 + sliding + 1 + 2 * observer + 7 + 3 + 2 * (1 + 3 * frames) + 1
+        estimates = 1 + sliding + 1 + 2 * observer
+        assert len(cols) == 4 + 11 * n + 1 + 2 * motors + estimates + 7 + 3 + 2 * (1 + 3 * frames) + 1
         assert f"q{n}_rad" in cols and f"q{n + 1}_rad" not in cols and "tau_cmd1_nm" in cols
         assert "q_true1_rad" in cols and ("theta1_rad" in cols) == (motors > 0)
         assert f"frame{frames - 1}_z_m" in cols and f"frame{frames}_x_m" not in cols and cols[-1] == "safe_stop"
