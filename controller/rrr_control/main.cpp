@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
   install_signal_handlers();
 
   CLI::App cli{"rrr_control: an arm (the configuration's \"robot\": the RRR, the PUMA 560, a URDF's chain or a DH\n"
-               "table, up to 7 joints) under computed-torque\n"
-               "or PD + gravity control in a fixed-step loop, real time or offline. The summary goes to stdout, and to a\n"
+               "table, up to 7 joints) under computed-torque, PD + gravity, sliding-mode or adaptive control\n"
+               "in a fixed-step loop, real time or offline. The summary goes to stdout, and to a\n"
                "JSON file only if asked (--summary or output.summary_json).\n"
                "Exit codes: 0 completed, signal or STOP command; 1 fault or an unwritable output; "
                "2 bad command line or configuration; 3 emergency stop."};
