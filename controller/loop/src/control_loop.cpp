@@ -198,28 +198,30 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
 
 ControlLoop::~ControlLoop() = default;
 
-void ControlLoop::emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, std::int64_t seq) noexcept {
+void ControlLoop::emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, std::int64_t seq,
+                       const char* reason) noexcept {
   if (!channels_.events) return;
   LoopEvent e;
   e.kind = kind;
   e.mode = mode;
   e.tick = tick;
   e.seq = seq;
+  e.reason = reason;
   if (!channels_.events->try_push(e)) ++result_.events_dropped;
 }
 
-bool ControlLoop::apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept {
+const char* ControlLoop::apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept {
   switch (cmd.kind) {
     case LoopCommand::kTrajectory:
       // Rest-to-rest segments from where the arm is now.
-      return QuinticTrajectory::build_rt(x.q, t, cmd.waypoints, cmd.num_waypoints, trajectory_) == nullptr;
+      return QuinticTrajectory::build_rt(x.q, t, cmd.waypoints, cmd.num_waypoints, trajectory_);
     case LoopCommand::kHold:
       trajectory_ = QuinticTrajectory::hold(x.q);
-      return true;
+      return nullptr;
     case LoopCommand::kStop:
-      return true;
+      return nullptr;
   }
-  return false;
+  return "unknown command kind";
 }
 
 void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
@@ -265,8 +267,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       wake = now_ns(CLOCK_MONOTONIC);
     }
 
-    // The sample's slot, written at the tick's end: its ~14 cache lines are
-    // fetched meanwhile (measured: 0.42 -> 0.39 us/tick of CPU for the RRR's RK4).
+    // The sample's slot, written at the tick's end: its 17 cache lines (1064
+    // bytes) are fetched meanwhile (measured at 14 lines: 0.42 -> 0.39 us/tick
+    // of CPU for the RRR's RK4).
     if (telemetry_) telemetry_->prefetch_next();
 
     // --- control ---------------------------------------------------------
@@ -294,10 +297,12 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       LoopCommand& cmd = command_scratch_;
       bool stop_requested = false;
       for (int n = 0; n < 8 && channels_.commands->try_pop(cmd); ++n) {
-        if (apply_command(cmd, t, x)) {
+        if (const char* why = apply_command(cmd, t, x)) {
+          emit(LoopEvent::kCommandFailed, mode, k, cmd.seq, why);  // answered "not applied", with why
+        } else {
           ++r.commands_applied;
-          emit(LoopEvent::kCommandApplied, mode, k, cmd.seq);
           if (cmd.kind == LoopCommand::kStop) {
+            emit(LoopEvent::kCommandApplied, mode, k, cmd.seq);
             stop_requested = true;
             break;
           }
@@ -306,6 +311,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
             mode = m;
             emit(LoopEvent::kModeChanged, mode, k, -1);
           }
+          emit(LoopEvent::kCommandApplied, mode, k, cmd.seq);  // in the mode it brought
         }
       }
       if (stop_requested) {
@@ -410,7 +416,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
         ++r.telemetry_dropped;
       }
     }
-    ticks_done_.store(k + 1, std::memory_order_relaxed);
+    ticks_done_.store(k + 1, std::memory_order_release);  // after this tick's command pops (CommandServer)
 
     if (!step.ok) {
       fault_kind_ = kIntegrator;

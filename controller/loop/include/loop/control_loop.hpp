@@ -48,13 +48,15 @@ class ControlLoop {
 
   const LoopResult& result() const noexcept { return result_; }
   /// Ticks done so far (any thread).
-  std::int64_t ticks_done() const noexcept { return ticks_done_.load(std::memory_order_relaxed); }
+  std::int64_t ticks_done() const noexcept { return ticks_done_.load(std::memory_order_acquire); }
   const LoopConfig& config() const noexcept { return config_; }
 
  private:
   void finish_fault_text();
-  void emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, std::int64_t seq) noexcept;
-  bool apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
+  void emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, std::int64_t seq,
+            const char* reason = nullptr) noexcept;
+  // nullptr: applied; else why not (static storage), the trajectory unchanged.
+  const char* apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
   TickSample* claim_sample(bool wait) noexcept;
   void safe_stop(std::int64_t k, double period, std::int64_t epoch_offset_us) noexcept;
 

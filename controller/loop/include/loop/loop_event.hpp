@@ -11,11 +11,14 @@ namespace rrr {
 enum class LoopMode : std::int8_t { kRunning = 1, kHolding = 2, kStopped = 3, kFault = 4, kEmergencyStopped = 5 };
 
 struct LoopEvent {
-  enum Kind : std::int8_t { kModeChanged = 1, kCommandApplied = 2, kRunEnded = 3 };
+  /// kCommandFailed: a queued command the loop could not apply (its
+  /// trajectory did not build from the arm's state at that tick).
+  enum Kind : std::int8_t { kModeChanged = 1, kCommandApplied = 2, kRunEnded = 3, kCommandFailed = 4 };
   Kind kind = kModeChanged;
   LoopMode mode = LoopMode::kRunning;
   std::int64_t tick = 0;
-  std::int64_t seq = -1;  ///< the command applied (kCommandApplied)
+  std::int64_t seq = -1;           ///< the command applied or failed (kCommandApplied, kCommandFailed)
+  const char* reason = nullptr;    ///< kCommandFailed: why (a string of static storage)
 };
 
 }  // namespace rrr
