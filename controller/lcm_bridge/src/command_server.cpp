@@ -9,13 +9,14 @@ namespace rrr {
 
 CommandServer::CommandServer(lcm::LCM& lcm, const LoopConfig& config, SpscRing<LoopCommand>& commands,
                              std::atomic<std::int64_t>& emergency_stop, const std::atomic<bool>& commands_closed,
-                             BridgeCounters& counters, TelemetryPublisher& status)
+                             BridgeCounters& counters, TelemetryPublisher& status, const ControlLoop& loop)
     : lcm_(lcm),
       config_(config),
       commands_(commands),
       emergency_stop_(emergency_stop),
       commands_closed_(commands_closed),
       counters_(counters),
+      loop_(loop),
       status_(status) {
   subscription_ = lcm_.subscribe(config_.lcm.command_channel, &CommandServer::on_message, this);
   // LCM queues 30 messages per subscription by default and drops the rest
@@ -63,17 +64,16 @@ void CommandServer::on_message(const lcm::ReceiveBuffer* rbuf, const std::string
     status_.publish_status(seq, false, "not applied: the loop has stopped and takes no more commands");
     return;
   }
+  // The acceptance's tick: the last one the loop had finished before it could
+  // see the command, which it therefore takes at a later tick (-1: none yet).
+  const std::int64_t tick_before = loop_.ticks_done() - 1;
   if (v == CommandVerdict::kAccepted && emergency) {
     std::int64_t expected = -1;
     emergency_stop_.compare_exchange_strong(expected, seq < 0 ? 0 : seq);
     counters_.accepted.fetch_add(1);
-    status_.publish_status(seq, true, "");
+    status_.publish_status(seq, true, "", tick_before);
     return;
   }
-  // The answer's tick is read before the loop can see the command: the loop
-  // applies it at a later tick, never at this one (the publisher's last-seen
-  // tick, read after the push, could already be the tick that applied it).
-  const std::int64_t tick_before = status_.last_tick();
   if (v == CommandVerdict::kAccepted && !commands_.try_push(scratch_)) {
     reason = "command queue full (the loop applies at most 8 commands per tick)";
     counters_.rejected.fetch_add(1);

@@ -30,7 +30,7 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
       publisher_(lcm, config_, samples_, events_, counters_, trace) {
   if (lcm) {
     server_ = std::make_unique<CommandServer>(*lcm, config_, commands_, emergency_stop_, commands_closed_, counters_,
-                                              publisher_);
+                                              publisher_, *loop_);
   }
 }
 

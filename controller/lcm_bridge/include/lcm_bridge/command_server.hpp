@@ -15,6 +15,7 @@
 
 #include "lcm_bridge/bridge_counters.hpp"
 #include "lcm_bridge/telemetry_publisher.hpp"
+#include "loop/control_loop.hpp"
 #include "loop/loop_channels.hpp"
 #include "loop/loop_config.hpp"
 
@@ -22,9 +23,10 @@ namespace rrr {
 
 class CommandServer {
  public:
+  /// `loop`: read for its ticks done, the acceptance's tick (status_t.tick).
   CommandServer(lcm::LCM& lcm, const LoopConfig& config, SpscRing<LoopCommand>& commands,
                 std::atomic<std::int64_t>& emergency_stop, const std::atomic<bool>& commands_closed,
-                BridgeCounters& counters, TelemetryPublisher& status);
+                BridgeCounters& counters, TelemetryPublisher& status, const ControlLoop& loop);
   ~CommandServer();
   void start();
   void stop();
@@ -38,6 +40,7 @@ class CommandServer {
   std::atomic<std::int64_t>& emergency_stop_;
   const std::atomic<bool>& commands_closed_;
   BridgeCounters& counters_;
+  const ControlLoop& loop_;
   TelemetryPublisher& status_;
   lcm::Subscription* subscription_ = nullptr;
   std::thread thread_;
