@@ -68,11 +68,12 @@ void TelemetryPublisher::publish_final(const LoopResult& result) {
 }
 
 void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted, const std::string& reason,
-                                        std::int64_t tick) {
+                                        std::optional<std::int64_t> tick, bool applied) {
   if (!lcm_) return;
   rrr_msgs::status_t st;
   st.utime = wall_us();
-  st.tick = tick >= 0 ? tick : last_tick_.load();
+  st.tick = tick ? *tick : last_tick_.load();
+  st.command_applied = applied;
   st.mode = static_cast<std::int8_t>(mode_.load());
   {
     std::lock_guard<std::mutex> lock(final_mutex_);
@@ -155,9 +156,14 @@ void TelemetryPublisher::run() {
         if (lcm_ && batch_size_ > 1) flush_batch();
       }
       mode_.store(static_cast<int>(e.mode));
-      // A command's second answer, once applied: at the tick that applied it.
-      const bool applied = e.kind == LoopEvent::kCommandApplied;
-      publish_status(applied ? e.seq : -1, true, "", applied ? e.tick : -1);
+      if (e.kind == LoopEvent::kCommandApplied) {  // a command's second answer: the tick that applied it
+        publish_status(e.seq, true, "", e.tick, true);
+      } else if (e.kind == LoopEvent::kCommandFailed) {
+        counters_.not_applied.fetch_add(1);
+        publish_status(e.seq, false, std::string("not applied: ") + e.reason, e.tick);
+      } else {
+        publish_status(-1, true, "");
+      }
     }
     if (lcm_ && std::chrono::steady_clock::now() >= next_heartbeat) {
       next_heartbeat += std::chrono::seconds(1);

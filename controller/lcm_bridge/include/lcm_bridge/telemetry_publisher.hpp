@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -39,10 +40,10 @@ class TelemetryPublisher {
   /// own loss counters (events and samples dropped).
   void publish_final(const LoopResult& result);
   /// Publishes a status message now (command answers; any thread). `tick`:
-  /// the status's tick, or -1 for the last tick this thread has seen.
-  void publish_status(std::int64_t command_seq, bool accepted, const std::string& reason, std::int64_t tick = -1);
-  /// The last tick this thread has seen (a sample or an event), any thread.
-  std::int64_t last_tick() const noexcept { return last_tick_.load(); }
+  /// the status's tick (none: the last tick this thread has seen);
+  /// `applied`: the answer that a command was applied (at `tick`).
+  void publish_status(std::int64_t command_seq, bool accepted, const std::string& reason,
+                      std::optional<std::int64_t> tick = std::nullopt, bool applied = false);
 
  private:
   void run();
