@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Sends one command to a running rrr_control over LCM (command_t on the
-command channel), waits for its answer on the status channel (the status_t
-whose command_seq is this command's seq) and prints it.
+command channel), waits for its answers on the status channel (the status_t
+messages whose command_seq is this command's seq) and prints them: the
+acceptance or refusal on arrival, then, for an accepted trajectory, hold or
+stop, its application ("applied at tick N", or "NOT APPLIED: reason").
 
   send_command.py trajectory --q Q1 Q2 Q3 --duration D [--q ... --duration ...]
   send_command.py hold | stop | estop
@@ -20,8 +22,9 @@ The URL is --lcm-url, else LCM_DEFAULT_URL (as rrr_control's); without either
 the tool refuses, since rrr_control has LCM off then. On a shared host run it
 inside the same namespace as rrr_control (tools/netns_run.sh).
 
-Exit code: 0 accepted (status: a status message came), 1 refused (the loop's
-reason is printed), 3 no answer within --timeout, 2 bad arguments."""
+Exit code: 0 accepted (status: a status message came), 1 refused or not
+applied (the loop's reason is printed), 3 no answer within --timeout (to the
+command, or to its application), 2 bad arguments."""
 import argparse
 import os
 import sys
@@ -60,8 +63,12 @@ def build_command(rrr_msgs, kind, seq, q=(), durations=()):
 
 
 def describe(s):
-    """One human-readable line for a status_t answering a command."""
+    """One human-readable line for a status_t answering a command: its
+    acceptance (at the loop's last finished tick), its application (at the
+    tick that applied it), or a refusal with the loop's reason."""
     mode = common.mode_name(s)
+    if s.command_applied:
+        return f"command {s.command_seq}: applied at tick {s.tick} (mode {mode})"
     head = f"command {s.command_seq}: " + ("accepted" if s.command_accepted else f"REFUSED: {s.reason}")
     tail = f" (loop at tick {s.tick}, mode {mode}"
     if s.fault:
@@ -77,31 +84,45 @@ def describe_status(s):
             f"{s.malformed_messages} malformed, {s.commands_not_applied} not applied")
 
 
-def send(lc, rrr_msgs, command, command_channel, status_channel, timeout_s):
-    """Publishes command and returns the status_t answering it (or None after
-    timeout_s). Subscribed before publishing, so the answer cannot be missed.
-    command None: publishes nothing and returns the next status_t."""
-    answer = []
+def send(lc, rrr_msgs, command, command_channel, status_channel, timeout_s, wait_applied=False):
+    """Publishes command and returns the status_t answering it on arrival (or
+    None after timeout_s), and with wait_applied the one answering its
+    application (or None after timeout_s): (arrival, application). The two
+    may come in either order. Subscribed before publishing, so no answer can
+    be missed. command None: publishes nothing; (the next status_t, None)."""
+    first, applied = [], []
 
     def on_status(_channel, data):
         try:
             s = rrr_msgs.status_t.decode(data)
         except Exception:  # not a status_t: not our answer
             return
-        if not answer and (command is None or s.command_seq == command.seq):
-            answer.append(s)
+        if command is None:
+            if not first:
+                first.append(s)
+        elif s.command_seq == command.seq:
+            # The application answer: applied, or refused after an acceptance ("not applied: ...").
+            if s.command_applied or (first and first[0].command_accepted and not s.command_accepted):
+                applied.append(s)
+            elif not first:
+                first.append(s)
+
+    def done():
+        if not first:
+            return False
+        return not (wait_applied and first[0].command_accepted) or bool(applied)
 
     sub = lc.subscribe(status_channel, on_status)
     try:
         if command is not None:
             lc.publish(command_channel, command.encode())
         deadline = time.monotonic() + timeout_s
-        while not answer:
+        while not done():
             left = deadline - time.monotonic()
             if left <= 0:
-                return None
+                break
             lc.handle_timeout(max(1, int(left * 1000)))
-        return answer[0]
+        return (first[0] if first else None), (applied[0] if applied else None)
     finally:
         lc.unsubscribe(sub)
 
@@ -159,7 +180,7 @@ def main(argv=None):
     rrr_msgs = common.import_types(a.types_path)
     lc = lcm.LCM(url)
     if a.kind == "status":
-        s = send(lc, rrr_msgs, None, a.command_channel, a.status_channel, a.timeout)
+        s, _ = send(lc, rrr_msgs, None, a.command_channel, a.status_channel, a.timeout)
         if s is None:
             print(f"NO ANSWER: no status message on {a.status_channel} within {a.timeout:g} s "
                   "(is rrr_control running, with LCM on, on this URL?)", file=sys.stderr)
@@ -172,13 +193,27 @@ def main(argv=None):
     command = build_command(rrr_msgs, a.kind, seq, q, d)
     print(f"sending {a.kind} (seq {seq}) on {a.command_channel}"
           + (f": {len(q)} waypoint(s), q {q} rad, durations {d} s" if q else ""))
-    s = send(lc, rrr_msgs, command, a.command_channel, a.status_channel, a.timeout)
+    # An emergency stop is answered once (the loop's mode then says it took effect).
+    s, applied = send(lc, rrr_msgs, command, a.command_channel, a.status_channel, a.timeout,
+                      wait_applied=a.kind != "estop")
     if s is None:
         print(f"NO ANSWER: no status for command {seq} on {a.status_channel} within {a.timeout:g} s "
               "(is rrr_control running, with LCM on, on this URL?)", file=sys.stderr)
         return EXIT_NO_ANSWER
     print(describe(s))
-    return EXIT_ACCEPTED if s.command_accepted else EXIT_REFUSED
+    if not s.command_accepted:
+        return EXIT_REFUSED
+    if a.kind == "estop":
+        return EXIT_ACCEPTED
+    if applied is None:
+        print(f"NO ANSWER: command {seq} was accepted, but no answer to its application came within "
+              f"{a.timeout:g} s", file=sys.stderr)
+        return EXIT_NO_ANSWER
+    if not applied.command_accepted:
+        print(f"command {seq}: NOT APPLIED: {applied.reason} (loop at tick {applied.tick})")
+        return EXIT_REFUSED
+    print(describe(applied))
+    return EXIT_ACCEPTED
 
 
 if __name__ == "__main__":
