@@ -78,10 +78,15 @@ import csv, json, re, sys
 out = sys.argv[1]
 def fail(msg):
     sys.exit(f"check failed: {msg}")
-def tick_of(name):  # the tick the loop had done when it answered (printed by the tool)
-    m = re.search(r"accepted \(loop at tick (\d+)", open(f"{out}/{name}.out").read())
+def tick_of(name):  # the last tick the loop had finished when it accepted the command (printed by the tool)
+    m = re.search(r"accepted \(loop at tick (-?\d+)", open(f"{out}/{name}.out").read())
     if not m:
         fail(f"{name}: no 'accepted (loop at tick N' in the tool's output")
+    return int(m.group(1))
+def applied_tick_of(name):  # the tick that applied it (the tool's second line)
+    m = re.search(r"applied at tick (\d+)", open(f"{out}/{name}.out").read())
+    if not m:
+        fail(f"{name}: no 'applied at tick N' in the tool's output")
     return int(m.group(1))
 def trace(path):
     with open(path) as f:
@@ -101,37 +106,43 @@ if (c["accepted"], c["applied"], c["rejected"], c["malformed"]) != (4, 4, 2, 0):
     fail(f"run 1 commands {c}, expected 4 accepted and applied, 2 refused, 0 malformed")
 by_tick, rows = trace(f"{out}/run1_trace.csv")
 t1, t2, th, ts = (tick_of(n) for n in ("traj1", "traj2", "hold", "stop"))
+a1, a2, ah, a_s = (applied_tick_of(n) for n in ("traj1", "traj2", "hold", "stop"))
 if not t1 < t2 < th < ts <= s1["ticks"]:
     fail(f"answers out of order: ticks {t1}, {t2}, {th}, {ts}")
-# traj1 is applied at the tick after its answer and lasts 1.0 s = 1000 ticks;
-# by traj2 (sent 1.5 s later) the desired position is its last waypoint and the arm is there.
+# Each is applied after the tick its acceptance names (status_t.tick: the last
+# one finished before the command was queued), within 100 ticks (0.1 s; 1 to
+# 3 measured, the margin for a loaded machine).
+for name, t, a in (("traj1", t1, a1), ("traj2", t2, a2), ("hold", th, ah), ("stop", ts, a_s)):
+    if not t < a <= t + 100:
+        fail(f"{name}: accepted at tick {t}, applied at tick {a}: expected within (t, t + 100]")
+# traj1 lasts 1.0 s = 1000 ticks from its application; by traj2 (sent 1.5 s
+# later) the desired position is its last waypoint and the arm is there.
 goal1 = [-0.4, 0.6, -1.0]
 r = by_tick[t2]
 if max(abs(a - b) for a, b in zip(qdes(r), goal1)) > 1e-12 or max(abs(a - b) for a, b in zip(q(r), goal1)) > 1e-2:
     fail(f"tick {t2}: q_des {qdes(r)}, q {q(r)}; expected the first trajectory's goal {goal1}")
 # It went through the first waypoint: within 0.05 rad of (0.1, 0.2, 0.3) somewhere in between.
-near = min(max(abs(a - b) for a, b in zip(qdes(by_tick[k]), [0.1, 0.2, 0.3])) for k in range(t1, t2))
+near = min(max(abs(a - b) for a, b in zip(qdes(by_tick[k]), [0.1, 0.2, 0.3])) for k in range(a1, a2))
 if near > 0.05:
     fail(f"the desired path never came within 0.05 rad of the first waypoint (closest {near:.3f} rad)")
-# HOLD: q_des freezes at one tick and stays there to the end, mid-way from
-# goal1 to traj2's goal. The tool prints the first answer to come
-# (status_t.tick): the acceptance, whose tick is the last one before the loop
-# could see the command, or, on a loaded machine, the application, whose tick
-# is the one that applied it (seen: 2 in 45 runs under a parallel build or
-# two busy loops). So the freeze is at or after it, within 100 ticks (0.1 s;
-# the lag measured is 3 ticks, the margin is for a loaded machine).
+# HOLD: q_des freezes at the tick that applied it (it holds the measured q
+# of that tick) and stays there to the end, mid-way from goal1 to traj2's
+# goal. (Before status_t.command_applied told the two answers apart, the
+# tool printed whichever came first, and the freeze once fell on the tick it
+# printed: 2 in 45 runs under a parallel build or two busy loops.)
 goal2 = [0.6, -0.4, 1.0]
 held = qdes(by_tick[ts])
 k = ts
 while k - 1 in by_tick and qdes(by_tick[k - 1]) == held:
     k -= 1
-if not th <= k <= th + 100:
-    fail(f"q_des froze at tick {k}, HOLD answered at tick {th}: expected within [th, th + 100]")
+if k != ah:
+    fail(f"q_des froze at tick {k}, HOLD applied at tick {ah} (accepted at {th}): expected at the applied tick")
 for i in range(3):
     lo, hi = sorted((goal1[i], goal2[i]))
     if not lo + 0.01 < held[i] < hi - 0.01:
         fail(f"held q{i + 1}_des {held[i]:.4f} is not strictly between {goal1[i]} and {goal2[i]}: HOLD did not cut traj2")
-print(f"run 1: answered at ticks {t1} (traj), {t2} (traj), {th} (hold), {ts} (stop); goal reached, "
+print(f"run 1: accepted at ticks {t1} (traj), {t2} (traj), {th} (hold), {ts} (stop), applied at {a1}, {a2}, {ah}, "
+      f"{a_s}; goal reached, "
       f"q_des frozen from tick {k} at {[round(x, 4) for x in held]} rad; {c}")
 
 s2 = json.load(open(f"{out}/run2_summary.json"))
