@@ -162,24 +162,36 @@ TEST_CASE("commands over LCM: applied, rejected with reasons, emergency stop", "
   }
   REQUIRE(answer(1) != nullptr);
   CHECK(answer(1)->command_accepted);
-  // The trajectory is answered twice: on acceptance, at a tick before the
-  // loop could see it; once applied, at the tick that applied it, where the
-  // new trajectory starts from the measured q (ideal sensors: q_des = q
-  // exactly there, and not the tick before, still on the old trajectory).
-  std::vector<std::int64_t> answer_ticks;
-  for (const auto& st : col.statuses)
-    if (st.command_seq == 1 && st.command_accepted) answer_ticks.push_back(st.tick);
-  REQUIRE(answer_ticks.size() == 2);
-  const std::int64_t accepted_at = std::min(answer_ticks[0], answer_ticks[1]);
-  const std::int64_t applied_at = std::max(answer_ticks[0], answer_ticks[1]);
-  CHECK(accepted_at < applied_at);
-  REQUIRE(applied_at >= 1);
-  REQUIRE(applied_at < static_cast<std::int64_t>(col.states.size()));
-  const auto& at = col.states[static_cast<std::size_t>(applied_at)];
-  const auto& before = col.states[static_cast<std::size_t>(applied_at - 1)];
-  REQUIRE(at.tick == applied_at);
-  CHECK(at.q_des == at.q);
-  CHECK(before.q_des != before.q);
+  // The trajectory is answered twice: on acceptance, with the last tick the
+  // loop had finished before it was queued; once applied (command_applied),
+  // at the tick that applied it, where the new trajectory starts from the
+  // measured q (ideal sensors: q_des = q exactly there, and not the tick
+  // before, still on the old trajectory). The other commands once each.
+  std::vector<const rrr_msgs::status_t*> accepted, applied;
+  for (const auto& st : col.statuses) {
+    if (st.command_seq != 1) {
+      if (st.command_seq >= 2) CHECK_FALSE(st.command_applied);
+      continue;
+    }
+    (st.command_applied ? applied : accepted).push_back(&st);
+  }
+  REQUIRE(accepted.size() == 1);
+  REQUIRE(applied.size() == 1);
+  CHECK(accepted[0]->command_accepted);
+  CHECK(applied[0]->command_accepted);
+  const std::int64_t applied_at = applied[0]->tick;
+  CHECK(accepted[0]->tick < applied_at);
+  auto state_at = [&](std::int64_t tick) -> const rrr_msgs::arm_state_t* {
+    for (const auto& st : col.states)
+      if (st.tick == tick) return &st;
+    return nullptr;
+  };
+  const auto* at = state_at(applied_at);
+  const auto* before = state_at(applied_at - 1);
+  REQUIRE(at != nullptr);
+  REQUIRE(before != nullptr);
+  CHECK(at->q_des == at->q);
+  CHECK(before->q_des != before->q);
   REQUIRE(answer(6) != nullptr);
   CHECK(answer(6)->command_accepted);
   CHECK(static_cast<int>(col.statuses.back().mode) == int{rrr_msgs::status_t::EMERGENCY_STOPPED});
