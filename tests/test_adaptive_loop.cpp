@@ -194,3 +194,42 @@ TEST_CASE("the adaptive keys from JSON reach the law: lambda, damping and one ga
   CHECK(r.adaptive.gamma.empty());
   CHECK(r.adaptive.lambda == JointVector::Constant(3, 20.0));  // the default
 }
+
+TEST_CASE("started off the surface, the telemetry's s is the adaptive law's e' + Lambda e of the arm's own motion",
+          "[control][adaptive][telemetry]") {
+  // The 20 % mass error run's first second, started with joint rates the
+  // reference (at rest) does not have: s(0) = qd(0).
+  LoopConfig c = adaptive(mismatched_rrr());
+  c.duration_s = 1.0;
+  c.initial.qd = Eigen::Vector3d(0.4, -0.4, 0.4);
+  const int n = c.dof();
+  LoopResult r;
+  const std::vector<TickSample> samples = run(c, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  REQUIRE(samples.size() > 10);
+  const double dt = c.period_s();
+  // s from the true motion alone (ideal sensors): the central difference of
+  // e = q_true - q_d plus Lambda e, not the rates the loop used.
+  double diff_max = 0.0, s_max = 0.0, s_end = 0.0;
+  for (std::size_t k = 1; k + 1 < samples.size(); ++k) {
+    const TickSample &a = samples[k - 1], &t = samples[k], &b = samples[k + 1];
+    REQUIRE(t.sliding_joints == n);
+    for (int i = 0; i < n; ++i) {
+      const double e = t.q_true[i] - t.q_d[i];
+      const double ed = ((b.q_true[i] - b.q_d[i]) - (a.q_true[i] - a.q_d[i])) / (2 * dt);
+      diff_max = std::max(diff_max, std::abs(t.sliding[i] - (ed + c.adaptive.lambda[i] * e)));
+      s_max = std::max(s_max, std::abs(t.sliding[i]));
+      if (k + 2 == samples.size()) s_end = std::max(s_end, std::abs(t.sliding[i]));
+    }
+  }
+  for (int i = 0; i < n; ++i) CHECK(std::abs(samples[0].sliding[i] - c.initial.qd[i]) < 1e-12);  // s(0) = qd(0)
+  WARN("adaptive: max |s - (e' + Lambda e)| " << diff_max << " rad/s of max |s| " << s_max << " rad/s; |s| at 1 s "
+                                              << s_end << " rad/s");
+  // Measured: 1.7e-3 rad/s of 0.51 rad/s; bound 1e-2 rad/s (5.8x). Without
+  // the loop's Lambda for the adaptive law, sliding_joints is 0 (tried).
+  CHECK(s_max > 0.3);
+  CHECK(diff_max < 1e-2);
+  // s decays under K_D s (the Lyapunov function 1/2 s^T M s + the
+  // parameter term is non-increasing): measured 3.5e-4 rad/s at 1 s; bound 2e-3 (5.7x).
+  CHECK(s_end < 2e-3);
+}
