@@ -14,6 +14,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import lcmlog_to_csv
+import lcmlog_to_mcap
 from rrr_tools import common, lcm_json
 
 rrr_msgs = common.import_types()
@@ -300,11 +301,12 @@ def test_the_foxglove_scene_is_the_messages_frame_origins(rrr_run, puma_run):
 
 
 def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log_csv_and_plots(tmp_path, figures):
-    """The PUMA under sliding mode with smooth friction its model lacks and
-    the observer's estimate fed forward, logged through LCM's file provider:
-    the CSV carries s, r and the true unmodelled torque, r follows that truth
-    (the publisher's own derivation), s stays in the boundary layer, and
-    plot_run draws both."""
+    """The PUMA under sliding mode with smooth friction in the plant, a
+    friction feed-forward 20 % low (scale 0.8: what the model lacks is 0.2 f,
+    part of the truth through f^) and the observer's estimate fed forward,
+    logged through LCM's file provider: the CSV carries s, r and the true
+    unmodelled torque, r follows that truth (the publisher's own derivation),
+    s is the law's and stays in the boundary layer, and plot_run draws both."""
     import csv
     plot_run, kept = figures
     cfg = common.read_jsonc(os.path.join(CONFIG_DIR, "puma560.json"))
@@ -314,7 +316,7 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
         ctl.pop(key)
     ctl.update({"type": "sliding_mode", "lambda": [20.0] * 6, "k": [12.0, 15.0, 6.0, 1.0, 3.0, 0.5],
                 "phi": [0.0056, 0.0045, 0.0103, 0.0098, 0.033, 0.0049], "observer": {"gain": [500.0] * 6},
-                "disturbance_feedforward": True})
+                "disturbance_feedforward": True, "friction_compensation": {"scale": 0.8}})
     path = tmp_path / "puma_sliding_observer.json"
     path.write_text(json.dumps(cfg))
     log, summary = logged_run(tmp_path, str(path), 1.5, "--offline")  # offline: no sample dropped
@@ -326,11 +328,12 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
     miss = sum((float(r[f"disturbance{i}_nm"]) - float(r[f"disturbance_true{i}_nm"])) ** 2
                for r in rows[1:] for i in range(1, 7))
     truth = sum(float(r[f"disturbance_true{i}_nm"]) ** 2 for r in rows[1:] for i in range(1, 7))
-    # The truth is the plant's friction (RMS 12.9 N m over the joints) less
-    # nothing, r lagging it by 1 / K_O = 2 ms. Measured: RMS(r - true) /
-    # RMS(true) = 5.6e-3; bound 0.05 (9x). A truth the publisher leaves unset
-    # (no observer model) is 0, an r of the wrong sign gives 2.
-    assert truth / (len(rows) * 6) > 1.0
+    # The truth is the friction f^ misses, -(f - f^) = -0.2 f, r lagging it
+    # by 1 / K_O = 2 ms. Measured: RMS(true) 2.58 N m, RMS(r - true) /
+    # RMS(true) = 8.3e-3; bound 0.05 (6x). A truth the publisher leaves unset
+    # (no observer model) is 0; one without f^ is -f, ratio 0.8 (tried); r of the wrong sign 2.
+    truth_rms = math.sqrt(truth / (len(rows) * 6))
+    assert truth_rms > 1.0
     assert math.sqrt(miss / truth) < 0.05
     d = plot_run.read_log(log, rrr_msgs)
     assert d["sliding"].shape == d["disturbance"].shape == d["disturbance_true"].shape == (1500, 6)
@@ -338,12 +341,31 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
     phi = ctl["phi"]
     late = [r for r in rows if float(r["t_s"]) >= 0.5]
     ratio = max(abs(float(r[f"sliding{i + 1}_rad_s"])) / phi[i] for r in late for i in range(6))
-    # Measured 1.3e-3 (without the feed-forward the friction, up to 30 N m
-    # against k = 12, drives s to 965 phi); bound 1, the layer itself.
-    assert ratio < 1.0
+    # s as the law defines it from the CSV's own columns, with its Lambda of
+    # 20 1/s (to rounding): a wrong Lambda or sign shows here.
+    worst = max(abs(float(r[f"sliding{i}_rad_s"]) - ((float(r[f"qd{i}_rad_s"]) - float(r[f"qd_des{i}_rad_s"]))
+                                                     + 20.0 * (float(r[f"q{i}_rad"]) - float(r[f"q_des{i}_rad"]))))
+                for r in rows for i in range(1, 7))
+    s_max = max(abs(float(r[f"sliding{i}_rad_s"])) for r in rows for i in range(1, 7))
+    assert worst < 1e-12
+    assert s_max > 1e-6  # measured 3.2e-5 rad/s (the run starts on the reference at rest)
+    # Measured: max |s| / phi from 0.5 s on 5.9e-4 (without the feed-forward
+    # the friction, up to 30 N m against k = 12, drives s to 965 phi); bound 3e-3 (5x).
+    assert ratio < 3e-3
     s = plot_run.settings(summary, d["joints"])
     plot_run.plot_sliding(d, str(tmp_path), "png", s["summary"])
     plot_run.plot_disturbance(d, str(tmp_path), "png")
     assert {"sliding", "disturbance"} <= set(kept)
+    # MCAP (what Foxglove and PlotJuggler read): the same fields, schema and values.
+    from mcap.reader import make_reader
+    lcmlog_to_mcap.convert(log, str(tmp_path / "run.mcap"), rrr_msgs)
+    with open(tmp_path / "run.mcap", "rb") as f:
+        states = [(sc, json.loads(m.data)) for sc, ch, m in make_reader(f).iter_messages() if ch.topic == "RRR_STATE"]
+    assert len(states) == 1500
+    schema = json.loads(states[0][0].data)
+    assert {"sliding", "disturbance", "disturbance_true"} <= set(schema["properties"])
+    last = states[-1][1]
+    assert last["num_disturbance"] == 6
+    assert last["disturbance_true"] == [float(rows[-1][f"disturbance_true{i}_nm"]) for i in range(1, 7)]
     bands = [p for p in kept["sliding"].axes[0].patches]  # the layer |s| <= phi, drawn from the summary
     assert len(bands) == 1
