@@ -203,7 +203,9 @@ def plot_sliding(d, out, fmt, summary=None):
 
 def plot_disturbance(d, out, fmt):
     """The observer's r over the true torque it estimates, per joint, and
-    r - true: a first-order lag of bandwidth K_O behind the truth."""
+    r - true: a first-order lag of bandwidth K_O behind the truth, plus a
+    one-tick skew (the truth under the torque from t_k, r from the torque up
+    to t_k: a torque step shows as (M - M^) times its step in qdd)."""
     fig, axes = joint_axes(d["joints"])
     for i, ax in enumerate(axes):
         ax.plot(d["t"], d["disturbance_true"][:, i], color="0.4", lw=1.6, label="true (plant)")
