@@ -46,6 +46,7 @@
 #include <memory>
 
 #include "controller/controller.hpp"
+#include "controller/sliding_surface.hpp"
 #include "core/arm_model.hpp"
 
 namespace rrr {
@@ -79,12 +80,9 @@ class AdaptiveController final : public Controller {
   /// (rad, rad/s). Output: tau, N m per joint, before saturation. Advances
   /// theta^ by one tick.
   JointVector compute(const DesiredState& d, const PlantState& x) noexcept override {
-    const JointVector e = x.q - d.q;
-    const JointVector ed = x.qd - d.qd;
-    s_ = ed + gains_.lambda.cwiseProduct(e);
-    const JointVector v_r = d.qd - gains_.lambda.cwiseProduct(e);
-    const JointVector a_r = d.qdd - gains_.lambda.cwiseProduct(ed);
-    model_->regressor(x.q, x.qd, v_r, a_r, Y_);
+    const SlidingSurface r = SlidingSurface::at(gains_.lambda, d, x);
+    s_ = r.s;
+    model_->regressor(x.q, x.qd, r.v_r, r.a_r, Y_);
     JointVector tau = Y_ * theta_;
     tau -= gains_.damping.cwiseProduct(s_);
     // theta^' = -Gamma Y^T s, one Euler step of dt.

@@ -27,6 +27,7 @@
 #include <memory>
 
 #include "controller/controller.hpp"
+#include "controller/sliding_surface.hpp"
 #include "core/arm_model.hpp"
 
 namespace rrr {
@@ -63,22 +64,18 @@ class SlidingModeController final : public Controller {
   /// Input: the desired point (rad, rad/s, rad/s^2) and the measured state
   /// (rad, rad/s). Output: tau, N m per joint, before saturation.
   JointVector compute(const DesiredState& d, const PlantState& x) noexcept override {
-    const JointVector e = x.q - d.q;
-    const JointVector ed = x.qd - d.qd;
-    const JointVector s = ed + gains_.lambda.cwiseProduct(e);
-    const JointVector v_r = d.qd - gains_.lambda.cwiseProduct(e);
-    const JointVector a_r = d.qdd - gains_.lambda.cwiseProduct(ed);
-    JointVector tau = model_->mass_matrix(x.q) * a_r;
-    tau.noalias() += model_->coriolis_matrix(x.q, x.qd) * v_r;
-    tau += model_->gravity_terms(x.q) + model_->friction_terms(v_r);
-    for (int i = 0; i < tau.size(); ++i) tau[i] -= gains_.k[i] * sliding_saturation(s[i], gains_.phi[i]);
+    const SlidingSurface r = SlidingSurface::at(gains_.lambda, d, x);
+    JointVector tau = model_->mass_matrix(x.q) * r.a_r;
+    tau.noalias() += model_->coriolis_matrix(x.q, x.qd) * r.v_r;
+    tau += model_->gravity_terms(x.q) + model_->friction_terms(r.v_r);
+    for (int i = 0; i < tau.size(); ++i) tau[i] -= gains_.k[i] * sliding_saturation(r.s[i], gains_.phi[i]);
     return tau;
   }
   const char* name() const noexcept override { return "sliding_mode"; }
 
   /// s = (qd - qd_d) + Lambda (q - q_d), rad/s: the sliding variable.
   JointVector sliding_variable(const DesiredState& d, const PlantState& x) const noexcept {
-    return (x.qd - d.qd) + gains_.lambda.cwiseProduct(x.q - d.q);
+    return SlidingSurface::at(gains_.lambda, d, x).s;
   }
 
   const ArmModel& model() const noexcept { return *model_; }

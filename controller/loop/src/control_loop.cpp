@@ -15,6 +15,7 @@
 #include "controller/pd_gravity.hpp"
 #include "controller/adaptive.hpp"
 #include "controller/sliding_mode.hpp"
+#include "controller/sliding_surface.hpp"
 
 namespace rrr {
 namespace {
@@ -103,14 +104,12 @@ void fill_motion(TickSample& s, int n, std::int64_t k, double t, std::int64_t ut
   copy_joints(s.error, e);
 }
 
-// The law's s = (qd - qd_d) + Lambda (q - q_d) at the measured state (the
-// one the law saw), and the observer's r; each marked absent with a count 0.
+// The law's s (SlidingSurface) at the measured state (the one the law saw),
+// and the observer's r; each marked absent with a count 0.
 void fill_estimates(TickSample& s, int n, const JointVector& lambda, const PlantState& measured,
                     const DesiredState& d, const MomentumObserver* observer) noexcept {
   s.sliding_joints = lambda.size() == n ? n : 0;
-  for (int i = 0; i < s.sliding_joints; ++i) {
-    s.sliding[i] = (measured.qd[i] - d.qd[i]) + lambda[i] * (measured.q[i] - d.q[i]);
-  }
+  if (s.sliding_joints) copy_joints(s.sliding, SlidingSurface::at(lambda, d, measured).s);
   s.observer_joints = observer ? n : 0;
   for (int i = 0; i < n; ++i) s.disturbance[i] = observer ? observer->residual()[i] : 0.0;
 }
