@@ -14,8 +14,7 @@ TickDerivation::TickDerivation(const ArmModel& plant_model, const PlantOptions& 
 
 void TickDerivation::set_observer_model(const ArmModel& controller_model, const JointFriction* friction) {
   observer_model_ = controller_model.clone();
-  observer_friction_ = friction != nullptr;
-  if (friction) observer_friction_model_ = *friction;
+  if (friction) observer_friction_ = *friction;
 }
 
 void TickDerivation::fill(TickSample& s) noexcept {
@@ -34,7 +33,7 @@ void TickDerivation::fill(TickSample& s) noexcept {
     JointVector ext = finite ? observer_model_->inverse_dynamics(x.q, x.qd, qdd)
                              : JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN());
     for (int i = 0; i < n; ++i) {
-      if (observer_friction_) ext[i] += observer_friction_model_.smooth_torque(i, x.qd[i]);
+      if (observer_friction_) ext[i] += observer_friction_->smooth_torque(i, x.qd[i]);
       s.disturbance_true[i] = ext[i] - s.tau[i];
     }
   }

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "core/joint_friction.hpp"
 #include "core/joint_vector.hpp"
@@ -97,9 +98,8 @@ class TickDerivation {
 
  private:
   PlantAccelerations acc_;
-  std::unique_ptr<ArmModel> observer_model_;  // null: no disturbance_true
-  bool observer_friction_ = false;
-  JointFriction observer_friction_model_;
+  std::unique_ptr<ArmModel> observer_model_;       // null: no disturbance_true
+  std::optional<JointFriction> observer_friction_;  // f^, when the observer's model has one
 };
 
 }  // namespace rrr
