@@ -6,6 +6,7 @@ import math
 import os
 import subprocess
 import sys
+import warnings
 
 import jsonschema
 import numpy as np
@@ -333,6 +334,8 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
     # RMS(true) = 8.3e-3; bound 0.05 (6x). A truth the publisher leaves unset
     # (no observer model) is 0; one without f^ is -f, ratio 0.8 (tried); r of the wrong sign 2.
     truth_rms = math.sqrt(truth / (len(rows) * 6))
+    warnings.warn(f"truth RMS {truth_rms:.3g} N m, RMS(r - true) / RMS(true) {math.sqrt(miss / truth):.3g}",
+                  stacklevel=1)  # the figures, in pytest's summary (ctest -V)
     assert truth_rms > 1.0
     assert math.sqrt(miss / truth) < 0.05
     d = plot_run.read_log(log, rrr_msgs)
@@ -347,6 +350,8 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
                                                      + 20.0 * (float(r[f"q{i}_rad"]) - float(r[f"q_des{i}_rad"]))))
                 for r in rows for i in range(1, 7))
     s_max = max(abs(float(r[f"sliding{i}_rad_s"])) for r in rows for i in range(1, 7))
+    warnings.warn(f"s: max |s - definition| {worst:.3g}, max |s| {s_max:.3g} rad/s, "
+                  f"max |s| / phi from 0.5 s {ratio:.3g}", stacklevel=1)
     assert worst < 1e-12
     assert s_max > 1e-6  # measured 3.2e-5 rad/s (the run starts on the reference at rest)
     # Measured: max |s| / phi from 0.5 s on 5.9e-4 (without the feed-forward
