@@ -16,6 +16,7 @@ function(rrr_add_test name label)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   # One label per binary: Catch2 2.13's discovery cannot pass a list of labels.
   catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${label}")
+  set_property(GLOBAL APPEND PROPERTY RRR_TEST_BINARIES_${label} ${name})  # per group, for tsan_tests below
 endfunction()
 
 rrr_add_test(test_rotation kinematics)
@@ -119,6 +120,25 @@ rrr_add_test(test_duration_histogram ring)
 target_link_libraries(test_duration_histogram PRIVATE rrr_loop)
 rrr_add_test(test_trace_writer lcm)
 target_link_libraries(test_trace_writer PRIVATE rrr_lcm_bridge)
+
+# The ThreadSanitizer run (run_sanitized.sh thread) runs these groups only, so
+# its tree builds only their binaries: target tsan_tests. The label list is
+# written for the script, so the groups built and the groups run are one list.
+set(RRR_TSAN_LABELS ring loop faults lcm memq)
+add_custom_target(tsan_tests)
+set(tsan_binaries)
+foreach(label ${RRR_TSAN_LABELS})
+  get_property(binaries GLOBAL PROPERTY RRR_TEST_BINARIES_${label})
+  if(NOT binaries)
+    message(FATAL_ERROR "tsan_tests: no test binary carries the label ${label}")
+  endif()
+  add_dependencies(tsan_tests ${binaries})
+  list(APPEND tsan_binaries ${binaries})
+endforeach()
+list(JOIN RRR_TSAN_LABELS "|" RRR_TSAN_LABEL_REGEX)
+list(JOIN tsan_binaries " " tsan_binaries)
+file(WRITE ${CMAKE_BINARY_DIR}/tsan_labels.txt "^(${RRR_TSAN_LABEL_REGEX})$\n")
+file(WRITE ${CMAKE_BINARY_DIR}/tsan_binaries.txt "${tsan_binaries}\n")
 
 if(RRR_NESTED)
   return()
