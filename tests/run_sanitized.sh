@@ -5,7 +5,8 @@
 #                        60 s load runs (label load: throughput, not memory; they
 #                        run in the normal build) and the Python tools (label
 #                        tools: nothing of ours is compiled there);
-#   thread            -> the threaded parts: ring, loop, LCM publisher and command server.
+#   thread            -> the threaded parts: ring, loop, LCM publisher and command server
+#                        (labels ring, loop, faults, lcm, memq: only their binaries are built).
 #   tests/run_sanitized.sh SOURCE_DIR BUILD_DIR SANITIZERS
 # -g1: line tables for the sanitizers' stack traces, without -g's variable
 # tracking (GCC gave up on it for the 7-joint mass matrix, "variable tracking
@@ -15,7 +16,10 @@ SRC="$1"; BUILD="$2"; SAN="$3"
 mkdir -p "$BUILD"
 cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRR_SANITIZE="$SAN" -DRRR_NESTED=ON \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" > "$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log"; exit 1; }
-cmake --build "$BUILD" -j2 > "$BUILD/build.log" 2>&1 || { tail -50 "$BUILD/build.log"; exit 1; }
+# thread: only the binaries of the groups it runs (tests/CMakeLists.txt, tsan_tests).
+targets=()
+if [ "$SAN" = "thread" ]; then targets=(--target tsan_tests); fi
+cmake --build "$BUILD" -j2 "${targets[@]}" > "$BUILD/build.log" 2>&1 || { tail -50 "$BUILD/build.log"; exit 1; }
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SRC/tests/tsan.supp"
@@ -23,7 +27,13 @@ if [ "$SAN" = "thread" ]; then
   # One test at a time: the real-time tests' timing (test_faults) is what
   # they check, and a TSan'd ring test spinning on both cores next to them
   # made their ticks late (tick 23 started 40.5 ms late, 3 runs in 17).
-  ctest --test-dir "$BUILD" -L "ring|loop|faults|lcm|memq" --output-on-failure -j1
+  # The groups are the ones tsan_tests built. A test binary left unbuilt
+  # would have no labels and silently drop out of -L: each must be there.
+  for b in $(cat "$BUILD/tsan_binaries.txt"); do
+    [ -x "$BUILD/tests/$b" ] || { echo "run_sanitized: $b was not built in $BUILD"; exit 1; }
+  done
+  echo "run_sanitized: $(wc -w < "$BUILD/tsan_binaries.txt") test binaries under ThreadSanitizer"
+  ctest --test-dir "$BUILD" -L "$(cat "$BUILD/tsan_labels.txt")" --output-on-failure -j1
 else
   # memq: under ASan, liblcm's in-process provider crashes inside its own
   # dispatch (reading a pointer whose value is the process id) before any of
