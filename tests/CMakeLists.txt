@@ -16,7 +16,13 @@ function(rrr_add_test name label)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   # One label per binary: Catch2 2.13's discovery cannot pass a list of labels.
   catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${label}")
-  set_property(GLOBAL APPEND PROPERTY RRR_TEST_BINARIES_${label} ${name})  # per group, for tsan_tests below
+  # Per group, for tsan_tests below, which reads the lists once: a test added
+  # after that would be left out of the ThreadSanitizer build unnoticed.
+  get_property(tsan_listed GLOBAL PROPERTY RRR_TSAN_TESTS_LISTED)
+  if(tsan_listed)
+    message(FATAL_ERROR "rrr_add_test(${name}): after tsan_tests read the groups; add it above that block")
+  endif()
+  set_property(GLOBAL APPEND PROPERTY RRR_TEST_BINARIES_${label} ${name})
 endfunction()
 
 rrr_add_test(test_rotation kinematics)
@@ -135,6 +141,7 @@ foreach(label ${RRR_TSAN_LABELS})
   add_dependencies(tsan_tests ${binaries})
   list(APPEND tsan_binaries ${binaries})
 endforeach()
+set_property(GLOBAL PROPERTY RRR_TSAN_TESTS_LISTED TRUE)
 list(JOIN RRR_TSAN_LABELS "|" RRR_TSAN_LABEL_REGEX)
 list(JOIN tsan_binaries " " tsan_binaries)
 file(WRITE ${CMAKE_BINARY_DIR}/tsan_labels.txt "^(${RRR_TSAN_LABEL_REGEX})$\n")
