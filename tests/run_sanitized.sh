@@ -27,13 +27,18 @@ if [ "$SAN" = "thread" ]; then
   # One test at a time: the real-time tests' timing (test_faults) is what
   # they check, and a TSan'd ring test spinning on both cores next to them
   # made their ticks late (tick 23 started 40.5 ms late, 3 runs in 17).
-  # The groups are the ones tsan_tests built. A test binary left unbuilt
-  # would have no labels and silently drop out of -L: each must be there.
-  for b in $(cat "$BUILD/tsan_binaries.txt"); do
-    [ -x "$BUILD/tests/$b" ] || { echo "run_sanitized: $b was not built in $BUILD"; exit 1; }
+  # The groups are the ones tsan_tests built. A binary whose test list was
+  # not discovered shows as an unlabelled <name>_NOT_BUILT entry and would
+  # silently drop out of -L: none of them may.
+  for f in tsan_labels.txt tsan_binaries.txt; do
+    [ -s "$BUILD/$f" ] || { echo "run_sanitized: $BUILD/$f missing (tests/CMakeLists.txt writes it)"; exit 1; }
   done
-  echo "run_sanitized: $(wc -w < "$BUILD/tsan_binaries.txt") test binaries under ThreadSanitizer"
-  ctest --test-dir "$BUILD" -L "$(cat "$BUILD/tsan_labels.txt")" --output-on-failure -j1
+  labels="$(cat "$BUILD/tsan_labels.txt")"
+  binaries="$(cat "$BUILD/tsan_binaries.txt")"
+  unbuilt="$(ctest --test-dir "$BUILD" -N | grep -oE "($(echo "$binaries" | tr ' ' '|'))_NOT_BUILT" || true)"
+  [ -z "$unbuilt" ] || { echo "run_sanitized: not built under ThreadSanitizer: $unbuilt"; exit 1; }
+  echo "run_sanitized: $(echo "$binaries" | wc -w) test binaries under ThreadSanitizer"
+  ctest --test-dir "$BUILD" -L "$labels" --output-on-failure -j1
 else
   # memq: under ASan, liblcm's in-process provider crashes inside its own
   # dispatch (reading a pointer whose value is the process id) before any of
