@@ -334,10 +334,11 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
     # RMS(true) = 8.3e-3; bound 0.05 (6x). A truth the publisher leaves unset
     # (no observer model) is 0; one without f^ is -f, ratio 0.8 (tried); r of the wrong sign 2.
     truth_rms = math.sqrt(truth / (len(rows) * 6))
-    warnings.warn(f"truth RMS {truth_rms:.3g} N m, RMS(r - true) / RMS(true) {math.sqrt(miss / truth):.3g}",
+    ratio = math.sqrt(miss / truth) if truth > 0 else math.inf  # an all-zero truth fails below, not here
+    warnings.warn(f"truth RMS {truth_rms:.3g} N m, RMS(r - true) / RMS(true) {ratio:.3g}",
                   stacklevel=1)  # the figures, in pytest's summary (ctest -V)
     assert truth_rms > 1.0
-    assert math.sqrt(miss / truth) < 0.05
+    assert ratio < 0.05
     d = plot_run.read_log(log, rrr_msgs)
     assert d["sliding"].shape == d["disturbance"].shape == d["disturbance_true"].shape == (1500, 6)
     # s on the CSV is the law's: inside the boundary layer phi on every joint once it has slid in.
