@@ -35,7 +35,7 @@ if [ "$SAN" = "thread" ]; then
   done
   labels="$(cat "$BUILD/tsan_labels.txt")"
   binaries="$(cat "$BUILD/tsan_binaries.txt")"
-  unbuilt="$(ctest --test-dir "$BUILD" -N | grep -oE "($(echo "$binaries" | tr ' ' '|'))_NOT_BUILT" || true)"
+  unbuilt="$(ctest --test-dir "$BUILD" -N | grep -oE "($(echo "$binaries" | tr ' ' '|'))_NOT_BUILT" | sort -u | tr '\n' ' ' || true)"
   [ -z "$unbuilt" ] || { echo "run_sanitized: not built under ThreadSanitizer: $unbuilt"; exit 1; }
   echo "run_sanitized: $(echo "$binaries" | wc -w) test binaries under ThreadSanitizer"
   ctest --test-dir "$BUILD" -L "$labels" --output-on-failure -j1
