@@ -334,17 +334,17 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
     # RMS(true) = 8.3e-3; bound 0.05 (6x). A truth the publisher leaves unset
     # (no observer model) is 0; one without f^ is -f, ratio 0.8 (tried); r of the wrong sign 2.
     truth_rms = math.sqrt(truth / (len(rows) * 6))
-    ratio = math.sqrt(miss / truth) if truth > 0 else math.inf  # an all-zero truth fails below, not here
-    warnings.warn(f"truth RMS {truth_rms:.3g} N m, RMS(r - true) / RMS(true) {ratio:.3g}",
+    miss_ratio = math.sqrt(miss / truth) if truth > 0 else math.inf  # an all-zero truth fails below, not here
+    warnings.warn(f"truth RMS {truth_rms:.3g} N m, RMS(r - true) / RMS(true) {miss_ratio:.3g}",
                   stacklevel=1)  # the figures, in pytest's summary (ctest -V)
     assert truth_rms > 1.0
-    assert ratio < 0.05
+    assert miss_ratio < 0.05
     d = plot_run.read_log(log, rrr_msgs)
     assert d["sliding"].shape == d["disturbance"].shape == d["disturbance_true"].shape == (1500, 6)
     # s on the CSV is the law's: inside the boundary layer phi on every joint once it has slid in.
     phi = ctl["phi"]
     late = [r for r in rows if float(r["t_s"]) >= 0.5]
-    ratio = max(abs(float(r[f"sliding{i + 1}_rad_s"])) / phi[i] for r in late for i in range(6))
+    s_phi_ratio = max(abs(float(r[f"sliding{i + 1}_rad_s"])) / phi[i] for r in late for i in range(6))
     # s as the law defines it from the CSV's own columns, with its Lambda of
     # 20 1/s (to rounding): a wrong Lambda or sign shows here.
     worst = max(abs(float(r[f"sliding{i}_rad_s"]) - ((float(r[f"qd{i}_rad_s"]) - float(r[f"qd_des{i}_rad_s"]))
@@ -352,12 +352,12 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
                 for r in rows for i in range(1, 7))
     s_max = max(abs(float(r[f"sliding{i}_rad_s"])) for r in rows for i in range(1, 7))
     warnings.warn(f"s: max |s - definition| {worst:.3g}, max |s| {s_max:.3g} rad/s, "
-                  f"max |s| / phi from 0.5 s {ratio:.3g}", stacklevel=1)
+                  f"max |s| / phi from 0.5 s {s_phi_ratio:.3g}", stacklevel=1)
     assert worst < 1e-12
     assert s_max > 1e-6  # measured 3.2e-5 rad/s (the run starts on the reference at rest)
     # Measured: max |s| / phi from 0.5 s on 5.9e-4 (without the feed-forward
     # the friction, up to 30 N m against k = 12, drives s to 965 phi); bound 3e-3 (5x).
-    assert ratio < 3e-3
+    assert s_phi_ratio < 3e-3
     s = plot_run.settings(summary, d["joints"])
     plot_run.plot_sliding(d, str(tmp_path), "png", s["summary"])
     plot_run.plot_disturbance(d, str(tmp_path), "png")
