@@ -6,6 +6,7 @@ add_library(rrr_core STATIC
   src/rrr_regressor.cpp
   src/rrr_dh_chain.cpp
   src/robot_description.cpp
+  src/parameter_projection.cpp
   src/plant.cpp
   src/cvode_plant.cpp
   src/plant_dynamics.cpp

@@ -28,7 +28,6 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <Eigen/Eigenvalues>
 
 #include "core/rigid_body/regressor.hpp"
 
@@ -57,22 +56,7 @@ inline PseudoInertia pseudo_inertia(const double* pi) noexcept {
 /// interior point, for a starting estimate that must not sit on the
 /// boundary. Returns true where pi changed. A non-finite pi is left as it is
 /// (not a projection: the torque it gives is the fault).
-inline bool project_link_parameters(double* pi, double floor, double margin = 0.0) noexcept {
-  const PseudoInertia J = pseudo_inertia(pi);
-  if (!J.allFinite()) return false;
-  // Inside with half the floor to spare: a J this function returned has
-  // eigenvalues at the floor up to rounding, and must test inside next time.
-  const Eigen::LLT<PseudoInertia> inside(J - 0.5 * floor * PseudoInertia::Identity());
-  if (inside.info() == Eigen::Success) return false;
-  const Eigen::SelfAdjointEigenSolver<PseudoInertia> eig(J);
-  if (eig.info() != Eigen::Success) return false;
-  const double least = std::max(floor, margin * eig.eigenvalues().maxCoeff());
-  const PseudoInertia P =
-      eig.eigenvectors() * eig.eigenvalues().cwiseMax(least).asDiagonal() * eig.eigenvectors().transpose();
-  const Matrix3 Sigma = 0.5 * (P.topLeftCorner<3, 3>() + P.topLeftCorner<3, 3>().transpose());
-  write_link_parameters(P(3, 3), P.topRightCorner<3, 1>(), Sigma.trace() * Matrix3::Identity() - Sigma, pi);
-  return true;
-}
+bool project_link_parameters(double* pi, double floor, double margin = 0.0) noexcept;
 
 /// The eigenvalue floor of J that the chain models use, kg m^2 (and kg m,
 /// kg: J mixes them): small against any link a robot has (a 1 g, 1 mm
