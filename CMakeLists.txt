@@ -25,6 +25,19 @@ option(RRR_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(RRR_FUZZ "Build the libFuzzer targets only (clang)" OFF)
 option(RRR_NESTED "A sanitizer build run from the main suite: no nested sanitizer, fuzz or netns entries" OFF)
 set(RRR_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+option(RRR_CCACHE "Compile through ccache when it is installed (tools/install_deps.sh installs it)" ON)
+# The suite builds the project four times with four sets of flags (main,
+# AddressSanitizer, ThreadSanitizer, fuzzing); with ccache, the next build of
+# the same sources (a fresh clone, the next CI run) reuses each unchanged
+# compile from ~/.cache/ccache. A launcher given on the command line wins.
+if(RRR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(RRR_CCACHE_PROGRAM ccache)
+  if(RRR_CCACHE_PROGRAM)
+    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
+    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM}")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(RRR_WERROR)

@@ -2,7 +2,7 @@
 # Installs what is missing for building, testing and running the project on
 # Debian 12 (as root, or with sudo). Idempotent and quiet when all is present.
 #
-#   Debian packages: compiler, CMake, Eigen, SUNDIALS, Catch2, nlohmann-json,
+#   Debian packages: compiler, ccache, CMake, Eigen, SUNDIALS, Catch2, nlohmann-json,
 #                    CLI11, a headless JDK (the lcm-spy jar of our types),
 #                    Python venv, iproute2 (network namespaces for LCM tests),
 #                    clang 14 with its runtime (libFuzzer), liburdfdom-dev
@@ -29,6 +29,7 @@ if [ "${1:-}" = "--with-pinocchio" ]; then PY_PACKAGES+=("pin==4.1.0"); fi
 DEB_PACKAGES=(g++ make cmake pkg-config libeigen3-dev libsundials-dev catch2
               nlohmann-json3-dev libcli11-dev python3 python3-venv iproute2
               default-jdk-headless
+              ccache  # a rebuild of unchanged sources reuses the compile (CMake option RRR_CCACHE)
               liburdfdom-dev  # URDF parser (controller/description)
               clang-14 libclang-rt-14-dev libomp-14-dev)  # clang: libFuzzer targets (label "fuzz"); SUNDIALS' CMake config wants OpenMP
 
