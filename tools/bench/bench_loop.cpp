@@ -1,5 +1,8 @@
 // bench_loop: the whole tick in offline mode (controller + plant + checks +
 // telemetry hand-off to a ring drained by another thread), per integrator;
+// the ring drained as TelemetryPublisher::run drains it (all that is there,
+// then 100 us of sleep when it is empty), and, as a worst case, by a thread
+// that spins on it and takes each sample as soon as it is committed;
 // the batch real-time factor; the plant's share; the cost of one right-hand
 // side (the plant model's forward dynamics) and the share of the plant's
 // time spent in right-hand sides (the rest is the integrator's own work);
@@ -19,6 +22,7 @@
 #include <fstream>
 #include <new>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -102,7 +106,13 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
               "max", "plant us", "RHS/tick", "RHS share", "RT factor", "allocs/tick", "tick/anchor", "CPU us/tick",
               "CPU t/anchor");
   for (IntegratorMethod m : methods) {
-    for (bool telemetry : {false, true}) {
+    // off: no ring; ring: drained as the publisher does; ring-spin: drained
+    // by a spinning thread (each tick's slot and the ring's head then move to
+    // the other core while the loop runs: the worst case, not rrr_control's).
+    for (const char* drain : {"off", "ring", "ring-spin"}) {
+      const std::string_view d(drain);
+      const bool telemetry = d != "off";
+      const bool spin = d == "ring-spin";
       std::vector<double> us, plant_us, rtf, rhs_per_tick, ratio, cpu_us, cpu_ratio;
       long allocs = 0, ticks = 0;
       for (int r = 0; r < repeats; ++r) {
@@ -117,8 +127,16 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
             TickSample s;
             long n = 0;
             while (!done.load() || ring.size()) {
-              while (ring.try_pop(s)) ++n;
-              std::this_thread::yield();
+              bool any = false;
+              while (ring.try_pop(s)) {
+                ++n;
+                any = true;
+              }
+              if (spin) {
+                std::this_thread::yield();
+              } else if (!any) {
+                std::this_thread::sleep_for(std::chrono::microseconds(100));  // TelemetryPublisher::run
+              }
             }
             bench::do_not_optimize(n);
           });
@@ -157,10 +175,11 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
       const double rhs_share = evals * rhs.median * 1e-3 / sp.median;
       const char* name = integrator_method_name(m);
       std::printf("%-26s %-9s %11.3f %8.3f %8.3f %10.3f %8.2f %9.0f%% %10.0f %12.4f %11.2fx %12.3f %12.2fx\n", name,
-                  telemetry ? "ring" : "off", s.median, s.min, s.max, sp.median, evals, 100.0 * rhs_share, sr.median,
+                  drain, s.median, s.min, s.max, sp.median, evals, 100.0 * rhs_share, sr.median,
                   static_cast<double>(allocs) / static_cast<double>(ticks), sa.median, sc.median, sca.median);
       out.push_back({{"integrator", name},
                      {"telemetry", telemetry},
+                     {"drain", drain},
                      {"us_per_tick", s.json()},
                      {"plant_us_per_tick", sp.json()},
                      {"tick_over_plant", s.median / sp.median},

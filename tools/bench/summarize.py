@@ -61,8 +61,8 @@ def row(name):
     return next(r for r in plant if r["name"] == name)
 
 default = next(r for r in plant if "default" in r["name"])
-rk4_loop = next(r for r in loop["rows"] if r["integrator"].startswith("rk4") and r["telemetry"])
-cv_loop = next(r for r in loop["rows"] if r["integrator"].startswith("cvode") and r["telemetry"])
+rk4_loop = next(r for r in loop["rows"] if r["integrator"].startswith("rk4") and r["drain"] == "ring")
+cv_loop = next(r for r in loop["rows"] if r["integrator"].startswith("cvode") and r["drain"] == "ring")
 rt1 = {r["what"] + str(int(r["spin_margin_us"])): r for r in rt if r["rate_hz"] == 1000}
 rt10 = {r["what"] + str(int(r["spin_margin_us"])): r for r in rt if r["rate_hz"] == 10000}
 targets = [
