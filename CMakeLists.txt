@@ -33,9 +33,12 @@ option(RRR_CCACHE "Compile through ccache when it is installed (tools/install_de
 if(RRR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(RRR_CCACHE_PROGRAM ccache)
   if(RRR_CCACHE_PROGRAM)
-    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
-    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM}")
+    # base_dir: paths inside the source tree are hashed relative to the
+    # build directory, so that a clone elsewhere hits the same entries.
+    set(RRR_CCACHE_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${RRR_CCACHE_PROGRAM})
+    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_LAUNCHER})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_LAUNCHER})
+    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM} (base_dir ${PROJECT_SOURCE_DIR})")
   endif()
 endif()
 
