@@ -28,17 +28,18 @@ set(RRR_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefin
 option(RRR_CCACHE "Compile through ccache when it is installed (tools/install_deps.sh installs it)" ON)
 # The suite builds the project four times with four sets of flags (main,
 # AddressSanitizer, ThreadSanitizer, fuzzing); with ccache, the next build of
-# the same sources (a fresh clone, the next CI run) reuses each unchanged
-# compile from ~/.cache/ccache. A launcher given on the command line wins.
+# the same sources at the same path (the next CI run's fresh clone) reuses
+# each unchanged compile from ~/.cache/ccache. A C++ launcher given on the
+# command line wins; -DRRR_CCACHE=OFF turns it off for the main build (the
+# suite's nested builds use ccache whenever it is installed).
 if(RRR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(RRR_CCACHE_PROGRAM ccache)
   if(RRR_CCACHE_PROGRAM)
-    # base_dir: paths inside the source tree are hashed relative to the
-    # build directory, so that a clone elsewhere hits the same entries.
-    set(RRR_CCACHE_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${RRR_CCACHE_PROGRAM})
-    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_LAUNCHER})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_LAUNCHER})
-    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM} (base_dir ${PROJECT_SOURCE_DIR})")
+    # No base_dir: it rewrites the paths in dependency files, which Make
+    # then misreads (ccache's manual); a clone at another path misses.
+    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
+    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM}")
   endif()
 endif()
 
