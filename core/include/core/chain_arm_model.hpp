@@ -95,6 +95,7 @@ class ChainArmModel final : public ArmModel {
 // rrr_core (core/CMakeLists.txt generates one translation unit each): the
 // rigid-body algorithms are heavy templates, and every user of a chain would
 // otherwise compile them again.
+static_assert(kMaxJoints == 7, "one extern declaration per N = 1..kMaxJoints, and core/CMakeLists.txt's RANGE");
 extern template class ChainArmModel<1>;
 extern template class ChainArmModel<2>;
 extern template class ChainArmModel<3>;
