@@ -1,8 +1,10 @@
 // bench_loop: the whole tick in offline mode (controller + plant + checks +
 // telemetry hand-off to a ring drained by another thread), per integrator;
-// the ring drained as TelemetryPublisher::run drains it (all that is there,
-// then 100 us of sleep when it is empty), and, as a worst case, by a thread
-// that spins on it and takes each sample as soon as it is committed;
+// the ring drained as TelemetryPublisher::run drains it with LCM off and no
+// trace (all that is there, then 100 us of sleep when it is empty; the
+// publisher's own work per sample is on its thread, not timed here), and,
+// as a worst case, by a thread that spins on it and takes each sample as
+// soon as it is committed;
 // the batch real-time factor; the plant's share; the cost of one right-hand
 // side (the plant model's forward dynamics) and the share of the plant's
 // time spent in right-hand sides (the rest is the integrator's own work);
@@ -108,7 +110,7 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
   for (IntegratorMethod m : methods) {
     // off: no ring; ring: drained as the publisher does; ring-spin: drained
     // by a spinning thread (each tick's slot and the ring's head then move to
-    // the other core while the loop runs: the worst case, not rrr_control's).
+    // the other core while the loop runs: the worst case for the loop).
     for (const char* drain : {"off", "ring", "ring-spin"}) {
       const std::string_view d(drain);
       const bool telemetry = d != "off";
