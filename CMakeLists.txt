@@ -28,18 +28,26 @@ set(RRR_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefin
 option(RRR_CCACHE "Compile through ccache when it is installed (tools/install_deps.sh installs it)" ON)
 # The suite builds the project four times with four sets of flags (main,
 # AddressSanitizer, ThreadSanitizer, fuzzing); with ccache, the next build of
-# the same sources at the same path (the next CI run's fresh clone) reuses
-# each unchanged compile from ~/.cache/ccache. A C++ launcher given on the
+# the same sources (the next CI run's fresh clone) reuses each unchanged
+# compile from ~/.cache/ccache. A C++ launcher given on the
 # command line wins; -DRRR_CCACHE=OFF turns it off for the main build (the
 # suite's nested builds use ccache whenever it is installed).
 if(RRR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(RRR_CCACHE_PROGRAM ccache)
   if(RRR_CCACHE_PROGRAM)
-    # No base_dir: it rewrites the paths in dependency files, which Make
-    # then misreads (ccache's manual); a clone at another path misses.
-    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_PROGRAM})
-    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM}")
+    # A clone at another path hits the same entries: base_dir makes the
+    # paths inside the source tree relative to the compile's directory, and
+    # nohashdir leaves that directory out of the hash of a compile with debug
+    # info (the sanitizer and fuzzing trees; their line tables then name the
+    # first clone's directory). ccache's manual warns that relative paths in
+    # dependency files can confuse Make; with CMake 3.25's Makefiles and
+    # ccache 4.7 (Debian 12) a second build does nothing and a changed header
+    # rebuilds its users, in the top folder and in sub-folders (tried).
+    set(RRR_CCACHE_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+                            ${RRR_CCACHE_PROGRAM})
+    set(CMAKE_C_COMPILER_LAUNCHER ${RRR_CCACHE_LAUNCHER})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${RRR_CCACHE_LAUNCHER})
+    message(STATUS "Compiling through ${RRR_CCACHE_PROGRAM} (base_dir ${PROJECT_SOURCE_DIR})")
   endif()
 endif()
 
