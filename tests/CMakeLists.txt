@@ -209,6 +209,10 @@ add_test(NAME sanitizer_asan_ubsan
 add_test(NAME sanitizer_tsan
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitizer-tsan thread)
 set_tests_properties(sanitizer_asan_ubsan sanitizer_tsan PROPERTIES LABELS "sanitizer" TIMEOUT 1800 RUN_SERIAL TRUE)
+# The timeouts guard against a hang, not the time: on a 2-core AMD EPYC VM
+# (2026-12-17) the ASan tree's compile alone took 21-27 min with no compiler
+# cache, and build plus run went over 1800 s.
+set_tests_properties(sanitizer_asan_ubsan PROPERTIES TIMEOUT 3600)
 
 # Fuzzing (libFuzzer, clang), bounded: the configuration parser and the command decoder.
 add_test(NAME fuzz_config_and_command
