@@ -3,6 +3,7 @@
 
     .venv/bin/python tools/study.py [--robot puma560|rrr] [--duration S] [--jobs N]
                                     [--out DIR] [--quick] [--scenarios FILE]
+                                    [--laws computed_torque,sliding_mode,adaptive]
 
 Runs rrr_control offline (deterministic: the same configuration gives the
 same numbers) on a grid of plant and controller conditions, one factor at a
@@ -20,9 +21,18 @@ time around the shipped configuration, over all cores:
                  PUMA: (1e5, 2e5, 1e5, 1e4, 1e4, 1e4)), rigid computed torque on
                  the rigid limit, and the composite law ("stiffness_composite")
 
+--laws runs the whole grid once per control law (controller.type), each
+with the tuning its loop test uses (LAW_TUNING below); the default is
+computed_torque alone. The flexible-joint factor (stiffness) is computed
+torque's and the composite law's, and runs for computed_torque only.
+
 For each run: tracking error RMS and max (rad, worst joint), peak torque as a
-fraction of its limit (worst joint), saturated ticks, friction events, and the
-run's status. A run that faults (a joint leaves its limits, the integrator
+fraction of its limit (worst joint), the torque's total variation
+sum_k |tau_k - tau_k-1| (N m, worst joint: chattering shows here), the
+settling time (s: from when on the worst joint's |q - q_d| stays within
+--settle-band rad, the true angles where the plant's sensors are imperfect;
+"not settled" when the last tick is outside), saturated ticks, friction
+events, and the run's status. A run that faults (a joint leaves its limits, the integrator
 fails), cannot start, or trips the study itself (an exception: a bad key path
 in --scenarios, a summary lacking a figure) is reported with its reason as a
 "not run" row, never dropped, and the study goes on.
@@ -30,7 +40,8 @@ in --scenarios, a summary lacking a figure) is reported with its reason as a
 Writes DIR/study.csv, DIR/study.md and DIR/plots/error_vs_<factor>.png
 (rigid and composite control share error_vs_stiffness.png)
 (default DIR: build/study). --scenarios FILE takes a JSON list of extra runs
-{"factor": ..., "level": ..., "set": {"key.path": value, ...}}.
+{"factor": ..., "level": ..., "set": {"key.path": value, ...}}, each with an
+optional "law" (default computed_torque) whose tuning its "set" overrides.
 Exit code 0 when every scenario ran (faults included), 1 when one could not
 be run at all (bad configuration, crash, timeout), 2 for bad arguments.
 """
@@ -64,16 +75,85 @@ FLEXIBLE = {
                 "composite": [50, 100, 50, 2, 2, 2]},
 }
 
-COLUMNS = ["factor", "level", "status", "reason", "rms_error_rad", "max_error_rad", "peak_torque_fraction",
-           "saturated_ticks", "friction_events", "wall_s"]
+# Each law's tuning per robot: the values its loop test runs (the shipped
+# configurations' comments name them). The PUMA's adaptive damping is
+# K_D = 20 M^_ii(q0), a 20 1/s bandwidth in s, M^ at the shipped start pose
+# q0 = 0 (kg m^2: puma_adaptive_damping asks `rrr_model dynamics`). The keys of
+# computed torque's gains are errors for these laws, so they are removed.
+LAW_TUNING = {
+    "sliding_mode": {
+        "rrr": {"lambda": [20.0] * 3, "k": [1.5, 0.5, 0.1], "phi": [0.033, 0.05, 0.04]},
+        "puma560": {"lambda": [20.0] * 6, "k": [12.0, 15.0, 6.0, 1.0, 3.0, 0.5],
+                    "phi": [0.0056, 0.0045, 0.0103, 0.0098, 0.033, 0.0049]},
+    },
+    "adaptive": {
+        "rrr": {"lambda": [20.0] * 3, "damping": [2.6, 0.6, 0.1], "gamma_relative": 100.0},
+        "puma560": {"lambda": [20.0] * 6, "damping": None, "gamma_relative": 100.0},  # damping: see above
+    },
+}
+LAWS = ["computed_torque", *LAW_TUNING]
+
+COLUMNS = ["law", "factor", "level", "status", "reason", "rms_error_rad", "max_error_rad", "peak_torque_fraction",
+           "torque_variation_nm", "settling_time_s", "saturated_ticks", "friction_events", "wall_s"]
 
 
 def set_path(cfg, path, value):
+    """cfg[a][b][c] = value for path "a.b.c"; value None removes the key."""
     node = cfg
     keys = path.split(".")
     for k in keys[:-1]:
         node = node.setdefault(k, {})
-    node[keys[-1]] = value
+    if value is None:
+        node.pop(keys[-1], None)
+    else:
+        node[keys[-1]] = value
+
+
+def law_settings(law, robot, damping_puma=None):
+    """The key paths that select a law and its tuning over the shipped
+    configuration (computed_torque: none, the shipped law)."""
+    if law == "computed_torque":
+        return {}
+    settings = {"controller.type": law, "controller.natural_frequency": None, "controller.damping_ratio": None}
+    for key, value in LAW_TUNING[law][robot].items():
+        settings[f"controller.{key}"] = damping_puma if value is None else value
+    return settings
+
+
+def puma_adaptive_damping(exe):
+    """K_D = 20 M^_ii(q0) (N m s/rad) for the PUMA's adaptive law, M^ from
+    `rrr_model dynamics` (beside exe) at the shipped start pose q0 = 0."""
+    model = os.path.join(os.path.dirname(exe), "rrr_model")
+    zero = ",".join(["0"] * 6)
+    p = subprocess.run([model, "dynamics", "--robot", "puma560", "--q", zero, "--qd", zero, "--tau", zero],
+                       capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        sys.exit(f"study: {model} dynamics failed (exit {p.returncode}): {p.stderr.strip()}")
+    m = json.loads(p.stdout)["M"]
+    return [20.0 * m[i][i] for i in range(6)]
+
+
+def settling_time(trace_path, band):
+    """s from which on the worst joint's |q - q_d| <= band (rad) to the end;
+    the true angles where the trace has them. NaN when the last row is
+    outside the band; 0 when no row ever is."""
+    with open(trace_path, newline="") as f:
+        rows = csv.reader(f)
+        head = next(rows)
+        truth = any(h.endswith("_true_rad") for h in head)
+        n = sum(1 for h in head if h.endswith("_des_rad"))
+        col = {h: i for i, h in enumerate(head)}
+        q_cols = [col[f"q{i}_true_rad" if truth else f"q{i}_rad"] for i in range(1, n + 1)]
+        d_cols = [col[f"q{i}_des_rad"] for i in range(1, n + 1)]
+        last_outside, outside_at_end, t = None, False, 0.0
+        for r in rows:
+            t = float(r[0])
+            outside_at_end = max(abs(float(r[a]) - float(r[b])) for a, b in zip(q_cols, d_cols, strict=True)) > band
+            if outside_at_end:
+                last_outside = t
+    if outside_at_end:
+        return math.nan
+    return 0.0 if last_outside is None else last_outside
 
 
 def grid(robot, quick):
@@ -120,20 +200,23 @@ def grid(robot, quick):
     return runs
 
 
-def run_one(exe, base_cfg, scenario, duration, workdir, index, timeout):
+def run_one(exe, base_cfg, scenario, duration, workdir, index, timeout, settle_band):
     cfg = copy.deepcopy(base_cfg)
     for path, value in scenario["set"].items():
         set_path(cfg, path, value)
     set_path(cfg, "loop.duration_s", duration)
     set_path(cfg, "loop.offline", True)
     summary = os.path.join(workdir, f"run{index:03d}_summary.json")
+    trace = os.path.join(workdir, f"run{index:03d}_trace.csv")
     set_path(cfg, "output.summary_json", summary)
-    set_path(cfg, "output.trace_csv", "")
+    set_path(cfg, "output.trace_csv", trace)
+    set_path(cfg, "output.trace_every", 1)
     set_path(cfg, "output.progress", False)
     cfg_path = os.path.join(workdir, f"run{index:03d}.json")
     with open(cfg_path, "w") as f:
         json.dump(cfg, f)
-    row = {"factor": scenario["factor"], "level": scenario["level"], "status": "", "reason": ""}
+    row = {"law": scenario.get("law", "computed_torque"), "factor": scenario["factor"], "level": scenario["level"],
+           "status": "", "reason": ""}
     t0 = time.monotonic()
     try:
         p = subprocess.run([exe, "--config", cfg_path, "--quiet"], capture_output=True, text=True, timeout=timeout)
@@ -153,9 +236,12 @@ def run_one(exe, base_cfg, scenario, duration, workdir, index, timeout):
         rms_error_rad=max(s["tracking_error_rad"]["rms"]),
         max_error_rad=max(s["tracking_error_rad"]["max"]),
         peak_torque_fraction=max(p_ / lim for p_, lim in zip(s["peak_torque_nm"], limits, strict=True)),
+        torque_variation_nm=max(s["torque_total_variation_nm"]),
+        settling_time_s=settling_time(trace, settle_band),
         saturated_ticks=s["saturation"]["ticks"],
         friction_events=s["plant_realism"]["friction_events"],
     )
+    os.remove(trace)  # 10 s of a 1 kHz PUMA is 6 MB: one at a time per worker
     return row
 
 
@@ -167,7 +253,8 @@ def run_safe(*args):
     try:
         return run_one(*args)
     except Exception as e:
-        return {"factor": scenario.get("factor", "?"), "level": scenario.get("level", "?"), "status": "not run",
+        return {"law": scenario.get("law", "computed_torque"), "factor": scenario.get("factor", "?"),
+                "level": scenario.get("level", "?"), "status": "not run",
                 "reason": f"study error: {type(e).__name__}: {e}"}
 
 
@@ -185,7 +272,7 @@ def progress(done, total, failed, t0):
 
 def fmt(v):
     if isinstance(v, float):
-        return f"{v:.3g}"
+        return "not settled" if math.isnan(v) else f"{v:.3g}"
     return str(v)
 
 
@@ -195,10 +282,10 @@ def write_tables(rows, out):
         w.writeheader()
         for r in rows:
             w.writerow({c: r.get(c, "") for c in COLUMNS})
-    head = ["factor", "level", "status", "RMS error (rad)", "max error (rad)", "peak torque / limit",
-            "saturated ticks", "friction events", "reason"]
-    keys = ["factor", "level", "status", "rms_error_rad", "max_error_rad", "peak_torque_fraction", "saturated_ticks",
-            "friction_events", "reason"]
+    head = ["law", "factor", "level", "status", "RMS error (rad)", "max error (rad)", "peak torque / limit",
+            "torque variation (N m)", "settling time (s)", "saturated ticks", "friction events", "reason"]
+    keys = ["law", "factor", "level", "status", "rms_error_rad", "max_error_rad", "peak_torque_fraction",
+            "torque_variation_nm", "settling_time_s", "saturated_ticks", "friction_events", "reason"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         lines.append("| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |")
@@ -218,6 +305,7 @@ AXES = {
     "delay_ticks": ("torque applied late by this many ticks of the loop", "categorical"),
     "stiffness": ("joint stiffness Kj1 of the flexible joints, N m/rad (the other joints scaled alike)",
                   "log"),
+    "boundary_layer": ("sliding mode's boundary layer phi / the tuned phi (0 = pure switching)", "linear"),
 }
 
 
@@ -243,10 +331,12 @@ def plot(rows, out):
             scale = "categorical"  # extra levels that are not numbers
         fig, ax = plt.subplots(figsize=(6.4, 4.0))
         labels = list(dict.fromkeys(fmt(r["level"]) for r in members))
-        factors = list(dict.fromkeys(r["factor"] for r in members))
+        # One series per (factor, law): rigid against composite, and law against law.
+        factors = list(dict.fromkeys((r["factor"], r.get("law", "computed_torque")) for r in members))
+        several_laws = len({law for _, law in factors}) > 1
         finite = []
-        for n_factor, factor in enumerate(factors):
-            pts = [r for r in members if r["factor"] == factor]
+        for n_factor, (factor, law) in enumerate(factors):
+            pts = [r for r in members if r["factor"] == factor and r.get("law", "computed_torque") == law]
             if scale == "categorical":
                 # Side by side within a category, so that no marker hides another.
                 x = [labels.index(fmt(r["level"])) + 0.12 * (n_factor - (len(factors) - 1) / 2) for r in pts]
@@ -255,16 +345,19 @@ def plot(rows, out):
                 x = [r["level"] for r in pts]
             for key, label, marker, line in (("rms_error_rad", "RMS", "o", "-"), ("max_error_rad", "max", "s", "--")):
                 name = label
-                if len(factors) > 1:
+                if several_laws:
+                    name += f", {law}" + (" (composite)" if factor.endswith("_composite") else "")
+                elif len(factors) > 1:
                     name += ", composite law" if factor.endswith("_composite") else ", rigid computed torque"
                 y = [r.get(key, math.nan) for r in pts]
                 finite += [v for v in y if isinstance(v, float) and math.isfinite(v) and v > 0]
                 ax.plot(x, y, marker=marker, linestyle="none" if scale == "categorical" else line, label=name,
-                        color=f"C{2 * n_factor + (key == 'max_error_rad')}")
+                        color=f"C{(2 * n_factor + (key == 'max_error_rad')) % 10}")
             for xi, r in zip(x, pts, strict=True):
                 if r["status"] != "completed":
                     ax.axvline(xi, color="tab:red", alpha=0.3)
-                    ax.annotate(f"{factor}: {r['status']}", (xi, 0.5), xycoords=("data", "axes fraction"), rotation=90,
+                    tag = f"{factor}, {law}" if several_laws else factor
+                    ax.annotate(f"{tag}: {r['status']}", (xi, 0.5), xycoords=("data", "axes fraction"), rotation=90,
                                 color="tab:red", ha="center", va="center", fontsize=7)
         if scale == "categorical":
             ax.set_xticks(range(len(labels)), labels, rotation=30 if len(labels) > 4 else 0)
@@ -299,7 +392,17 @@ def main():
     ap.add_argument("--scenarios", help="JSON file: extra runs [{factor, level, set: {key.path: value}}]")
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "bin", "rrr_control"))
     ap.add_argument("--timeout", type=float, default=600.0, help="s per run")
+    ap.add_argument("--laws", default="computed_torque",
+                    help=f"comma-separated control laws, each over the whole grid ({', '.join(LAWS)})")
+    ap.add_argument("--settle-band", type=float, default=1e-3,
+                    help="rad: the settling time is when |q - q_d| enters this band for good (default 1e-3)")
     args = ap.parse_args()
+    laws = [w.strip() for w in args.laws.split(",") if w.strip()]
+    unknown = [w for w in laws if w not in LAWS]
+    if unknown or not laws:
+        ap.error(f"--laws: unknown law {', '.join(unknown) or '(none given)'}; the laws: {', '.join(LAWS)}")
+    if not (math.isfinite(args.settle_band) and args.settle_band > 0):
+        ap.error("--settle-band must be a positive number of radians")
     if args.jobs < 1:
         ap.error("--jobs must be >= 1")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
@@ -308,22 +411,38 @@ def main():
         sys.exit(f"study: {args.exe} missing: build first (see README)")
     base = common.read_jsonc(os.path.join(ROOT, "controller", "rrr_control", "config", CONFIGS[args.robot]))
     duration = args.duration if args.duration is not None else base["loop"]["duration_s"]
-    scenarios = grid(args.robot, args.quick)
+    extra = []
     if args.scenarios:
         extra = common.read_json(args.scenarios)
         if not isinstance(extra, list) or not all(isinstance(e, dict) and {"factor", "level", "set"} <= e.keys()
                                                   for e in extra):
             sys.exit(f"study: {args.scenarios}: must be a list of {{factor, level, set}} objects")
-        scenarios += extra
+        for e in extra:
+            if e.get("law", "computed_torque") not in LAWS:
+                sys.exit(f"study: {args.scenarios}: unknown law {e['law']!r}; the laws: {', '.join(LAWS)}")
+    adaptive_puma = args.robot == "puma560" and "adaptive" in laws + [e.get("law") for e in extra]
+    damping_puma = puma_adaptive_damping(args.exe) if adaptive_puma else None
+    scenarios = []
+    for law in laws:
+        law_set = law_settings(law, args.robot, damping_puma)
+        for sc in grid(args.robot, args.quick):
+            if law != "computed_torque" and sc["factor"].startswith("stiffness"):
+                continue  # the flexible-joint factor is computed torque's and the composite law's
+            scenarios.append({"law": law, "factor": sc["factor"], "level": sc["level"],
+                              "set": {**law_set, **sc["set"]}})
+    for e in extra:  # an extra run may name its law: the law's tuning first, then its own keys
+        law = e.get("law", "computed_torque")
+        scenarios.append({**e, "law": law, "set": {**law_settings(law, args.robot, damping_puma), **e["set"]}})
     os.makedirs(args.out, exist_ok=True)
     rows = [None] * len(scenarios)
     failed = 0
     t0 = time.monotonic()
-    print(f"study: {len(scenarios)} scenarios of {duration:g} s on the {args.robot}, {args.jobs} at a time",
+    print(f"study: {len(scenarios)} scenarios of {duration:g} s on the {args.robot} ({', '.join(laws)}), "
+          f"{args.jobs} at a time",
           file=sys.stderr)
     with tempfile.TemporaryDirectory(dir=args.out) as work, \
             concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = {pool.submit(run_safe, args.exe, base, s, duration, work, i, args.timeout): i
+        futures = {pool.submit(run_safe, args.exe, base, s, duration, work, i, args.timeout, args.settle_band): i
                    for i, s in enumerate(scenarios)}
         progress(0, len(scenarios), 0, t0)
         for done, fut in enumerate(concurrent.futures.as_completed(futures), start=1):
@@ -338,7 +457,8 @@ def main():
     print(f"study: {len(rows)} scenarios in {time.monotonic() - t0:.0f} s: {len(rows) - len(faults) - len(not_run)} "
           f"completed, {len(faults)} faulted, {len(not_run)} not run")
     for r in faults + not_run:
-        print(f"  {r['status']}: {r['factor']} = {r['level']}: {r['reason']}")
+        print(f"  {r['status']}: {r['factor']} = {r['level']}" + (f" ({r['law']})" if len(laws) > 1 else "") +
+              f": {r['reason']}")
     print(f"study: wrote {os.path.join(args.out, 'study.csv')}, study.md and {len(plots)} plots in "
           f"{os.path.join(args.out, 'plots')}")
     return 1 if not_run else 0
