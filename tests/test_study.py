@@ -4,6 +4,7 @@ are written, and the figures move the way the physics says. Run by CTest
 through pytest; everything under pytest's tmp_path (build/test_tmp)."""
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -96,6 +97,10 @@ def test_bad_arguments_exit_2_naming_them(tmp_path):
     assert p.returncode == 2 and "--jobs" in p.stderr
     p, _ = run_study(tmp_path, "--duration", "nan")
     assert p.returncode == 2 and "--duration" in p.stderr
+    p, _ = run_study(tmp_path, "--laws", "computed_torque,lqr")
+    assert p.returncode == 2 and "--laws: unknown law lqr" in p.stderr
+    p, _ = run_study(tmp_path, "--settle-band", "0")
+    assert p.returncode == 2 and "--settle-band" in p.stderr
 
 
 def test_the_plots_name_each_axis_with_its_unit_and_never_join_categories(tmp_path, monkeypatch):
@@ -137,3 +142,81 @@ def test_the_plots_name_each_axis_with_its_unit_and_never_join_categories(tmp_pa
     lines = [ln for ln in ax["error_vs_stiffness.png"].get_lines() if not ln.get_label().startswith("_")]
     assert len(lines) == 4 and all(ln.get_linestyle() != "None" for ln in lines)
     assert all(list(ln.get_xdata()) == [1e3, 1e4] for ln in lines)
+
+
+def load_study():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("study", STUDY)
+    study = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(study)
+    return study
+
+
+def test_the_settling_time_is_when_the_worst_joint_enters_the_band_for_good(tmp_path):
+    study = load_study()
+    trace = tmp_path / "trace.csv"
+    # Two joints; joint 2's error leaves the 1e-3 band at t = 0.1, comes back,
+    # leaves it again at t = 0.3 and is inside from t = 0.4 on: the settling
+    # time is 0.3, the last row outside (not the first).
+    head = "t_s,tick,q1_rad,q2_rad,qd1_rad_s,qd2_rad_s,tau1_nm,tau2_nm,q1_des_rad,q2_des_rad,safe_stop\n"
+    rows = [(0.0, 0.0), (0.1, -2e-3), (0.2, 5e-4), (0.3, 2e-3), (0.4, -9e-4), (0.5, 1e-4)]
+    trace.write_text(head + "".join(f"{t},{k},0.5,{0.1 + e},0,0,0,0,0.5,0.1,0\n" for k, (t, e) in enumerate(rows)))
+    assert study.settling_time(str(trace), 1e-3) == 0.3
+    assert study.settling_time(str(trace), 3e-3) == 0.0  # never outside
+    assert math.isnan(study.settling_time(str(trace), 5e-5))  # the last row is outside: not settled
+    # With the true angles in the trace, they are what counts, not the measured ones.
+    head_true = head.replace(",safe_stop", ",q1_true_rad,q2_true_rad,qd1_true_rad_s,qd2_true_rad_s,safe_stop")
+    trace.write_text(head_true + "0.0,0,9,9,0,0,0,0,0.5,0.1,0.5,0.1,0,0,0\n0.1,1,9,9,0,0,0,0,0.5,0.1,0.5,0.1,0,0,0\n")
+    assert study.settling_time(str(trace), 1e-3) == 0.0
+
+
+def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
+    study = load_study()
+    smc = study.LAW_TUNING["sliding_mode"]["rrr"]
+    extra = tmp_path / "extra.json"
+    extra.write_text(json.dumps([
+        {"law": "sliding_mode", "factor": "boundary_layer", "level": 0.0, "set": {"controller.phi": [0.0] * 3}},
+        {"law": "sliding_mode", "factor": "boundary_layer", "level": 1.0, "set": {}},
+    ]))
+    p, out = run_study(tmp_path, "--laws", "computed_torque,sliding_mode,adaptive", "--scenarios", str(extra))
+    assert p.returncode == 0, p.stderr
+    with open(out / "study.csv") as f:
+        rows = list(csv.DictReader(f))
+    # 16 computed-torque runs; the other laws skip the 4 flexible-joint ones.
+    assert len(rows) == 16 + 12 + 12 + 2
+    assert not any(r["factor"].startswith("stiffness") for r in rows if r["law"] != "computed_torque")
+    assert all(r["status"] == "completed" for r in rows), [r for r in rows if r["status"] != "completed"]
+    by = {(r["law"], r["factor"], r["level"]): r for r in rows}
+
+    def fig(law, factor, level, key="max_error_rad"):
+        return float(by[(law, factor, level)][key])
+
+    # Sliding mode: once on the boundary layer |s_i| <= phi_i, |e_i| <= phi_i / lambda_i
+    # (Slotine and Li 1991, 7.2); a 20 % mass error stays within the tightest
+    # joint's bound (measured 9.1e-4 rad against 1.65e-3).
+    bound = min(phi / lam for phi, lam in zip(smc["phi"], smc["lambda"], strict=True))
+    for level in ("0.8", "1.2"):
+        assert fig("sliding_mode", "mass_mismatch", level) < bound
+        assert fig("computed_torque", "mass_mismatch", level) > bound  # computed torque alone does not hold it
+    # Adaptive: a 20 % mass error costs computed torque 27x the RMS error of the
+    # adaptive law here (0.013 against 4.8e-4 rad); asked for 10x. Adaptation
+    # brings the error into the 1 mrad band for good; computed torque never does.
+    assert fig("adaptive", "mass_mismatch", "0.8", "rms_error_rad") < fig("computed_torque", "mass_mismatch", "0.8",
+                                                                          "rms_error_rad") / 10
+    assert 0 < fig("adaptive", "mass_mismatch", "0.8", "settling_time_s") < 1.0
+    assert math.isnan(fig("computed_torque", "mass_mismatch", "0.8", "settling_time_s"))
+    assert fig("computed_torque", "mass_mismatch", "1.0", "settling_time_s") == 0.0  # the exact model: always inside
+    # Chattering: with phi = 0 the switching term -k sign(s) flips every tick, so the
+    # torque's total variation is near 2 k_1 per tick on joint 1, the largest k
+    # (3 s at 1 kHz: 2 x 1.5 x 3000 = 9000 N m; measured 9.08e3). The boundary layer
+    # takes it down to the trajectory's own variation (2.91 N m, as computed torque's).
+    rate_hz = 1000.0
+    chatter = 2 * max(smc["k"]) * 3.0 * rate_hz
+    assert abs(fig("sliding_mode", "boundary_layer", "0.0", "torque_variation_nm") - chatter) < 0.05 * chatter
+    assert fig("sliding_mode", "boundary_layer", "1.0", "torque_variation_nm") < chatter / 1000
+    # The laws' rows are in the table and the figures share one plot per factor.
+    md = (out / "study.md").read_text()
+    assert md.count("| adaptive | mass_mismatch |") == 3 and md.count("not settled") > 0
+    assert sorted(os.listdir(out / "plots")) == sorted(
+        f"error_vs_{f}.png" for f in ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks",
+                                      "stiffness", "boundary_layer"))
