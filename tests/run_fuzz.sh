@@ -35,8 +35,8 @@ for i, (kind, n) in enumerate([(1, 1), (1, 3), (2, 0), (3, 0), (4, 0)]):
     c.duration = [1.0] * n
     open(os.path.join(out, f"seed{i}"), "wb").write(b"\x00" + c.encode())
 PY
-# The seeds must reach the decoder as valid commands: every call of the
-# target accepts, and there are at least as many calls as seeds. (libFuzzer
+# The seeds (the 5 written above) must reach the decoder as valid commands:
+# every call of the target accepts, and there are at least as many calls as seeds. (libFuzzer
 # may call the target twice on one input: after a call that left more
 # mallocs than frees it runs the input again to look for a leak; so the
 # calls are not counted against the seeds for equality.)
@@ -46,7 +46,7 @@ decoded=$(echo "$report" | sed -n 's/^fuzz_command: \([0-9]*\) of \([0-9]*\) .*/
 calls=$(echo "$report" | sed -n 's/^fuzz_command: \([0-9]*\) of \([0-9]*\) .*/\2/p')
 seeds=$(ls "$CORPUS/command" | wc -l)
 echo "run_fuzz: ${decoded:-0} of ${calls:-0} calls on $seeds command seeds decoded as valid commands"
-if [ "${decoded:-0}" -ne "${calls:-0}" ] || [ "${calls:-0}" -lt "$seeds" ]; then
+if [ "$seeds" -lt 5 ] || [ "${decoded:-0}" -ne "${calls:-0}" ] || [ "${calls:-0}" -lt "$seeds" ]; then
   echo "run_fuzz: the command seeds do not reach the decoder"; exit 1
 fi
 
