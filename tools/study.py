@@ -4,6 +4,7 @@
     .venv/bin/python tools/study.py [--robot puma560|rrr] [--duration S] [--jobs N]
                                     [--out DIR] [--quick] [--scenarios FILE]
                                     [--laws computed_torque,sliding_mode,adaptive]
+                                    [--settle-band RAD]
 
 Runs rrr_control offline (deterministic: the same configuration gives the
 same numbers) on a grid of plant and controller conditions, one factor at a
@@ -77,8 +78,8 @@ FLEXIBLE = {
 
 # Each law's tuning per robot: the values its loop test runs (the shipped
 # configurations' comments name them). The PUMA's adaptive damping is
-# K_D = 20 M^_ii(q0), a 20 1/s bandwidth in s, M^ at the shipped start pose
-# q0 = 0 (kg m^2: puma_adaptive_damping asks `rrr_model dynamics`). The keys of
+# K_D = 20 M^_ii(q0), a 20 1/s bandwidth in s, M^ at the configuration's
+# start pose (kg m^2: puma_adaptive_damping asks `rrr_model dynamics`). The keys of
 # computed torque's gains are errors for these laws, so they are removed.
 LAW_TUNING = {
     "sliding_mode": {
@@ -120,12 +121,14 @@ def law_settings(law, robot, damping_puma=None):
     return settings
 
 
-def puma_adaptive_damping(exe):
-    """K_D = 20 M^_ii(q0) (N m s/rad) for the PUMA's adaptive law, M^ from
-    `rrr_model dynamics` (beside exe) at the shipped start pose q0 = 0."""
+def puma_adaptive_damping(exe, q0):
+    """K_D = 20 M^_ii(q0) (N m s/rad) for the PUMA's adaptive law, M^ (the
+    controller's nominal model) from `rrr_model dynamics` (beside exe) at
+    the configuration's start pose q0 (rad)."""
     model = os.path.join(os.path.dirname(exe), "rrr_model")
     zero = ",".join(["0"] * 6)
-    p = subprocess.run([model, "dynamics", "--robot", "puma560", "--q", zero, "--qd", zero, "--tau", zero],
+    q0 = ",".join(repr(float(v)) for v in q0)
+    p = subprocess.run([model, "dynamics", "--robot", "puma560", "--q", q0, "--qd", zero, "--tau", zero],
                        capture_output=True, text=True, timeout=60)
     if p.returncode != 0:
         sys.exit(f"study: {model} dynamics failed (exit {p.returncode}): {p.stderr.strip()}")
@@ -134,26 +137,30 @@ def puma_adaptive_damping(exe):
 
 
 def settling_time(trace_path, band):
-    """s from which on the worst joint's |q - q_d| <= band (rad) to the end;
-    the true angles where the trace has them. NaN when the last row is
-    outside the band; 0 when no row ever is."""
+    """The settling time, s: the first sample from which on the worst
+    joint's |q - q_d| <= band (rad) to the end of the trace, on the true
+    angles where the trace has them. 0 when every sample is inside; NaN
+    (not settled) when the last sample is outside, when an error is not
+    finite (a non-finite error is outside), or when the trace has no rows."""
     with open(trace_path, newline="") as f:
         rows = csv.reader(f)
-        head = next(rows)
+        head = next(rows, None)
+        if head is None:
+            return math.nan
         truth = any(h.endswith("_true_rad") for h in head)
         n = sum(1 for h in head if h.endswith("_des_rad"))
         col = {h: i for i, h in enumerate(head)}
+        t_col = col["t_s"]
         q_cols = [col[f"q{i}_true_rad" if truth else f"q{i}_rad"] for i in range(1, n + 1)]
         d_cols = [col[f"q{i}_des_rad"] for i in range(1, n + 1)]
-        last_outside, outside_at_end, t = None, False, 0.0
+        settled_at, inside = None, False
         for r in rows:
-            t = float(r[0])
-            outside_at_end = max(abs(float(r[a]) - float(r[b])) for a, b in zip(q_cols, d_cols, strict=True)) > band
-            if outside_at_end:
-                last_outside = t
-    if outside_at_end:
-        return math.nan
-    return 0.0 if last_outside is None else last_outside
+            errors = [float(r[a]) - float(r[b]) for a, b in zip(q_cols, d_cols, strict=True)]
+            now_inside = all(abs(e) <= band for e in errors)  # False for NaN: abs(nan) <= band is False
+            if now_inside and not inside:
+                settled_at = float(r[t_col])
+            inside = now_inside
+    return settled_at if inside else math.nan
 
 
 def grid(robot, quick):
@@ -237,7 +244,8 @@ def run_one(exe, base_cfg, scenario, duration, workdir, index, timeout, settle_b
         max_error_rad=max(s["tracking_error_rad"]["max"]),
         peak_torque_fraction=max(p_ / lim for p_, lim in zip(s["peak_torque_nm"], limits, strict=True)),
         torque_variation_nm=max(s["torque_total_variation_nm"]),
-        settling_time_s=settling_time(trace, settle_band),
+        # A run that stopped early has not settled, whatever its last samples say.
+        settling_time_s=settling_time(trace, settle_band) if s["stop_reason"] == "completed" else math.nan,
         saturated_ticks=s["saturation"]["ticks"],
         friction_events=s["plant_realism"]["friction_events"],
     )
@@ -401,6 +409,8 @@ def main():
     unknown = [w for w in laws if w not in LAWS]
     if unknown or not laws:
         ap.error(f"--laws: unknown law {', '.join(unknown) or '(none given)'}; the laws: {', '.join(LAWS)}")
+    if len(set(laws)) != len(laws):
+        ap.error(f"--laws: a law given twice ({args.laws})")
     if not (math.isfinite(args.settle_band) and args.settle_band > 0):
         ap.error("--settle-band must be a positive number of radians")
     if args.jobs < 1:
@@ -421,7 +431,7 @@ def main():
             if e.get("law", "computed_torque") not in LAWS:
                 sys.exit(f"study: {args.scenarios}: unknown law {e['law']!r}; the laws: {', '.join(LAWS)}")
     adaptive_puma = args.robot == "puma560" and "adaptive" in laws + [e.get("law") for e in extra]
-    damping_puma = puma_adaptive_damping(args.exe) if adaptive_puma else None
+    damping_puma = puma_adaptive_damping(args.exe, base["plant"]["initial_q"]) if adaptive_puma else None
     scenarios = []
     for law in laws:
         law_set = law_settings(law, args.robot, damping_puma)
