@@ -93,14 +93,17 @@ def test_an_exception_in_every_scenario_still_gives_the_table_with_each_reason(t
 
 
 def test_bad_arguments_exit_2_naming_them(tmp_path):
+    # The messages, not the flag's name alone (argparse's usage line names every flag).
     p, _ = run_study(tmp_path, "--jobs", "0")
-    assert p.returncode == 2 and "--jobs" in p.stderr
+    assert p.returncode == 2 and "--jobs must be >= 1" in p.stderr
     p, _ = run_study(tmp_path, "--duration", "nan")
-    assert p.returncode == 2 and "--duration" in p.stderr
+    assert p.returncode == 2 and "--duration must be a positive" in p.stderr
     p, _ = run_study(tmp_path, "--laws", "computed_torque,lqr")
     assert p.returncode == 2 and "--laws: unknown law lqr" in p.stderr
+    p, _ = run_study(tmp_path, "--laws", "adaptive,adaptive")
+    assert p.returncode == 2 and "--laws: a law given twice" in p.stderr
     p, _ = run_study(tmp_path, "--settle-band", "0")
-    assert p.returncode == 2 and "--settle-band" in p.stderr
+    assert p.returncode == 2 and "--settle-band must be a positive" in p.stderr
 
 
 def test_the_plots_name_each_axis_with_its_unit_and_never_join_categories(tmp_path, monkeypatch):
@@ -157,13 +160,20 @@ def test_the_settling_time_is_when_the_worst_joint_enters_the_band_for_good(tmp_
     trace = tmp_path / "trace.csv"
     # Two joints; joint 2's error leaves the 1e-3 band at t = 0.1, comes back,
     # leaves it again at t = 0.3 and is inside from t = 0.4 on: the settling
-    # time is 0.3, the last row outside (not the first).
+    # time is 0.4, the first sample inside for good (not the first inside).
     head = "t_s,tick,q1_rad,q2_rad,qd1_rad_s,qd2_rad_s,tau1_nm,tau2_nm,q1_des_rad,q2_des_rad,safe_stop\n"
     rows = [(0.0, 0.0), (0.1, -2e-3), (0.2, 5e-4), (0.3, 2e-3), (0.4, -9e-4), (0.5, 1e-4)]
     trace.write_text(head + "".join(f"{t},{k},0.5,{0.1 + e},0,0,0,0,0.5,0.1,0\n" for k, (t, e) in enumerate(rows)))
-    assert study.settling_time(str(trace), 1e-3) == 0.3
+    assert study.settling_time(str(trace), 1e-3) == 0.4
     assert study.settling_time(str(trace), 3e-3) == 0.0  # never outside
     assert math.isnan(study.settling_time(str(trace), 5e-5))  # the last row is outside: not settled
+    # A non-finite error (a diverged state) is outside the band, wherever it is in the row.
+    trace.write_text(head + "0.0,0,0.5,0.1,0,0,0,0,0.5,0.1,0\n0.1,1,nan,0.1,0,0,0,0,0.5,0.1,1\n")
+    assert math.isnan(study.settling_time(str(trace), 1e-3))
+    trace.write_text(head + "0.0,0,0.5,0.1,0,0,0,0,0.5,0.1,0\n0.1,1,0.5,nan,0,0,0,0,0.5,0.1,1\n")
+    assert math.isnan(study.settling_time(str(trace), 1e-3))
+    trace.write_text(head)  # no rows: nothing settled
+    assert math.isnan(study.settling_time(str(trace), 1e-3))
     # With the true angles in the trace, they are what counts, not the measured ones.
     head_true = head.replace(",safe_stop", ",q1_true_rad,q2_true_rad,qd1_true_rad_s,qd2_true_rad_s,safe_stop")
     trace.write_text(head_true + "0.0,0,9,9,0,0,0,0,0.5,0.1,0.5,0.1,0,0,0\n0.1,1,9,9,0,0,0,0,0.5,0.1,0.5,0.1,0,0,0\n")
@@ -200,7 +210,8 @@ def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
         assert fig("computed_torque", "mass_mismatch", level) > bound  # computed torque alone does not hold it
     # Adaptive: a 20 % mass error costs computed torque 27x the RMS error of the
     # adaptive law here (0.013 against 4.8e-4 rad); asked for 10x. Adaptation
-    # brings the error into the 1 mrad band for good; computed torque never does.
+    # brings the error into the 1 mrad band for good (measured at 0.17 s; asked
+    # before 1 s, 6x margin); computed torque never does.
     assert fig("adaptive", "mass_mismatch", "0.8", "rms_error_rad") < fig("computed_torque", "mass_mismatch", "0.8",
                                                                           "rms_error_rad") / 10
     assert 0 < fig("adaptive", "mass_mismatch", "0.8", "settling_time_s") < 1.0
@@ -220,3 +231,24 @@ def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
     assert sorted(os.listdir(out / "plots")) == sorted(
         f"error_vs_{f}.png" for f in ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks",
                                       "stiffness", "boundary_layer"))
+
+
+def test_the_puma_laws_run_with_their_tuning_and_the_adaptive_damping_from_the_model(tmp_path):
+    # The PUMA's path, which the RRR runs above do not take: its sliding-mode
+    # tuning and its adaptive K_D = 20 M^_ii(q0), asked of rrr_model. A smoke
+    # test: the damping is positive, the wrist's far below the shoulder's (M^
+    # is dominated by the big links and rotors), and every run completes.
+    study = load_study()
+    damping = study.puma_adaptive_damping(os.path.join(BUILD, "bin", "rrr_control"), [0.0] * 6)
+    assert len(damping) == 6 and all(d > 0 for d in damping)
+    assert max(damping[3:]) < min(damping[:3]) / 2  # measured: 85, 136, 24 against 4.1, 3.6, 4.1 N m s/rad
+    out = tmp_path / "study"
+    p = subprocess.run([sys.executable, STUDY, "--robot", "puma560", "--quick", "--duration", "0.5", "--jobs", "2",
+                        "--laws", "sliding_mode,adaptive", "--out", str(out),
+                        "--exe", os.path.join(BUILD, "bin", "rrr_control")],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    with open(out / "study.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert {r["law"] for r in rows} == {"sliding_mode", "adaptive"}
+    assert all(r["status"] == "completed" for r in rows), [r for r in rows if r["status"] != "completed"]
