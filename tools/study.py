@@ -39,7 +39,9 @@ in --scenarios, a summary lacking a figure) is reported with its reason as a
 "not run" row, never dropped, and the study goes on.
 
 Writes DIR/study.csv, DIR/study.md and DIR/plots/error_vs_<factor>.png
-(rigid and composite control share error_vs_stiffness.png)
+(rigid and composite control share error_vs_stiffness.png), and with more
+than one law DIR/plots/laws_vs_<factor>.png (max error, torque variation,
+peak torque, settling time: law against law)
 (default DIR: build/study). --scenarios FILE takes a JSON list of extra runs
 {"factor": ..., "level": ..., "set": {"key.path": value, ...}}, each with an
 optional "law" (default computed_torque) whose tuning its "set" overrides.
@@ -390,6 +392,77 @@ def plot(rows, out):
     return written
 
 
+# The law comparison's panels: (key, axis label, log scale).
+LAW_PANELS = [
+    ("max_error_rad", "max tracking error (rad, worst joint)", True),
+    ("torque_variation_nm", "torque total variation (N m, worst joint)", True),
+    ("peak_torque_fraction", "peak torque / limit (worst joint)", False),
+    ("settling_time_s", "settling time (s; x: not settled)", False),
+]
+
+
+def plot_laws(rows, out):
+    """With more than one law: one figure per factor
+    (DIR/plots/laws_vs_<factor>.png), four panels (max error, torque total
+    variation, peak torque against its limit, settling time) against the
+    factor's levels, one series per law. Levels are categories, drawn side
+    by side per law. Returns the paths written."""
+    laws = list(dict.fromkeys(r.get("law", "computed_torque") for r in rows))
+    if len(laws) < 2:
+        return []
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(os.path.join(out, "plots"), exist_ok=True)
+    groups = {}
+    for r in rows:
+        if not r["factor"].endswith("_composite"):  # the composite law is computed torque's own figure
+            groups.setdefault(r["factor"], []).append(r)
+    written = []
+    for group, members in groups.items():
+        labels = list(dict.fromkeys(fmt(r["level"]) for r in members))
+        fig, axes = plt.subplots(2, 2, figsize=(10.0, 6.4), sharex=True)
+        for ax, (key, ylabel, log) in zip(axes.flat, LAW_PANELS, strict=True):
+            positive = False
+            for n_law, law in enumerate(laws):
+                pts = [r for r in members if r.get("law", "computed_torque") == law]
+                x = [labels.index(fmt(r["level"])) + 0.15 * (n_law - (len(laws) - 1) / 2) for r in pts]
+                y = [r.get(key, math.nan) if r["status"] == "completed" else math.nan for r in pts]
+                y = [v if isinstance(v, float | int) else math.nan for v in y]
+                positive |= any(math.isfinite(v) and v > 0 for v in y)
+                ax.plot(x, y, marker="os^dv"[n_law % 5], linestyle="none", color=f"C{n_law % 10}", label=law)
+            if key == "settling_time_s":
+                # Not settled (a completed run outside the band at its end): an x above the settled ones.
+                top = max([v for r in members if isinstance(v := r.get(key), float) and math.isfinite(v)] + [0.0])
+                top = 1.1 * top if top > 0 else 1.0
+                for n_law, law in enumerate(laws):
+                    xs = [labels.index(fmt(r["level"])) + 0.15 * (n_law - (len(laws) - 1) / 2) for r in members
+                          if r.get("law", "computed_torque") == law and r["status"] == "completed"
+                          and isinstance(r.get(key), float) and math.isnan(r[key])]
+                    if xs:
+                        ax.plot(xs, [top] * len(xs), marker="x", linestyle="none", color=f"C{n_law % 10}",
+                                label=f"{law}: not settled")
+                ax.legend(fontsize=7)
+            if log and positive:
+                ax.set_yscale("log")
+            ax.set_ylabel(ylabel, fontsize=8)
+            ax.grid(True, which="both", alpha=0.3)
+        for ax in axes[1]:
+            ax.set_xticks(range(len(labels)), labels, rotation=30 if len(labels) > 4 else 0)
+            ax.set_xlim(-0.5, len(labels) - 0.5)
+            ax.set_xlabel(AXES.get(group, (f"{group} (a --scenarios factor)",))[0], fontsize=8)
+        axes[0][0].legend(fontsize=8)
+        fig.suptitle(f"the control laws against {group}")
+        fig.tight_layout()
+        path = os.path.join(out, "plots", f"laws_vs_{group}.png")
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--robot", choices=sorted(CONFIGS), default="puma560")
@@ -461,7 +534,7 @@ def main():
             failed += rows[i]["status"] != "completed"
             progress(done, len(scenarios), failed, t0)
     write_tables(rows, args.out)
-    plots = plot(rows, args.out)
+    plots = plot(rows, args.out) + plot_laws(rows, args.out)
     not_run = [r for r in rows if r["status"] == "not run"]
     faults = [r for r in rows if r["status"] == "fault"]
     print(f"study: {len(rows)} scenarios in {time.monotonic() - t0:.0f} s: {len(rows) - len(faults) - len(not_run)} "
