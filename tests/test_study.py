@@ -228,9 +228,41 @@ def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
     # The laws' rows are in the table and the figures share one plot per factor.
     md = (out / "study.md").read_text()
     assert md.count("| adaptive | mass_mismatch |") == 3 and md.count("not settled") > 0
-    assert sorted(os.listdir(out / "plots")) == sorted(
-        f"error_vs_{f}.png" for f in ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks",
-                                      "stiffness", "boundary_layer"))
+    factors = ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks", "stiffness",
+               "boundary_layer")
+    assert sorted(os.listdir(out / "plots")) == sorted([f"error_vs_{f}.png" for f in factors] +
+                                                       [f"laws_vs_{f}.png" for f in factors])
+    assert all((out / "plots" / f"laws_vs_{f}.png").stat().st_size > 20_000 for f in factors)
+
+
+def test_the_law_plots_have_a_panel_per_figure_and_mark_runs_that_did_not_settle(tmp_path, monkeypatch):
+    import matplotlib.figure
+    study = load_study()
+    figures = {}
+    save = matplotlib.figure.Figure.savefig
+
+    def keep(fig, path, **kw):
+        figures[os.path.basename(path)] = fig
+        return save(fig, path, **kw)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", keep)
+    rows = []
+    for n, law in enumerate(("computed_torque", "adaptive")):
+        for k, level in enumerate((0.8, 1.0)):
+            rows.append({"law": law, "factor": "mass_mismatch", "level": level, "status": "completed", "reason": "",
+                         "max_error_rad": 1e-3 * (k + 1), "torque_variation_nm": 60.0 + n,
+                         "peak_torque_fraction": 0.2, "settling_time_s": math.nan if law == "computed_torque" else 0.5})
+    assert study.plot_laws([r for r in rows if r["law"] == "adaptive"], str(tmp_path)) == []  # one law: no figure
+    assert [os.path.basename(p) for p in study.plot_laws(rows, str(tmp_path))] == ["laws_vs_mass_mismatch.png"]
+    axes = figures["laws_vs_mass_mismatch.png"].axes
+    assert [a.get_ylabel() for a in axes] == [label for _, label, _ in study.LAW_PANELS]
+    settle = axes[3]
+    marks = {ln.get_label(): ln for ln in settle.get_lines()}
+    # Computed torque never settled: two x marks above adaptive's 0.5 s; adaptive's drawn at 0.5.
+    assert list(marks["computed_torque: not settled"].get_ydata()) == [0.55, 0.55]
+    assert list(marks["adaptive"].get_ydata()) == [0.5, 0.5]
+    assert "adaptive: not settled" not in marks
+    assert axes[0].get_yscale() == "log" and axes[2].get_yscale() == "linear"
 
 
 def test_the_puma_laws_run_with_their_tuning_and_the_adaptive_damping_from_the_model(tmp_path):
