@@ -280,9 +280,12 @@ def progress(done, total, failed, t0):
         sys.stderr.write("\n")
 
 
-def fmt(v):
+def fmt(v, key=None):
+    """A table cell; key "settling_time_s" reads NaN as "not settled"."""
     if isinstance(v, float):
-        return "not settled" if math.isnan(v) else f"{v:.3g}"
+        if math.isnan(v) and key == "settling_time_s":
+            return "not settled"
+        return f"{v:.3g}"
     return str(v)
 
 
@@ -298,9 +301,63 @@ def write_tables(rows, out):
             "torque_variation_nm", "settling_time_s", "saturated_ticks", "friction_events", "reason"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
-        lines.append("| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |")
+        lines.append("| " + " | ".join(fmt(r.get(k, ""), k) for k in keys) + " |")
     with open(os.path.join(out, "study.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def compare_laws(rows):
+    """With more than one law: the factor levels that every law ran, each
+    with every law's row, and per law how often its max error was the
+    smallest of them (ties to each). Returns (laws, [(factor, level,
+    {law: row})], {law: wins}); ([], [], {}) for one law."""
+    laws = list(dict.fromkeys(r.get("law", "computed_torque") for r in rows))
+    if len(laws) < 2:
+        return [], [], {}
+    cells = {}
+    for r in rows:
+        cells.setdefault((r["factor"], fmt(r["level"])), {})[r.get("law", "computed_torque")] = r
+    shared = [(f, lv, c) for (f, lv), c in cells.items() if len(c) == len(laws)]
+    wins = dict.fromkeys(laws, 0)
+    for _, _, c in shared:
+        errs = {w: c[w].get("max_error_rad") for w in laws if c[w]["status"] == "completed"}
+        errs = {w: e for w, e in errs.items() if isinstance(e, float) and math.isfinite(e)}
+        if errs:
+            best = min(errs.values())
+            for w, e in errs.items():
+                wins[w] += e == best
+    return laws, shared, wins
+
+
+def write_law_table(rows, out):
+    """DIR/study_laws.md, with more than one law: a row per factor level that
+    every law ran, a column per law: max error (rad, worst joint), then
+    settling time (s, or "not settled"); the smallest max error in bold; a
+    run that did not complete shows its status. Returns its path or None."""
+    laws, shared, wins = compare_laws(rows)
+    if not laws:
+        return None
+    lines = ["| factor | level | " + " | ".join(laws) + " |", "|" + "---|" * (2 + len(laws))]
+    for factor, level, c in shared:
+        done = [c[w]["max_error_rad"] for w in laws if c[w]["status"] == "completed"
+                and isinstance(c[w].get("max_error_rad"), float)]
+        best = min(done) if done else None
+        cell = []
+        for w in laws:
+            r = c[w]
+            if r["status"] != "completed":
+                cell.append(r["status"])
+                continue
+            err = fmt(r["max_error_rad"])
+            err = f"**{err}**" if r["max_error_rad"] == best else err
+            cell.append(f"{err}, {fmt(r['settling_time_s'], 'settling_time_s')}")
+        lines.append(f"| {factor} | {level} | " + " | ".join(cell) + " |")
+    lines.append("")
+    lines.append("Smallest max error (ties to each): " + ", ".join(f"{w} {wins[w]} of {len(shared)}" for w in laws))
+    path = os.path.join(out, "study_laws.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return path
 
 
 # What each factor's axis means, with its unit, and whether its levels are
@@ -534,6 +591,7 @@ def main():
             failed += rows[i]["status"] != "completed"
             progress(done, len(scenarios), failed, t0)
     write_tables(rows, args.out)
+    law_table = write_law_table(rows, args.out)
     plots = plot(rows, args.out) + plot_laws(rows, args.out)
     not_run = [r for r in rows if r["status"] == "not run"]
     faults = [r for r in rows if r["status"] == "fault"]
@@ -542,8 +600,15 @@ def main():
     for r in faults + not_run:
         print(f"  {r['status']}: {r['factor']} = {r['level']}" + (f" ({r['law']})" if len(laws) > 1 else "") +
               f": {r['reason']}")
-    print(f"study: wrote {os.path.join(args.out, 'study.csv')}, study.md and {len(plots)} plots in "
-          f"{os.path.join(args.out, 'plots')}")
+    if law_table:
+        _, shared, wins = compare_laws(rows)
+        for law in laws:
+            mine = [r for r in rows if r["law"] == law]
+            unsettled = sum(1 for r in mine if r["status"] == "completed" and math.isnan(r.get("settling_time_s", 0.0)))
+            print(f"study: {law}: smallest max error in {wins[law]} of {len(shared)} shared levels; "
+                  f"not settled in {unsettled} of {len(mine)} runs")
+    print(f"study: wrote {os.path.join(args.out, 'study.csv')}, study.md" +
+          (", study_laws.md" if law_table else "") + f" and {len(plots)} plots in {os.path.join(args.out, 'plots')}")
     return 1 if not_run else 0
 
 
