@@ -228,6 +228,20 @@ def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
     # The laws' rows are in the table and the figures share one plot per factor.
     md = (out / "study.md").read_text()
     assert md.count("| adaptive | mass_mismatch |") == 3 and md.count("not settled") > 0
+    # The side-by-side table: one row per level that all three laws ran (the
+    # quick grid's 12 rigid-joint levels; the boundary layer is sliding mode's
+    # alone), the smallest max error in bold, and the same count on stdout.
+    laws_md = (out / "study_laws.md").read_text().splitlines()
+    assert laws_md[0] == "| factor | level | computed_torque | sliding_mode | adaptive |"
+    table = [ln for ln in laws_md[2:] if ln.startswith("| ")]
+    assert len(table) == 12 and all(ln.count("**") == 2 for ln in table)  # one best per level (no ties here)
+    row_08 = next(ln for ln in table if ln.startswith("| mass_mismatch | 0.8 |"))
+    assert row_08.split(" | ")[2].endswith("not settled") and "**" not in row_08.split(" | ")[2]
+    wins = laws_md[-1]
+    assert wins.startswith("Smallest max error (ties to each): computed_torque ")
+    for law in ("computed_torque", "sliding_mode", "adaptive"):
+        n = int(wins.split(f"{law} ")[1].split(" of ")[0])
+        assert f"study: {law}: smallest max error in {n} of 12 shared levels" in p.stdout
     factors = ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks", "stiffness",
                "boundary_layer")
     assert sorted(os.listdir(out / "plots")) == sorted([f"error_vs_{f}.png" for f in factors] +
