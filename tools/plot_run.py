@@ -432,9 +432,28 @@ def plot_timing(d, out, fmt, summary=None):
     return save(fig, out, "timing", fmt)
 
 
-def frame_indices(d, fps):
-    step = max(1, round(1.0 / fps / max(1e-9, d["t"][1] - d["t"][0]))) if len(d["t"]) > 1 else 1
-    return range(0, len(d["t"]), step)
+def animation_frames(d, fps):
+    """The animation's frames, fps per second of simulated time: frame j at
+    T_j = t_0 + j / fps (s), for T_j up to the last sample, showing the last
+    sample at or before T_j. By time, not by sample count: messages lost in
+    transport hold the arm at its last known pose for as long as they are
+    missing, and the animation keeps real time. Returns [(index, T_j)]."""
+    t = np.asarray(d["t"], dtype=float)
+    if len(t) == 0:
+        return []
+    n = int((t[-1] - t[0]) * fps + 1e-6) + 1
+    times = t[0] + np.arange(n) / fps
+    # 1 us of slack: a sample at T_j computed as tick / rate is that frame's, not the next.
+    index = np.searchsorted(t, times + 1e-6, side="right") - 1
+    return [(int(k), float(T)) for k, T in zip(index, times, strict=True)]
+
+
+def frame_label(d, k, T, fps):
+    """'t = T s', and when the shown sample is older than a frame: the time
+    of the last sample received (the messages after it were lost)."""
+    if T - d["t"][k] > 1.0 / fps:
+        return f"t = {T:.2f} s (no data since {d['t'][k]:.2f} s)"
+    return f"t = {T:.2f} s"
 
 
 def write_gif(fig, draw, frames, path, fps, dpi=100, colors=48):
@@ -476,13 +495,14 @@ def animate_3d(d, out, s, fps=12.5):
     trail, = ax.plot([], [], [], color="C0", lw=1)
     label = ax.text2D(0.02, 0.95, "", transform=ax.transAxes)
 
-    def draw(k):
+    def draw(frame):
+        k, T = frame
         p = arm_points(d, k)
         line.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
         trail.set_data_3d(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1], d["tip"][:k + 1, 2])
-        label.set_text(f"t = {d['t'][k]:.2f} s")
+        label.set_text(frame_label(d, k, T, fps))
 
-    return write_gif(fig, draw, frame_indices(d, fps), os.path.join(out, "arm.gif"), fps, **PUMA_GIF)
+    return write_gif(fig, draw, animation_frames(d, fps), os.path.join(out, "arm.gif"), fps, **PUMA_GIF)
 
 
 def animate(d, out, s, fps=25):
@@ -502,13 +522,14 @@ def animate(d, out, s, fps=25):
     label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
     fig.tight_layout()
 
-    def draw(k):
+    def draw(frame):
+        k, T = frame
         p = arm_points(d, k)
         line.set_data(p[:, 0], p[:, 1])
         trail.set_data(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1])
-        label.set_text(f"t = {d['t'][k]:.2f} s")
+        label.set_text(frame_label(d, k, T, fps))
 
-    return write_gif(fig, draw, frame_indices(d, fps), os.path.join(out, "arm.gif"), fps)
+    return write_gif(fig, draw, animation_frames(d, fps), os.path.join(out, "arm.gif"), fps)
 
 
 def save(fig, out, name, fmt, tight=True):
