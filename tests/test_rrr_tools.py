@@ -220,6 +220,27 @@ def test_the_rrr_gif_has_axes_and_a_title_and_the_pumas_stays_small(rrr_run, fig
     assert os.path.getsize(path) < 150_000, os.path.getsize(path)
 
 
+def test_the_animation_keeps_real_time_when_messages_are_lost():
+    import plot_run
+    # 3 s at 1 kHz, ticks 0..2999; 12.5 frames/s is a frame every 80 ticks: 38 frames (ticks 0..2960).
+    ticks = np.arange(3000)
+    full = plot_run.animation_frames({"t": ticks / 1000.0}, 12.5)
+    assert [k for k, _ in full] == list(range(0, 2961, 80))
+    # 200 samples lost in transport (ticks 1000..1199) and 5 scattered: the
+    # same 38 frames at the same times; within the gap the arm is held at the
+    # last sample before it (tick 999), and the label says so.
+    kept = np.array([t for t in ticks if not 1000 <= t < 1200 and t not in (7, 81, 1500, 2000, 2960)])
+    d = {"t": kept / 1000.0}
+    frames = plot_run.animation_frames(d, 12.5)
+    assert [T for _, T in frames] == [T for _, T in full]
+    shown = [int(kept[k]) for k, _ in frames]
+    assert shown[12:16] == [960, 999, 999, 1200]  # frames at 0.96, 1.04, 1.12, 1.20 s
+    assert shown[25] == 1999 and shown[37] == 2960 - 1  # tick 2000 and 2960 lost: the sample just before
+    assert plot_run.frame_label(d, frames[14][0], frames[14][1], 12.5) == "t = 1.12 s (no data since 1.00 s)"
+    assert plot_run.frame_label(d, frames[13][0], frames[13][1], 12.5) == "t = 1.04 s"  # 41 ms stale: within a frame
+    assert plot_run.frame_label(d, frames[3][0], frames[3][1], 12.5) == "t = 0.24 s"
+
+
 # --- The arm as the tools draw it: the messages' frame origins, nothing computed.
 
 def states_of(log):
