@@ -139,19 +139,19 @@ def telemetry(log, csv_dir, csv_err, plot_dir, summary_path):
         if png_size(path) != size:
             fail(f"{path} is {png_size(path)}, expected {size}")
     print("plots written with the expected sizes")
-    # The animation: 25 frames per second of simulated time, one every
-    # round(1 / 25 / dt) = 40 ticks of 1 ms, so 5000 ticks give 125 frames.
+    # The animation: 25 frames per second of simulated time, one every 40
+    # ticks of 1 ms from the first message received to the last, so ticks
+    # 0..4999 give 125 frames. Frames go by time: samples lost in transport
+    # between the ends hold the arm still, and cost no frame.
     from PIL import Image
     gif = os.path.join(plot_dir, "arm.gif")
     with Image.open(gif) as im:
         frames = im.n_frames
         size = im.size
-    # plot_run takes every 40th sample received, so each 40 lost in transport
-    # cost a frame (at most one more for where they fall).
-    low = 125 - (len(missing) + 39) // 40 - (1 if missing else 0)
-    if not low <= frames <= 125:
-        fail(f"{gif} has {frames} frames, expected 125 (5 s at 25 frames/s; at least {low} with "
-             f"{len(missing)} samples lost)")
+    want = 1 + (states[-1].tick - states[0].tick) // 40
+    if frames != want or (states[0].tick == 0 and states[-1].tick == 4999 and frames != 125):
+        fail(f"{gif} has {frames} frames, expected {want} (25 frames/s from tick {states[0].tick} to "
+             f"{states[-1].tick}; {len(missing)} samples lost between)")
     if size != (500, 500):
         fail(f"{gif} is {size}, expected (500, 500)")
     print(f"animation: {frames} frames of {size}")
@@ -199,8 +199,11 @@ def puma(log, csv_dir, plot_dir, summary_path):
             fail(f"{path}: missing, nearly empty or not {size}")
     from PIL import Image
     with Image.open(os.path.join(plot_dir, "arm.gif")) as im:
-        if im.n_frames != 38:  # 3 s at 12.5 frames/s: one every 80 ticks, ticks 0..2960
-            fail(f"PUMA animation: {im.n_frames} frames, expected 38")
+        # 3 s at 12.5 frames/s: one every 80 ticks, ticks 0..2960 give 38, by
+        # time from the first message received to the last (losses between cost none).
+        want = 1 + (states[-1].tick - states[0].tick) // 80
+        if im.n_frames != want:
+            fail(f"PUMA animation: {im.n_frames} frames, expected {want} (ticks {states[0].tick}..{states[-1].tick})")
     print(f"PUMA: {len(states)} six-joint state messages, CSV and plots (3-D tip path, 38-frame animation)")
 
 
