@@ -99,6 +99,14 @@ def read_log(path, rrr_msgs):
     for k in OPTIONAL_FIELDS:  # an estimate is drawn only when every sample has it
         if any(len(v) != n for v in rows[k]):
             rows[k] = None
+    # In tick order, each tick once: UDP may deliver datagrams out of order,
+    # and the plots, the trail and the animation's clock read the samples in order.
+    order = sorted(range(len(rows["tick"])), key=lambda i: rows["tick"][i])
+    order = [i for j, i in enumerate(order) if j == 0 or rows["tick"][i] != rows["tick"][order[j - 1]]]
+    if order != list(range(len(rows["tick"]))):
+        print(f"plot_run: {path}: samples put in tick order ({len(rows['tick']) - len(order)} repeated ticks dropped)",
+              file=sys.stderr)
+        rows = {k: (None if v is None else [v[i] for i in order]) for k, v in rows.items()}
     data = {k: np.asarray(v) for k, v in rows.items() if k != "frames" and v is not None}
     data["frames"] = rows["frames"]  # per sample: a list of points (none for a non-finite state)
     data["planar"] = common.is_planar(rows["frames"])
@@ -449,10 +457,13 @@ def animation_frames(d, fps):
 
 
 def frame_label(d, k, T, fps):
-    """'t = T s', and when the shown sample is older than a frame: the time
-    of the last sample received (the messages after it were lost)."""
-    if T - d["t"][k] > 1.0 / fps:
-        return f"t = {T:.2f} s (no data since {d['t'][k]:.2f} s)"
+    """'t = T s', and when the shown sample is older than a frame period plus
+    the log's usual sample spacing (its median: a decimated log is not a
+    lossy one): the time of the last sample received before T."""
+    t = np.asarray(d["t"], dtype=float)
+    spacing = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    if T - t[k] > 1.0 / fps + spacing:
+        return f"t = {T:.2f} s (no data since {t[k]:.3f} s)"
     return f"t = {T:.2f} s"
 
 
