@@ -222,23 +222,57 @@ def test_the_rrr_gif_has_axes_and_a_title_and_the_pumas_stays_small(rrr_run, fig
 
 def test_the_animation_keeps_real_time_when_messages_are_lost():
     import plot_run
+    dt = 1.0 / 1000  # t = tick * (1 / rate), as the loop computes it (not tick / rate: they differ in the last bit)
     # 3 s at 1 kHz, ticks 0..2999; 12.5 frames/s is a frame every 80 ticks: 38 frames (ticks 0..2960).
     ticks = np.arange(3000)
-    full = plot_run.animation_frames({"t": ticks / 1000.0}, 12.5)
+    full = plot_run.animation_frames({"t": ticks * dt}, 12.5)
     assert [k for k, _ in full] == list(range(0, 2961, 80))
     # 200 samples lost in transport (ticks 1000..1199) and 5 scattered: the
     # same 38 frames at the same times; within the gap the arm is held at the
     # last sample before it (tick 999), and the label says so.
     kept = np.array([t for t in ticks if not 1000 <= t < 1200 and t not in (7, 81, 1500, 2000, 2960)])
-    d = {"t": kept / 1000.0}
+    d = {"t": kept * dt}
     frames = plot_run.animation_frames(d, 12.5)
     assert [T for _, T in frames] == [T for _, T in full]
     shown = [int(kept[k]) for k, _ in frames]
     assert shown[12:16] == [960, 999, 999, 1200]  # frames at 0.96, 1.04, 1.12, 1.20 s
-    assert shown[25] == 1999 and shown[37] == 2960 - 1  # tick 2000 and 2960 lost: the sample just before
-    assert plot_run.frame_label(d, frames[14][0], frames[14][1], 12.5) == "t = 1.12 s (no data since 1.00 s)"
+    assert shown[25] == 1999 and shown[37] == 2959  # ticks 2000 and 2960 lost: the sample just before
+    assert all(s_ == 80 * j for j, s_ in enumerate(shown) if j not in (13, 14, 25, 37))  # every other frame on time
+    assert plot_run.frame_label(d, frames[14][0], frames[14][1], 12.5) == "t = 1.12 s (no data since 0.999 s)"
     assert plot_run.frame_label(d, frames[13][0], frames[13][1], 12.5) == "t = 1.04 s"  # 41 ms stale: within a frame
     assert plot_run.frame_label(d, frames[3][0], frames[3][1], 12.5) == "t = 0.24 s"
+    # The first tick lost: the clock starts at the first sample received (tick 1),
+    # and frames fall on ticks 1, 81, ...; the last 100 lost: it ends at tick 2899.
+    first = plot_run.animation_frames({"t": ticks[1:] * dt}, 12.5)
+    assert [int(ticks[1:][k]) for k, _ in first] == list(range(1, 2962, 80))
+    last = plot_run.animation_frames({"t": ticks[:2900] * dt}, 12.5)
+    assert [int(k) for k, _ in last] == list(range(0, 2881, 80))
+    # A log decimated to 20 Hz (lcm.publish_every = 50) has lost nothing: no "no data" label.
+    sparse = {"t": ticks[::50] * dt}
+    assert all("no data" not in plot_run.frame_label(sparse, k, T, 12.5) for k, T in
+               plot_run.animation_frames(sparse, 12.5))
+
+
+def test_a_log_out_of_tick_order_is_read_in_tick_order_with_each_tick_once(rrr_run, tmp_path, capsys):
+    import lcm
+    import plot_run
+    log, _ = rrr_run
+    dec = common.decoders(rrr_msgs)
+    events = [(e.timestamp, e.channel, e.data) for e in lcm.EventLog(log, "r")]
+    state = [i for i, (_, _, data) in enumerate(events) if dec.get(data[:8], ("",))[0] == "state"]
+    # As UDP may deliver them: two state messages swapped, one twice.
+    a, b, c = state[10], state[11], state[20]
+    shuffled = list(events)
+    shuffled[a], shuffled[b] = events[b], events[a]
+    shuffled.insert(c + 1, events[c])
+    out = lcm.EventLog(str(tmp_path / "shuffled.lcmlog"), "w", overwrite=True)
+    for ts, ch, data in shuffled:
+        out.write_event(ts, ch, data)
+    out.close()
+    d0 = plot_run.read_log(log, rrr_msgs)
+    d = plot_run.read_log(str(tmp_path / "shuffled.lcmlog"), rrr_msgs)
+    assert list(d["tick"]) == list(d0["tick"]) and np.array_equal(d["q"], d0["q"]) and np.array_equal(d["t"], d0["t"])
+    assert "samples put in tick order (1 repeated ticks dropped)" in capsys.readouterr().err
 
 
 # --- The arm as the tools draw it: the messages' frame origins, nothing computed.
