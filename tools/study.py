@@ -306,26 +306,48 @@ def write_tables(rows, out):
         f.write("\n".join(lines) + "\n")
 
 
+# Each factor's level that is the shipped configuration itself (the ideal
+# plant): the same run under five names, so the side-by-side table shows it once.
+BASELINE_LEVELS = {"mass_mismatch": 1.0, "payload_kg": 0.0, "friction": "none", "counts_per_rev": 0,
+                   "delay_ticks": 0}
+
+
 def compare_laws(rows):
     """With more than one law: the factor levels that every law ran, each
-    with every law's row, and per law how often its max error was the
-    smallest of them (ties to each). Returns (laws, [(factor, level,
-    {law: row})], {law: wins}); ([], [], {}) for one law."""
+    with every law's row and the smallest finite max error among the
+    completed ones (None if none), the grid's baselines folded into one
+    "ideal plant" level; and per law how often its max error was that
+    smallest one (ties to each). A law that ran one level twice keeps its
+    first row, with a warning on stderr. Returns (laws, [(factor, level,
+    {law: row}, best)], {law: wins}); ([], [], {}) for one law."""
     laws = list(dict.fromkeys(r.get("law", "computed_torque") for r in rows))
     if len(laws) < 2:
         return [], [], {}
     cells = {}
     for r in rows:
-        cells.setdefault((r["factor"], fmt(r["level"])), {})[r.get("law", "computed_torque")] = r
-    shared = [(f, lv, c) for (f, lv), c in cells.items() if len(c) == len(laws)]
+        law = r.get("law", "computed_torque")
+        cell = cells.setdefault((r["factor"], r["level"]), {})
+        if law in cell:
+            print(f"study: {law} ran {r['factor']} = {r['level']} twice; the side-by-side table shows the first",
+                  file=sys.stderr)
+            continue
+        cell[law] = r
+    shared, baseline_seen = [], False
+    for (factor, level), c in cells.items():
+        if len(c) != len(laws):
+            continue
+        if BASELINE_LEVELS.get(factor, object()) == level:
+            if baseline_seen:
+                continue
+            baseline_seen = True
+            factor, level = "ideal plant (each factor's baseline)", "-"
+        errs = [e for w in laws if c[w]["status"] == "completed"
+                and isinstance(e := c[w].get("max_error_rad"), float) and math.isfinite(e)]
+        shared.append((factor, level, c, min(errs) if errs else None))
     wins = dict.fromkeys(laws, 0)
-    for _, _, c in shared:
-        errs = {w: c[w].get("max_error_rad") for w in laws if c[w]["status"] == "completed"}
-        errs = {w: e for w, e in errs.items() if isinstance(e, float) and math.isfinite(e)}
-        if errs:
-            best = min(errs.values())
-            for w, e in errs.items():
-                wins[w] += e == best
+    for _, _, c, best in shared:
+        for w in laws:
+            wins[w] += best is not None and c[w]["status"] == "completed" and c[w].get("max_error_rad") == best
     return laws, shared, wins
 
 
@@ -338,10 +360,7 @@ def write_law_table(rows, out):
     if not laws:
         return None
     lines = ["| factor | level | " + " | ".join(laws) + " |", "|" + "---|" * (2 + len(laws))]
-    for factor, level, c in shared:
-        done = [c[w]["max_error_rad"] for w in laws if c[w]["status"] == "completed"
-                and isinstance(c[w].get("max_error_rad"), float)]
-        best = min(done) if done else None
+    for factor, level, c, best in shared:
         cell = []
         for w in laws:
             r = c[w]
@@ -349,9 +368,9 @@ def write_law_table(rows, out):
                 cell.append(r["status"])
                 continue
             err = fmt(r["max_error_rad"])
-            err = f"**{err}**" if r["max_error_rad"] == best else err
+            err = f"**{err}**" if best is not None and r["max_error_rad"] == best else err
             cell.append(f"{err}, {fmt(r['settling_time_s'], 'settling_time_s')}")
-        lines.append(f"| {factor} | {level} | " + " | ".join(cell) + " |")
+        lines.append(f"| {factor} | {fmt(level)} | " + " | ".join(cell) + " |")
     lines.append("")
     lines.append("Smallest max error (ties to each): " + ", ".join(f"{w} {wins[w]} of {len(shared)}" for w in laws))
     path = os.path.join(out, "study_laws.md")
@@ -479,6 +498,8 @@ def plot_laws(rows, out):
             groups.setdefault(r["factor"], []).append(r)
     written = []
     for group, members in groups.items():
+        if len({r.get("law", "computed_torque") for r in members}) < 2:
+            continue  # one law's factor (the flexible joints, a --scenarios factor): its error_vs plot has it
         labels = list(dict.fromkeys(fmt(r["level"]) for r in members))
         fig, axes = plt.subplots(2, 2, figsize=(10.0, 6.4), sharex=True)
         for ax, (key, ylabel, log) in zip(axes.flat, LAW_PANELS, strict=True):
@@ -601,8 +622,8 @@ def main():
         print(f"  {r['status']}: {r['factor']} = {r['level']}" + (f" ({r['law']})" if len(laws) > 1 else "") +
               f": {r['reason']}")
     if law_table:
-        _, shared, wins = compare_laws(rows)
-        for law in laws:
+        table_laws, shared, wins = compare_laws(rows)
+        for law in table_laws:
             mine = [r for r in rows if r["law"] == law]
             unsettled = sum(1 for r in mine if r["status"] == "completed" and math.isnan(r.get("settling_time_s", 0.0)))
             print(f"study: {law}: smallest max error in {wins[law]} of {len(shared)} shared levels; "
