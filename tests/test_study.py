@@ -228,23 +228,38 @@ def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
     # The laws' rows are in the table and the figures share one plot per factor.
     md = (out / "study.md").read_text()
     assert md.count("| adaptive | mass_mismatch |") == 3 and md.count("not settled") > 0
-    # The side-by-side table: one row per level that all three laws ran (the
-    # quick grid's 12 rigid-joint levels; the boundary layer is sliding mode's
-    # alone), the smallest max error in bold, and the same count on stdout.
+    # The side-by-side table: one row per level that all three laws ran: the
+    # quick grid's 12 rigid-joint levels, of which 5 are the baseline (mass
+    # 1.0, payload 0, friction none, 0 counts, 0 ticks: one run) and shown
+    # once, so 8; the boundary layer is sliding mode's alone. The smallest
+    # max error in bold, one per row here (no ties).
     laws_md = (out / "study_laws.md").read_text().splitlines()
     assert laws_md[0] == "| factor | level | computed_torque | sliding_mode | adaptive |"
     table = [ln for ln in laws_md[2:] if ln.startswith("| ")]
-    assert len(table) == 12 and all(ln.count("**") == 2 for ln in table)  # one best per level (no ties here)
+    assert len(table) == 8 and all(ln.count("**") == 2 for ln in table)
+    assert sum(ln.startswith("| ideal plant") for ln in table) == 1
     row_08 = next(ln for ln in table if ln.startswith("| mass_mismatch | 0.8 |"))
     assert row_08.split(" | ")[2].endswith("not settled") and "**" not in row_08.split(" | ")[2]
-    wins = laws_md[-1]
-    assert wins.startswith("Smallest max error (ties to each): computed_torque ")
-    for law in ("computed_torque", "sliding_mode", "adaptive"):
-        n = int(wins.split(f"{law} ")[1].split(" of ")[0])
-        assert f"study: {law}: smallest max error in {n} of 12 shared levels" in p.stdout
-    factors = ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks", "stiffness",
-               "boundary_layer")
-    assert sorted(os.listdir(out / "plots")) == sorted([f"error_vs_{f}.png" for f in factors] +
+    # The win counts, from study.csv by hand: per shared level (the baseline
+    # once), the law with the smallest max error.
+    levels = {}
+    for r in rows:
+        if (r["factor"], r["level"]) in {("payload_kg", "0.0"), ("friction", "none"), ("counts_per_rev", "0"),
+                                         ("delay_ticks", "0")}:
+            continue  # the baseline, counted once at mass_mismatch 1.0
+        levels.setdefault((r["factor"], r["level"]), {})[r["law"]] = float(r["max_error_rad"])
+    expect = dict.fromkeys(("computed_torque", "sliding_mode", "adaptive"), 0)
+    for errs in levels.values():
+        if len(errs) == 3:
+            expect[min(errs, key=errs.get)] += 1
+    assert sum(expect.values()) == 8
+    assert laws_md[-1] == "Smallest max error (ties to each): " + ", ".join(f"{w} {n} of 8" for w, n in expect.items())
+    for law, n in expect.items():
+        assert f"study: {law}: smallest max error in {n} of 8 shared levels" in p.stdout
+        assert sum(ln.split(" | ")[2 + list(expect).index(law)].startswith("**") for ln in table) == n
+    factors = ("mass_mismatch", "payload_kg", "friction", "counts_per_rev", "delay_ticks")
+    alone = ("stiffness", "boundary_layer")  # one law each: an error_vs plot, no laws_vs
+    assert sorted(os.listdir(out / "plots")) == sorted([f"error_vs_{f}.png" for f in factors + alone] +
                                                        [f"laws_vs_{f}.png" for f in factors])
     assert all((out / "plots" / f"laws_vs_{f}.png").stat().st_size > 20_000 for f in factors)
 
