@@ -149,7 +149,7 @@ def telemetry(log, csv_dir, csv_err, plot_dir, summary_path):
         frames = im.n_frames
         size = im.size
     want = 1 + (states[-1].tick - states[0].tick) // 40
-    if frames != want or (states[0].tick == 0 and states[-1].tick == 4999 and frames != 125):
+    if frames != want:
         fail(f"{gif} has {frames} frames, expected {want} (25 frames/s from tick {states[0].tick} to "
              f"{states[-1].tick}; {len(missing)} samples lost between)")
     if size != (500, 500):
@@ -204,7 +204,7 @@ def puma(log, csv_dir, plot_dir, summary_path):
         want = 1 + (states[-1].tick - states[0].tick) // 80
         if im.n_frames != want:
             fail(f"PUMA animation: {im.n_frames} frames, expected {want} (ticks {states[0].tick}..{states[-1].tick})")
-    print(f"PUMA: {len(states)} six-joint state messages, CSV and plots (3-D tip path, 38-frame animation)")
+    print(f"PUMA: {len(states)} six-joint state messages, CSV and plots (3-D tip path, {want}-frame animation)")
 
 
 def command(seq, kind, q=(), d=()):
