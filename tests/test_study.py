@@ -9,6 +9,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BUILD = os.environ.get("RRR_BUILD_DIR", os.path.join(ROOT, "build"))
 STUDY = os.path.join(ROOT, "tools", "study.py")
@@ -106,13 +108,10 @@ def test_bad_arguments_exit_2_naming_them(tmp_path):
     assert p.returncode == 2 and "--settle-band must be a positive" in p.stderr
 
 
-def test_the_plots_name_each_axis_with_its_unit_and_never_join_categories(tmp_path, monkeypatch):
-    import importlib.util
-
+@pytest.fixture
+def saved_figures(monkeypatch):
+    """Every figure the study saves, by file name, kept for inspection."""
     import matplotlib.figure
-    spec = importlib.util.spec_from_file_location("study", STUDY)
-    study = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(study)
     figures = {}
     save = matplotlib.figure.Figure.savefig
 
@@ -121,6 +120,12 @@ def test_the_plots_name_each_axis_with_its_unit_and_never_join_categories(tmp_pa
         return save(fig, path, **kw)
 
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", keep)
+    return figures
+
+
+def test_the_plots_name_each_axis_with_its_unit_and_never_join_categories(tmp_path, saved_figures):
+    study = load_study()
+    figures = saved_figures
     rows = []
     for factor, levels in (("stiffness", [1e3, 1e4]), ("stiffness_composite", [1e3, 1e4]),
                            ("friction", ["none", "smooth", "stick_slip"]), ("mass_mismatch", [0.8, 1.0, 1.2])):
@@ -264,17 +269,9 @@ def test_the_laws_side_by_side_move_as_the_theory_says(tmp_path):
     assert all((out / "plots" / f"laws_vs_{f}.png").stat().st_size > 20_000 for f in factors)
 
 
-def test_the_law_plots_have_a_panel_per_figure_and_mark_runs_that_did_not_settle(tmp_path, monkeypatch):
-    import matplotlib.figure
+def test_the_law_plots_have_a_panel_per_figure_and_mark_runs_that_did_not_settle(tmp_path, saved_figures):
     study = load_study()
-    figures = {}
-    save = matplotlib.figure.Figure.savefig
-
-    def keep(fig, path, **kw):
-        figures[os.path.basename(path)] = fig
-        return save(fig, path, **kw)
-
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", keep)
+    figures = saved_figures
     rows = []
     for n, law in enumerate(("computed_torque", "adaptive")):
         for k, level in enumerate((0.8, 1.0)):
