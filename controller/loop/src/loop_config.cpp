@@ -596,6 +596,36 @@ void start_within_limits(LoopConfig& c) {
                       "] rad, which leave 0 out");
   }
 }
+// A parameter's symbol, its name without the unit or the definition:
+// "m_6 [kg]" -> "m_6", "theta2 = L3 m3 / 2 [kg m]" -> "theta2".
+std::string parameter_symbol(const char* name) {
+  const std::string s(name);
+  return s.substr(0, std::min(s.find(" ["), s.find(" = ")));
+}
+
+// "gamma": {"m_6": 5000, "mr_z_6": 100, ...}: Gamma's diagonal by parameter
+// name (`rrr_model regressor`'s names, without the unit); a parameter not
+// named is not adapted (Gamma_k = 0).
+std::vector<double> gamma_from_names(const json& g, const std::string& where, const ArmModel& model) {
+  const int p = model.parameter_count();
+  if (p == 0) {
+    throw ConfigError(where + ": the controller's model (" + model.name() + ") has no regressor, so no parameters to name");
+  }
+  std::vector<double> gamma(static_cast<std::size_t>(p), 0.0);
+  config::Section s(g, where);
+  for (auto it = g.begin(); it != g.end(); ++it) {
+    int k = 0;
+    while (k < p && parameter_symbol(model.parameter_name(k)) != it.key()) ++k;
+    if (k == p) {
+      throw ConfigError(s.child(it.key()) + ": not a parameter of the controller's model (its " + std::to_string(p) +
+                        " are listed by `rrr_model regressor`, e.g. \"" + parameter_symbol(model.parameter_name(0)) +
+                        "\", \"" + parameter_symbol(model.parameter_name(p - 1)) + "\")");
+    }
+    s.number(it.key(), gamma[static_cast<std::size_t>(k)], 0.0, 1e12);
+  }
+  return gamma;
+}
+
 }  // namespace
 
 LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin, const std::string& base_dir) {
@@ -697,6 +727,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
     controller_json = top.take("controller");
     if (controller_json) {
       Section s(*controller_json, "controller");
+      const json* gamma_by_name = nullptr;  // "gamma": {"m_6": ..., ...}
       std::string type = "computed_torque";
       s.string("type", type);
       if (type == "computed_torque") c.controller = ControllerType::kComputedTorque;
@@ -720,9 +751,12 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
           } else if (g->is_array() && !g->empty() && g->size() <= static_cast<std::size_t>(kMaxParameters)) {
             c.adaptive.gamma.assign(g->size(), 0.0);
             config::Section::read_numbers(*g, where, c.adaptive.gamma.data(), static_cast<int>(g->size()), 0.0, 1e12);
+          } else if (g->is_object() && !g->empty()) {
+            gamma_by_name = g;  // resolved below, once controller.model has set the parameter set
           } else {
-            throw ConfigError(where + ": must be a number (every parameter) or an array of one number per "
-                              "parameter of the controller's model");
+            throw ConfigError(where + ": must be a number (every parameter), an array of one number per "
+                              "parameter of the controller's model, or an object {name: gamma} naming the "
+                              "adapted parameters");
           }
         }
         if (s.has("gamma_relative")) {
@@ -748,6 +782,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
         }
       }
       if (const json* m = s.take("model")) controller_model_from_json(*m, c);
+      if (gamma_by_name) c.adaptive.gamma = gamma_from_names(*gamma_by_name, s.child("gamma"), *c.controller_arm_model());
       if (const json* o = s.take("observer")) {
         Section so(*o, "controller.observer");
         if (!so.has("gain")) throw ConfigError("controller.observer.gain: required (K_O, 1/s per joint)");

@@ -126,8 +126,10 @@ struct LoopConfig {
   /// controller.type "adaptive" (controller/adaptive.hpp): "lambda" (1/s,
   /// > 0, default 20 per joint), "damping" K_D (N m s/rad, > 0, one per
   /// joint) and "gamma", Gamma's diagonal (>= 0, [theta_k]^2 / (N m rad)):
-  /// one number for every parameter, or one per parameter of the
-  /// controller's model (`rrr_model regressor` lists them); or instead
+  /// one number for every parameter, one per parameter of the controller's
+  /// model (`rrr_model regressor` lists them), or an object naming the
+  /// adapted ones by symbol ({"m_6": 5000, "theta2": 7}; the others get 0:
+  /// not adapted), resolved into one per parameter when read; or instead
   /// "gamma_relative" c (1/(N m rad), >= 0): Gamma_k = c theta_k(0)^2, each
   /// estimate adapting in proportion to its nominal size (an entry whose
   /// nominal is 0 is then not adapted). damping and one of gamma or
