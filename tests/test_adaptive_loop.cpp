@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
@@ -193,6 +196,80 @@ TEST_CASE("the adaptive keys from JSON reach the law: lambda, damping and one ga
   CHECK(r.adaptive.gamma_relative == 50.0);
   CHECK(r.adaptive.gamma.empty());
   CHECK(r.adaptive.lambda == JointVector::Constant(3, 20.0));  // the default
+}
+
+TEST_CASE("gamma by parameter name: the named adapt, the others keep their nominal, an unknown name is an error",
+          "[control][adaptive][config]") {
+  const LoopConfig c = parse_loop_config(
+      R"({"robot": "puma560", "controller": {"type": "adaptive", "damping": [1, 1, 1, 1, 1, 1],
+                                             "gamma": {"m_6": 5000, "mr_z_6": 100}}})",
+      "test");
+  REQUIRE(c.adaptive.gamma.size() == 72);
+  // m_6 and mr_z_6 are entries 50 and 53 (link 6's block of ten starts at 50).
+  CHECK(c.adaptive.gamma[50] == 5000.0);
+  CHECK(c.adaptive.gamma[53] == 100.0);
+  double others = 0.0;
+  for (std::size_t k = 0; k < c.adaptive.gamma.size(); ++k) {
+    if (k != 50 && k != 53) others += c.adaptive.gamma[k];
+  }
+  CHECK(others == 0.0);
+  // The RRR's names are "theta2 = L3 m3 / 2 [kg m]": the symbol is theta2.
+  const LoopConfig rrr = parse_loop_config(
+      R"({"controller": {"type": "adaptive", "damping": [2.6, 0.6, 0.1], "gamma": {"theta2": 7}}})", "test");
+  REQUIRE(rrr.adaptive.gamma.size() == 8);
+  CHECK(rrr.adaptive.gamma[1] == 7.0);
+  CHECK_THROWS_WITH(parse_loop_config(R"({"controller": {"type": "adaptive", "damping": [2.6, 0.6, 0.1],
+                                                          "gamma": {"m_7": 1}}})",
+                                      "test"),
+                    Catch::Contains("controller.gamma.m_7: not a parameter of the controller's model") &&
+                        Catch::Contains("\"theta1\""));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"controller": {"type": "adaptive", "damping": [2.6, 0.6, 0.1],
+                                                          "gamma": {"theta2": -1}}})",
+                                      "test"),
+                    Catch::Contains("controller.gamma.theta2"));
+  CHECK_THROWS_WITH(parse_loop_config(R"({"controller": {"type": "adaptive", "damping": [2.6, 0.6, 0.1],
+                                                          "gamma": {}}})",
+                                      "test"),
+                    Catch::Contains("controller.gamma: must be a number"));
+}
+
+TEST_CASE("the shipped adaptive PUMA identifies a 4 kg payload it is not told: after the first segment within 2x the "
+          "exact model's error, the mass within 5 %",
+          "[control][adaptive][puma]") {
+  std::ifstream in(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  std::stringstream text;
+  text << in.rdbuf();
+  LoopConfig c = parse_loop_config(text.str(), "puma560_adaptive_payload.json");
+  c.offline = true;
+  c.progress = false;
+  REQUIRE(c.controller == ControllerType::kAdaptive);
+  const double m6 = 0.09;  // kg, link 6 in Armstrong, Khatib and Burdick (1986), Table 4
+  // Really unknown: the controller's model has link 6 alone, the plant link 6 and 4 kg.
+  REQUIRE(c.controller_arm_model()->dynamic_parameters()[50] == Approx(m6).margin(1e-12));
+  REQUIRE(c.plant_model()->dynamic_parameters()[50] == Approx(m6 + 4.0).margin(1e-12));
+  // The exact model for comparison: computed torque told the payload, on the same trajectory.
+  nlohmann::json exact = nlohmann::json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+  exact["controller"] = {{"type", "computed_torque"}, {"model", {{"payload_kg", 4.0}, {"payload_com_m", {0.0, 0.0, 0.1}}}}};
+  LoopConfig e = parse_loop_config(exact.dump(), "exact model");
+  e.offline = true;
+  e.progress = false;
+  LoopResult ad_r, ex_r;
+  const auto ad = run(c, ad_r);
+  const auto ex = run(e, ex_r);
+  REQUIRE(ad_r.reason == StopReason::kCompleted);
+  REQUIRE(ex_r.reason == StopReason::kCompleted);
+  const double t1 = c.trajectory.front().duration;  // the end of the first segment, s
+  const double ad_after = max_error_after(ad, 6, t1).maxCoeff(), ex_after = max_error_after(ex, 6, t1).maxCoeff();
+  const double payload = ad_r.adaptation.final[50] - m6;  // m^_6 - m_6, kg
+  WARN("4 kg unknown payload, t >= " << t1 << " s: adaptive max |e| " << ad_after << " rad, the exact model's "
+       << ex_after << " rad (ratio " << ad_after / ex_after << "); whole run adaptive " << ad_r.err_max.maxCoeff()
+       << " rad; payload estimate " << payload << " kg; projection ticks " << ad_r.adaptation.projection_ticks);
+  // Measured: 2.42e-5 against 2.36e-5 rad (1.03x), 4.0000 kg, 6148 projection ticks.
+  CHECK(ex_after < 1e-4);  // the reference itself tracks: the ratio is not against a failure
+  CHECK(ad_after <= 2.0 * ex_after);            // the issue's goal
+  CHECK(payload == Approx(4.0).epsilon(0.05));  // the issue's goal
+  CHECK(ad_r.adaptation.adapted == 10);         // link 6's ten, no other
+  CHECK(ad_r.adaptation.projection_ticks > 0);  // counted (the point payload sits on the set's edge)
 }
 
 TEST_CASE("started off the surface, the telemetry's s is the adaptive law's e' + Lambda e of the arm's own motion",

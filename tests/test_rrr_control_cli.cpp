@@ -296,12 +296,12 @@ TEST_CASE("a number too large for a double is a configuration error, not a crash
 }
 
 TEST_CASE("every key of the shipped configurations is type-checked and named (table from the file)", "[cli][config]") {
-  // Walk a shipped configuration (RRR default, PUMA 560, UR5, Panda); for each leaf,
+  // Walk a shipped configuration (RRR default, PUMA 560, UR5, Panda, the adaptive PUMA); for each leaf,
   // substitute a value of the wrong type, and for each number a value out of
   // any range (1e300 or -1e300), and expect exit 2 with the key path in the message.
   const std::string dir = std::filesystem::path(RRR_DEFAULT_CONFIG_PATH).parent_path().string();
   const std::string path = GENERATE_COPY(std::string(RRR_DEFAULT_CONFIG_PATH), std::string(RRR_PUMA_CONFIG_PATH),
-                                         dir + "/ur5.json", dir + "/panda.json");
+                                         dir + "/ur5.json", dir + "/panda.json", dir + "/puma560_adaptive_payload.json");
   INFO("configuration " << path);
   std::ifstream in(path);
   std::stringstream text;
