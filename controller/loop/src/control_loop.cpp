@@ -9,13 +9,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "controller/computed_torque.hpp"
-#include "controller/flexible_composite.hpp"
-#include "controller/friction_compensation.hpp"
-#include "controller/pd_gravity.hpp"
 #include "controller/adaptive.hpp"
-#include "controller/sliding_mode.hpp"
 #include "controller/sliding_surface.hpp"
+#include "loop/control_law.hpp"
 
 namespace rrr {
 namespace {
@@ -143,48 +139,24 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
   const int n = config_.dof();
-  if (config_.controller == ControllerType::kComputedTorque) {
-    controller_ = std::make_unique<ComputedTorqueController>(*model, config_.gains);
-  } else if (config_.controller == ControllerType::kSlidingMode) {
-    controller_ = std::make_unique<SlidingModeController>(*model, config_.sliding_mode);
-    sliding_lambda_ = config_.sliding_mode.lambda;
-  } else if (config_.controller == ControllerType::kAdaptive) {
-    AdaptiveGains g{config_.adaptive.lambda, config_.adaptive.damping, ParameterVector()};
-    const int p = model->parameter_count();
-    g.gamma.resize(p);
-    // Gamma_k = c theta_k(0)^2 from the nominal as given (before the start-up
-    // projection: an entry the nominal has as 0 stays unadapted).
-    const ParameterVector theta0 = model->dynamic_parameters();
-    for (int k = 0; k < p; ++k) {
-      const auto& gamma = config_.adaptive.gamma;
-      g.gamma[k] = gamma.empty() ? config_.adaptive.gamma_relative * theta0[k] * theta0[k]  // Gamma_k = c theta_k(0)^2
-                   : gamma.size() == 1 ? gamma[0] : gamma[static_cast<std::size_t>(k)];
-    }
-    auto law = std::make_unique<AdaptiveController>(*model, g, config_.period_s());
-    adaptive_ = law.get();
+  ControlLaw law = make_control_law(config_, *model);
+  controller_ = std::move(law.law);
+  adaptive_ = law.adaptive;
+  if (config_.controller == ControllerType::kSlidingMode) sliding_lambda_ = config_.sliding_mode.lambda;
+  if (adaptive_) {
     sliding_lambda_ = config_.adaptive.lambda;
     result_.adaptation.active = true;
-    result_.adaptation.initial = law->initial_estimate();
-    result_.adaptation.final = law->initial_estimate();
-    result_.adaptation.start_projections = law->start_projections();
-    result_.adaptation.adapted = static_cast<int>((g.gamma.array() > 0).count());
-    controller_ = std::move(law);
-  } else {
-    controller_ = std::make_unique<PdGravityController>(*model, config_.gains);
+    result_.adaptation.initial = adaptive_->initial_estimate();
+    result_.adaptation.final = adaptive_->initial_estimate();
+    result_.adaptation.start_projections = adaptive_->start_projections();
+    result_.adaptation.adapted = static_cast<int>((adaptive_->gains().gamma.array() > 0).count());
   }
-  if (config_.motor_velocity_gain.size() != 0) {
-    controller_ = std::make_unique<FlexibleCompositeController>(std::move(controller_), config_.motor_velocity_gain);
-  }
-  const std::optional<JointFriction> friction_model = config_.compensation_friction_model();
   if (config_.observer_gain.size() != 0) {
     // With the friction feed-forward, its model is part of the observer's: r is what it misses.
+    const std::optional<JointFriction> friction_model = config_.compensation_friction_model();
     observer_ = std::make_unique<MomentumObserver>(*model, config_.observer_gain, config_.period_s(),
                                                    friction_model ? &*friction_model : nullptr);
     result_.observer.active = true;
-  }
-  if (friction_model) {
-    controller_ = std::make_unique<FrictionCompensatedController>(std::move(controller_), *friction_model,
-                                                                  config_.friction_compensation->velocity);
   }
   if (auto err = QuinticTrajectory::build(config_.initial.q, 0.0, config_.trajectory, trajectory_)) {
     throw std::invalid_argument("trajectory: " + *err);
