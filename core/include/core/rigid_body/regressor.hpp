@@ -20,7 +20,8 @@
 /// linear in link k's 10 parameters pi_k: F_k = Y_k pi_k with
 ///   I x = Phi(x) pi:  f = m x_v + x_w x h,  n = h x x_v + I_O x_w,
 ///   Y_k = Phi(A'_k) + 1/2 [V_k x* Phi(Vr_k) + Vr_k x* Phi(V_k)]
-/// (6 x 10; its force rows vanish on the 6 inertia columns).
+/// (6 x 10; its force rows vanish on the 6 inertia columns). The bracket is
+/// added in closed form, column by column (detail::add_cross_terms).
 /// Row j of Y's link-k block is S_j^T (^jX_k^* Y_k) = (^kX_j S_j)^T Y_k, j = 1..k:
 /// joint j's axis S_j = (0; Z) carried outward into {k} (column j of link k's
 /// body Jacobian), X (v; w) = (R^T (v + w x P); R^T w), then dotted with Y_k's
@@ -97,10 +98,62 @@ inline void inertia_regressor(const Vector3& xv, const Vector3& xw, ForceBlock& 
   n.col(9) << 0.0, 0.0, xw.z();
 }
 
-inline Matrix3 cross_matrix(const Vector3& v) noexcept {
-  Matrix3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
+/// Adds 1/2 [V x* Phi(Vr) + Vr x* Phi(V)] to (f; n), column by column in
+/// closed form, with (v; w) x* (f; n) = (w x f; w x n + v x f), Phi as in
+/// inertia_regressor, w = V.w, wr = Vr.w, v = V.v, vr = Vr.v, E_i the
+/// symmetric basis of the inertia entries (a x (b x c) = b (a.c) - c (a.b)
+/// and a b^T - b a^T = [b x a]x reduce each column):
+///   m:    f += 1/2 (w x vr + wr x v)             n += 1/2 (v x vr + vr x v) = 0
+///   h:    f += 1/2 (wr w^T + w wr^T) - (w.wr) 1  n += 1/2 [vr x w + v x wr]x
+///   I_i:  f += 0                                 n += 1/2 (w x E_i wr + wr x E_i w)
+/// The same sum as the six 3 x 3 products of the dense form, at a third of
+/// its cost (tests/test_chain_regressor.cpp holds Y theta to M a + C v + g).
+inline void add_cross_terms(const SpatialMotion& V, const SpatialMotion& Vr, ForceBlock& f, MomentBlock& n) noexcept {
+  // In scalars: Eigen's small temporaries here cost store-to-load stalls.
+  const double wx = V.w.x(), wy = V.w.y(), wz = V.w.z(), rx = Vr.w.x(), ry = Vr.w.y(), rz = Vr.w.z();
+  const double vx = V.v.x(), vy = V.v.y(), vz = V.v.z(), sx = Vr.v.x(), sy = Vr.v.y(), sz = Vr.v.z();
+  // The symmetric products of w and wr: p_ij = (w_i wr_j + w_j wr_i) / 2.
+  const double pxx = wx * rx, pyy = wy * ry, pzz = wz * rz, d = pxx + pyy + pzz;
+  const double pxy = 0.5 * (wx * ry + wy * rx), pxz = 0.5 * (wx * rz + wz * rx), pyz = 0.5 * (wy * rz + wz * ry);
+  // m: 1/2 (w x vr + wr x v).
+  f(0, 0) += 0.5 * (wy * sz - wz * sy + ry * vz - rz * vy);
+  f(1, 0) += 0.5 * (wz * sx - wx * sz + rz * vx - rx * vz);
+  f(2, 0) += 0.5 * (wx * sy - wy * sx + rx * vy - ry * vx);
+  // h: the symmetric P - (w . wr) 1 on f; [c]x on n, c = 1/2 (vr x w + v x wr).
+  f(0, 1) += pxx - d;
+  f(1, 1) += pxy;
+  f(2, 1) += pxz;
+  f(0, 2) += pxy;
+  f(1, 2) += pyy - d;
+  f(2, 2) += pyz;
+  f(0, 3) += pxz;
+  f(1, 3) += pyz;
+  f(2, 3) += pzz - d;
+  const double cx = 0.5 * (sy * wz - sz * wy + vy * rz - vz * ry);
+  const double cy = 0.5 * (sz * wx - sx * wz + vz * rx - vx * rz);
+  const double cz = 0.5 * (sx * wy - sy * wx + vx * ry - vy * rx);
+  n(1, 1) += cz;
+  n(2, 1) -= cy;
+  n(0, 2) -= cz;
+  n(2, 2) += cx;
+  n(0, 3) += cy;
+  n(1, 3) -= cx;
+  // I_i: 1/2 (w x E_i wr + wr x E_i w), Ixx, Ixy, Iyy, Ixz, Iyz, Izz.
+  n(1, 4) += pxz;
+  n(2, 4) -= pxy;
+  n(0, 5) -= pxz;
+  n(1, 5) += pyz;
+  n(2, 5) += pxx - pyy;
+  n(0, 6) -= pyz;
+  n(2, 6) += pxy;
+  n(0, 7) += pxy;
+  n(1, 7) += pzz - pxx;
+  n(2, 7) -= pyz;
+  n(0, 8) += pyy - pzz;
+  n(1, 8) -= pxy;
+  n(2, 8) += pxz;
+  n(0, 9) += pyz;
+  n(1, 9) -= pxz;
 }
 
 }  // namespace detail
@@ -117,8 +170,8 @@ void regressor(const ChainModel<N>& model, ChainData<N>& data, const typename Ch
   Y.setZero();
   SpatialMotion V, Vr, A;
   A.v = -model.gravity;
-  detail::ForceBlock f, fr, fv;
-  detail::MomentBlock n, nr, nv;
+  detail::ForceBlock f;
+  detail::MomentBlock n;
   std::array<SpatialMotion, N> axes;
   for (int k = 1; k <= N; ++k) {
     // Outward: V_k, Vr_k, A_k and A'_k (coriolis_matrix.hpp).
@@ -140,15 +193,7 @@ void regressor(const ChainModel<N>& model, ChainData<N>& data, const typename Ch
     // Y_k = Phi(A'_k) + 1/2 [V_k x* Phi(Vr_k) + Vr_k x* Phi(V_k)], with
     // (v; w) x* (f; n) = (w x f; w x n + v x f).
     detail::inertia_regressor(A.v + 0.5 * half.v, A.w + 0.5 * half.w, f, n);
-    detail::inertia_regressor(0.5 * Vr.v, 0.5 * Vr.w, fr, nr);
-    detail::inertia_regressor(0.5 * V.v, 0.5 * V.w, fv, nv);
-    const Matrix3 Wx = detail::cross_matrix(V.w), Wrx = detail::cross_matrix(Vr.w);
-    f.noalias() += Wx * fr;
-    f.noalias() += Wrx * fv;
-    n.noalias() += Wx * nr;
-    n.noalias() += Wrx * nv;
-    n.template leftCols<4>().noalias() += detail::cross_matrix(V.v) * fr;
-    n.template leftCols<4>().noalias() += detail::cross_matrix(Vr.v) * fv;
+    detail::add_cross_terms(V, Vr, f, n);
     // Rows 1..k of the link-k block: tau_j = S_j^T (^jX_k^* F_k) = (^kX_j S_j)^T F_k, with
     // ^kX_j S_j (joint j's axis as a motion in {k}, column j of the body Jacobian J_k)
     // carried outward with the velocities.
