@@ -295,7 +295,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       emit(LoopEvent::kModeChanged, mode, k, -1);
     }
     const DesiredState d = trajectory_.evaluate(t);
+    const std::int64_t law_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
     JointVector tau_cmd = controller_->compute(d, x);
+    if (c.profile_plant) r.law.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - law_start));
     if (observer_) {
       // r(t_k) from the state now and the torque applied over the tick just
       // ended (r.final_torque: still tick k - 1's here).

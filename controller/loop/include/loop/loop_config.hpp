@@ -91,7 +91,9 @@ struct LoopConfig {
   bool offline = false;        ///< run as fast as possible, no sleeping (not real time; same results)
   RealtimeSettings realtime;
   long stop_after_consecutive_overruns = 0;  ///< 0 = count and continue
-  bool profile_plant = false;  ///< time the plant alone each tick (two more clock reads; summary "plant_us")
+  /// Time the plant and the law alone each tick (four more clock reads;
+  /// summary "plant_us", "law_us").
+  bool profile_plant = false;
 
   /// The simulated arm ("robot"): a shipped description, a URDF's chain or a
   /// DH table, with plant.parameters applied when it is the RRR's closed form.

@@ -28,7 +28,8 @@ struct LoopResult {
   std::int64_t events_dropped = 0;    ///< loop events lost to a full event ring
   std::int64_t emergency_stop_seq = -1;
   DurationHistogram wake_latency, compute;  ///< ns
-  DurationHistogram plant;  ///< time in the plant's step_to() alone, ns
+  DurationHistogram plant;  ///< time in the plant's step_to() alone, ns (loop.profile_plant)
+  DurationHistogram law;    ///< time in the law's compute() alone, ns (loop.profile_plant)
   double wall_s = 0.0;
   double sim_s = 0.0;
   // Per joint (n entries, sized by the loop):
