@@ -10,8 +10,12 @@
 // time spent in right-hand sides (the rest is the integrator's own work);
 // heap allocations per tick (malloc and operator new are counted in this
 // binary); peak resident memory; each tick against an outside anchor, a
-// bare RK4 step of the same arm timed in the same run (tick/anchor). Any shipped configuration (--config): the
-// RRR default, or config/puma560.json.
+// bare RK4 step of the same arm timed in the same run (tick/anchor); the
+// law's compute() alone (law us). Any shipped configuration (--config): the
+// RRR default, config/puma560.json, ... For a configuration whose law is not
+// computed torque (config/puma560_adaptive_payload.json), the same
+// configuration with computed torque in its place, timed in turn with the
+// first --integrator: the whole tick's ratio and the law's.
 //
 //   bench_loop [--repeats N] [--json FILE] [--config FILE]... [--integrator NAME]...
 #include <sys/resource.h>
@@ -104,8 +108,9 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
     std::printf("%s: one bare RK4 step (outside anchor, 4 right-hand sides) %.1f ns wall, %.1f ns CPU\n", arm->name(),
                 a.wall_ns, a.cpu_ns);
   }
-  std::printf("%-26s %-9s %11s %8s %8s %10s %8s %10s %10s %12s %12s %12s %13s\n", "integrator", "telemetry", "us/tick med", "min",
-              "max", "plant us", "RHS/tick", "RHS share", "RT factor", "allocs/tick", "tick/anchor", "CPU us/tick",
+  std::printf("%s: the law is %s\n", arm->name(), controller_type_name(base.controller));
+  std::printf("%-26s %-9s %11s %8s %8s %10s %8s %8s %10s %10s %12s %12s %12s %13s\n", "integrator", "telemetry", "us/tick med", "min",
+              "max", "plant us", "law us", "RHS/tick", "RHS share", "RT factor", "allocs/tick", "tick/anchor", "CPU us/tick",
               "CPU t/anchor");
   for (IntegratorMethod m : methods) {
     // off: no ring; ring: drained as the publisher does; ring-spin: drained
@@ -115,7 +120,7 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
       const std::string_view d(drain);
       const bool telemetry = d != "off";
       const bool spin = d == "ring-spin";
-      std::vector<double> us, plant_us, rtf, rhs_per_tick, ratio, cpu_us, cpu_ratio;
+      std::vector<double> us, plant_us, law_us, rtf, rhs_per_tick, ratio, cpu_us, cpu_ratio;
       long allocs = 0, ticks = 0;
       for (int r = 0; r < repeats; ++r) {
         LoopConfig c = base;
@@ -168,6 +173,7 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
         ControlLoop profiled(cp, nullptr);
         profiled.run(stop);
         plant_us.push_back(profiled.result().plant.mean_ns() * 1e-3);
+        law_us.push_back(profiled.result().law.mean_ns() * 1e-3);
         rhs_per_tick.push_back(static_cast<double>(res.rhs_evals) / static_cast<double>(res.ticks));
       }
       const auto s = bench::stats_of(us), sp = bench::stats_of(plant_us), sr = bench::stats_of(rtf),
@@ -176,14 +182,16 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
       // The plant's time in right-hand sides; the rest is CVODE's (or RK4's) own bookkeeping.
       const double rhs_share = evals * rhs.median * 1e-3 / sp.median;
       const char* name = integrator_method_name(m);
-      std::printf("%-26s %-9s %11.3f %8.3f %8.3f %10.3f %8.2f %9.0f%% %10.0f %12.4f %11.2fx %12.3f %12.2fx\n", name,
-                  drain, s.median, s.min, s.max, sp.median, evals, 100.0 * rhs_share, sr.median,
+      std::printf("%-26s %-9s %11.3f %8.3f %8.3f %10.3f %8.3f %8.2f %9.0f%% %10.0f %12.4f %11.2fx %12.3f %12.2fx\n", name,
+                  drain, s.median, s.min, s.max, sp.median, bench::stats_of(law_us).median, evals, 100.0 * rhs_share, sr.median,
                   static_cast<double>(allocs) / static_cast<double>(ticks), sa.median, sc.median, sca.median);
       out.push_back({{"integrator", name},
                      {"telemetry", telemetry},
                      {"drain", drain},
                      {"us_per_tick", s.json()},
                      {"plant_us_per_tick", sp.json()},
+                     {"law_us_per_tick", bench::stats_of(law_us).json()},
+                     {"law", controller_type_name(base.controller)},
                      {"tick_over_plant", s.median / sp.median},
                      {"robot", arm->name()},
                      {"rhs_ns", rhs.median},
@@ -196,6 +204,57 @@ void bench_config(const std::string& path, int repeats, const std::vector<Integr
                      {"allocations_per_tick", static_cast<double>(allocs) / static_cast<double>(ticks)}});
     }
   }
+}
+
+// The configured law against computed torque on the same arm, plant and
+// trajectory (controller.type switched, every other key as configured),
+// timed in turn under the same load: the whole tick (no telemetry) and the
+// law's compute() alone (loop.profile_plant). The target (17): an
+// adaptive PUMA tick within 2x a computed-torque tick.
+void compare_with_computed_torque(const std::string& path, int repeats, IntegratorMethod m, nlohmann::json& out) {
+  LoopConfig law = load_loop_config(path);
+  if (law.controller == ControllerType::kComputedTorque) return;
+  law.offline = true;
+  law.progress = false;
+  law.profile_plant = false;
+  law.integrator.method = m;
+  LoopConfig ct = law;
+  ct.controller = ControllerType::kComputedTorque;
+  std::vector<double> tick[2], alone[2];
+  const std::atomic<bool> stop{false};
+  for (int r = 0; r < repeats; ++r) {
+    for (int which = 0; which < 2; ++which) {  // interleaved: both see the same drift in load
+      LoopConfig c = which == 0 ? law : ct;
+      for (bool profile : {false, true}) {
+        c.profile_plant = profile;
+        ControlLoop loop(c, nullptr);
+        loop.run(stop);
+        const LoopResult& res = loop.result();
+        if (res.reason != StopReason::kCompleted) {
+          std::fprintf(stderr, "bench_loop: %s with %s did not complete: %s\n", path.c_str(),
+                       controller_type_name(c.controller), res.fault.c_str());
+          std::exit(1);
+        }
+        if (profile) alone[which].push_back(res.law.mean_ns() * 1e-3);
+        else tick[which].push_back(res.wall_s * 1e6 / static_cast<double>(res.ticks));
+      }
+    }
+  }
+  const auto t0 = bench::stats_of(tick[0]), t1 = bench::stats_of(tick[1]);
+  const auto a0 = bench::stats_of(alone[0]), a1 = bench::stats_of(alone[1]);
+  const char* name = controller_type_name(law.controller);
+  std::printf("%s against computed torque (%s, no telemetry): whole tick %.3f us against %.3f us, %.2fx "
+              "(target <= 2); the law alone %.3f us against %.3f us, %.2fx\n",
+              name, integrator_method_name(m), t0.median, t1.median, t0.median / t1.median, a0.median, a1.median,
+              a0.median / a1.median);
+  out.push_back({{"comparison", std::string(name) + " / computed_torque"},
+                 {"integrator", integrator_method_name(m)},
+                 {"us_per_tick", t0.json()},
+                 {"computed_torque_us_per_tick", t1.json()},
+                 {"tick_ratio", t0.median / t1.median},
+                 {"law_us", a0.json()},
+                 {"computed_torque_law_us", a1.json()},
+                 {"law_ratio", a0.median / a1.median}});
 }
 
 }  // namespace
@@ -221,7 +280,10 @@ int main(int argc, char** argv) {
     methods.push_back(*m);
   }
   nlohmann::json out = nlohmann::json::array();
-  for (const std::string& path : configs) bench_config(path, f.repeats, methods, out);
+  for (const std::string& path : configs) {
+    bench_config(path, f.repeats, methods, out);
+    compare_with_computed_torque(path, f.repeats, methods.front(), out);
+  }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   std::printf("peak resident memory of this process: %.1f MiB\n", ru.ru_maxrss / 1024.0);

@@ -32,6 +32,8 @@ echo; echo "## full tick in offline mode"
 "$BUILD/bin/bench_loop" --repeats "$REP" --json "$OUT/loop.json"
 echo; echo "## full tick in offline mode, the PUMA 560 (config/puma560.json)"
 "$BUILD/bin/bench_loop" --repeats "$REP" --config "$ROOT/controller/rrr_control/config/puma560.json" --json "$OUT/loop_puma560.json"
+echo; echo "## the adaptive PUMA 560 against computed torque (config/puma560_adaptive_payload.json; RK4: the cheapest plant, the harshest ratio)"
+"$BUILD/bin/bench_loop" --repeats "$REP" --integrator rk4 --config "$ROOT/controller/rrr_control/config/puma560_adaptive_payload.json" --json "$OUT/loop_adaptive.json"
 if [ -x "$BUILD/bin/bench_pinocchio" ]; then
   echo; echo "## PUMA 560 rigid-body dynamics against Pinocchio (built with -DRRR_PINOCCHIO_BENCH=ON)"
   "$BUILD/bin/bench_pinocchio" --json "$OUT/pinocchio.json"

@@ -20,6 +20,9 @@ def load(name):
 
 
 dyn, plant, loop, rt = load("dynamics.json"), load("plant.json"), load("loop.json"), load("rt.json")
+adaptive_rows = load("loop_adaptive.json")["rows"]
+adaptive = next(r for r in adaptive_rows if r.get("comparison") == "adaptive / computed_torque")
+regressor = next(r for r in dyn if r["name"] == "PUMA 560 regressor / RNEA")
 with open(os.path.join(out, "telemetry.jsonl")) as f:
     tele = [json.loads(line) for line in f if line.strip()]
 
@@ -87,7 +90,12 @@ targets = [
     ("10 kHz loop (rk4) p99 latency <= 1.1x bare",
      rt10["loop rk40"]["latency_us"]["p99"] <= 1.1 * rt10["bare0"]["latency_us"]["p99"],
      f"{rt10['loop rk40']['latency_us']['p99']:.1f} vs {rt10['bare0']['latency_us']['p99']:.1f} us"),
-    ("zero heap allocations per tick", all(r["allocations_per_tick"] == 0 for r in loop["rows"]), "0"),
+    ("zero heap allocations per tick (RRR, adaptive PUMA)",
+     all(r["allocations_per_tick"] == 0 for r in loop["rows"] + adaptive_rows if "allocations_per_tick" in r), "0"),
+    ("PUMA 560 regressor <= 3x the RNEA", regressor["ratio"] <= 3.0, f"{regressor['ratio']:.2f}x"),
+    ("adaptive PUMA tick <= 2x a computed-torque tick (RK4)", adaptive["tick_ratio"] <= 2.0,
+     f"{adaptive['tick_ratio']:.2f}x ({adaptive['us_per_tick']['median']:.2f} against "
+     f"{adaptive['computed_torque_us_per_tick']['median']:.2f} us; the law alone {adaptive['law_ratio']:.1f}x)"),
 ]
 for t in tele:
     if t["rate_hz"] > 2000 and t["batch_size"] == 1:
