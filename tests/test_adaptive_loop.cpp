@@ -253,18 +253,32 @@ TEST_CASE("the shipped adaptive PUMA identifies a 4 kg payload it is not told: a
   LoopConfig e = parse_loop_config(exact.dump(), "exact model");
   e.offline = true;
   e.progress = false;
-  LoopResult ad_r, ex_r;
+  // And the same law, its gains and all, told the payload and not adapting (Gamma = 0).
+  nlohmann::json same = nlohmann::json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+  same["controller"]["model"] = exact["controller"]["model"];
+  same["controller"]["gamma"] = 0.0;
+  LoopConfig sl = parse_loop_config(same.dump(), "the same law, exact model");
+  sl.offline = true;
+  sl.progress = false;
+  LoopResult ad_r, ex_r, sl_r;
   const auto ad = run(c, ad_r);
   const auto ex = run(e, ex_r);
+  const auto sa = run(sl, sl_r);
   REQUIRE(ad_r.reason == StopReason::kCompleted);
   REQUIRE(ex_r.reason == StopReason::kCompleted);
+  REQUIRE(sl_r.reason == StopReason::kCompleted);
   const double t1 = c.trajectory.front().duration;  // the end of the first segment, s
   const double ad_after = max_error_after(ad, 6, t1).maxCoeff(), ex_after = max_error_after(ex, 6, t1).maxCoeff();
+  const double same_after = max_error_after(sa, 6, t1).maxCoeff();
   const double payload = ad_r.adaptation.final[50] - m6;  // m^_6 - m_6, kg
-  WARN("4 kg unknown payload, t >= " << t1 << " s: adaptive max |e| " << ad_after << " rad, the exact model's "
-       << ex_after << " rad (ratio " << ad_after / ex_after << "); whole run adaptive " << ad_r.err_max.maxCoeff()
+  WARN("4 kg unknown payload, t >= " << t1 << " s: adaptive max |e| " << ad_after << " rad; computed torque with the "
+       << "exact model " << ex_after << " rad (ratio " << ad_after / ex_after << "); the same law with the exact model "
+       << same_after << " rad (ratio " << ad_after / same_after << "); whole run adaptive " << ad_r.err_max.maxCoeff()
        << " rad; payload estimate " << payload << " kg; projection ticks " << ad_r.adaptation.projection_ticks);
-  // Measured: 2.42e-5 against 2.36e-5 rad (1.03x), 4.0000 kg, 6148 projection ticks.
+  // Measured: 2.42e-5 against 2.36e-5 rad (1.03x), 4.0000 kg, 6148 projection
+  // ticks. Against the same law told the payload (its higher gains track the
+  // exact model to 9.46e-6 rad) the ratio is 2.56x: on that reading the
+  // issue's 2x is not met (controller/README.md), and this test does not claim it.
   CHECK(ex_after < 1e-4);  // the reference itself tracks: the ratio is not against a failure
   CHECK(ad_after <= 2.0 * ex_after);            // the issue's goal
   CHECK(payload == Approx(4.0).epsilon(0.05));  // the issue's goal
