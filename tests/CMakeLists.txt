@@ -89,8 +89,10 @@ foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_deri
   target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}" RRR_PUMA_CONFIG="${RRR_PUMA_CONFIG}")
 endforeach()
 
-target_compile_definitions(test_adaptive_loop PRIVATE
-  RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG="${RRR_CONFIG_DIR}/puma560_adaptive_payload.json")
+foreach(t test_adaptive_loop test_control_loop_alloc)
+  target_compile_definitions(${t} PRIVATE
+    RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG="${RRR_CONFIG_DIR}/puma560_adaptive_payload.json")
+endforeach()
 
 rrr_add_test(test_rrr_control_cli cli)
 target_link_libraries(test_rrr_control_cli PRIVATE nlohmann_json::nlohmann_json)

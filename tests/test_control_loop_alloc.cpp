@@ -159,6 +159,28 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick offline, every integrator, b
   }
 }
 
+TEST_CASE("no heap allocation per tick where the adaptive law's pseudo-inertia projection acts (the shipped payload "
+          "configuration)",
+          "[alloc]") {
+  // puma560_adaptive_payload.json: link 6's estimate is projected on most
+  // ticks (an eigen-decomposition of its 4 x 4 pseudo-inertia), which the
+  // gamma_relative runs above never reach.
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.duration_s = 3.0;
+  ControlLoop loop(c, nullptr);
+  std::atomic<bool> stop{false};
+  long n = 0;
+  {
+    test::AllocationScope scope;
+    loop.run(stop);
+    n = scope.count();
+  }
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  INFO(loop.result().adaptation.projection_ticks << " projection ticks of " << loop.result().ticks);
+  CHECK(loop.result().adaptation.projection_ticks > 1000);  // the path is exercised
+  CHECK(n == 0);
+}
+
 TEMPLATE_TEST_CASE_SIG("no heap allocation per tick with stick-slip friction, sensors, delay and flexible joints",
                        "[alloc]", ((int M), M), 0, 1, 2) {
   const bool puma = GENERATE(false, true);
