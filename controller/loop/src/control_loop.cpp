@@ -148,6 +148,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     result_.adaptation.active = true;
     result_.adaptation.initial = adaptive_->initial_estimate();
     result_.adaptation.final = adaptive_->initial_estimate();
+    result_.adaptation.gamma = adaptive_->gains().gamma;
     result_.adaptation.start_projections = adaptive_->start_projections();
     result_.adaptation.adapted = static_cast<int>((adaptive_->gains().gamma.array() > 0).count());
   }
@@ -165,6 +166,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   result_.err_sq_sum = result_.err_max = result_.final_error = JointVector::Zero(n);
   result_.peak_torque = result_.final_torque = result_.torque_variation = JointVector::Zero(n);
   result_.observer.r_sq_sum = result_.observer.r_max = result_.observer.r_final = JointVector::Zero(n);
+  parameter_every_ = parameter_sample_every(config_.rate_hz);
 }
 
 ControlLoop::~ControlLoop() = default;
@@ -389,6 +391,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
         ++r.telemetry_dropped;
       }
     }
+    if (adaptive_ && channels_.parameters && k % parameter_every_ == 0) {
+      hand_parameters(k, t, (wake / 1000) + epoch_offset_us, false);
+    }
     ticks_done_.store(k + 1, std::memory_order_release);  // after this tick's command pops (CommandServer)
 
     if (!step.ok) {
@@ -421,6 +426,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
                                   ? LoopMode::kFault
                                   : r.reason == StopReason::kEmergencyStop ? LoopMode::kEmergencyStopped
                                                                            : LoopMode::kStopped;
+  if (adaptive_ && channels_.parameters) {  // the final theta^ (the summary's), before the run's end is told
+    hand_parameters(k - 1, static_cast<double>(k - 1) * period, now_ns(CLOCK_REALTIME) / 1000, true);
+  }
   emit(LoopEvent::kRunEnded, final_mode, k, r.emergency_stop_seq);
   r.final_state = plant_->state();
   r.sim_s = static_cast<double>(k) * period;
@@ -442,6 +450,32 @@ TickSample* ControlLoop::claim_sample(bool wait) noexcept {
     slot = telemetry_->try_claim();
   }
   return slot;
+}
+
+void ControlLoop::hand_parameters(std::int64_t k, double t, std::int64_t utime, bool run_ended) noexcept {
+  // Like the tick samples: offline waits for the consumer, real time drops
+  // and counts. The run's last one may wait a little (off the real-time path).
+  ParameterSample* slot = channels_.parameters->try_claim();
+  const bool wait = config_.offline || run_ended;
+  for (int i = 0; !slot && wait && (config_.offline || i < 100000); ++i) {
+    std::this_thread::yield();
+    slot = channels_.parameters->try_claim();
+  }
+  if (!slot) {
+    ++result_.parameters_dropped;
+    return;
+  }
+  ParameterSample& p = *slot;
+  p.tick = k;
+  p.t = t;
+  p.utime = utime;
+  p.run_ended = run_ended;
+  const ParameterVector& theta = adaptive_->parameter_estimate();
+  p.count = static_cast<std::int32_t>(theta.size());
+  for (int i = 0; i < theta.size(); ++i) p.theta_hat[i] = theta[i];
+  p.projection_ticks = adaptive_->projection_count();
+  p.projected_constraints = adaptive_->projected_constraints();
+  channels_.parameters->commit();
 }
 
 void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_offset_us) noexcept {

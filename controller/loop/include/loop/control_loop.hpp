@@ -10,7 +10,8 @@
 ///   5. checks: finite state and torque, integrator flag, joint limits
 ///   6. hands a TickSample to the telemetry ring (never waits in real time);
 ///      what is derived from the state (qdd, tool pose) is computed by the
-///      consumer (TickDerivation), not on this thread
+///      consumer (TickDerivation), not on this thread; with the adaptive
+///      law, every 10 ms a ParameterSample (theta^) to the parameter ring
 /// On any stop other than completion (signal, STOP command, emergency stop,
 /// fault, overruns) the loop's last act is the safe stop: it commands zero
 /// torque, hands that sample over (safe_stop set) and lets the plant run one
@@ -59,6 +60,8 @@ class ControlLoop {
   const char* apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
   TickSample* claim_sample(bool wait) noexcept;
   void safe_stop(std::int64_t k, double period, std::int64_t epoch_offset_us) noexcept;
+  // theta^ after tick k into the parameter ring (adaptive law only).
+  void hand_parameters(std::int64_t k, double t, std::int64_t utime, bool run_ended) noexcept;
 
   LoopConfig config_;
   LoopChannels channels_;
@@ -71,6 +74,7 @@ class ControlLoop {
   // Lambda of a law with a sliding variable (sliding_mode, adaptive), 1/s;
   // empty for the others. The telemetry's s is formed with it.
   JointVector sliding_lambda_;
+  long parameter_every_ = 1;  // ticks between two parameter samples (parameter_sample_every)
   JointVector delayed_torque_;  // computed last tick, applied this tick (torque_delay_ticks = 1)
   QuinticTrajectory trajectory_;
   LoopResult result_;

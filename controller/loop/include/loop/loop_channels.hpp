@@ -7,6 +7,7 @@
 
 #include "loop/loop_command.hpp"
 #include "loop/loop_event.hpp"
+#include "loop/parameter_sample.hpp"
 #include "loop/spsc_ring.hpp"
 #include "loop/tick_sample.hpp"
 
@@ -21,6 +22,9 @@ struct LoopChannels {
   std::atomic<std::int64_t>* emergency_stop = nullptr;
   /// Set by the loop once it takes no more commands (any thread may read it).
   std::atomic<bool>* commands_closed = nullptr;
+  /// loop -> publisher: theta^ of the adaptive law, every
+  /// parameter_sample_every(rate) ticks and after the last; unused by the other laws.
+  SpscRing<ParameterSample>* parameters = nullptr;
 };
 
 }  // namespace rrr

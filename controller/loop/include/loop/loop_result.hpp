@@ -26,6 +26,7 @@ struct LoopResult {
   std::int64_t telemetry_dropped = 0;
   std::int64_t commands_applied = 0;
   std::int64_t events_dropped = 0;    ///< loop events lost to a full event ring
+  std::int64_t parameters_dropped = 0;  ///< theta^ samples lost to a full parameter ring (real time only)
   std::int64_t emergency_stop_seq = -1;
   DurationHistogram wake_latency, compute;  ///< ns
   DurationHistogram plant;  ///< time in the plant's step_to() alone, ns (loop.profile_plant)
@@ -52,6 +53,7 @@ struct LoopResult {
   struct Adaptation {
     bool active = false;
     ParameterVector initial, final;
+    ParameterVector gamma;  ///< Gamma's diagonal, [theta_k]^2 / (N m rad)
     std::int64_t projection_ticks = 0, projected_constraints = 0;
     int start_projections = 0;
     int adapted = 0;  ///< parameters with Gamma_k > 0 (the others stay at their start)
