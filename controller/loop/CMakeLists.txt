@@ -9,6 +9,7 @@ add_library(rrr_loop STATIC
   src/control_loop.cpp
   src/tick_sample.cpp
   src/summary.cpp
+  src/parameter_truth.cpp
   src/realtime_settings.cpp
 )
 target_include_directories(rrr_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

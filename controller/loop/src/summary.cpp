@@ -1,5 +1,6 @@
 #include "loop/summary.hpp"
 
+#include "loop/parameter_truth.hpp"
 #include "loop/parameters_json.hpp"
 
 #include <sys/resource.h>
@@ -151,34 +152,14 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["notes"] = c.notes;
   if (r.adaptation.active) {
     // theta^ at the start and the end, and the plant's true theta where it
-    // is the target the estimate converges to: the same parameter set (same
-    // names), nothing in the plant outside its rigid-body model (elastic
-    // joints, whose B the controller folds into theta; friction, whose
-    // viscous part is not the model's b), and for the RRR the same known
-    // constants L2 and g, which Y takes as given. Otherwise null, and why.
+    // is the target the estimate converges to (plant_parameter_truth);
+    // otherwise null, and why.
     const auto controller_model = c.controller_arm_model();
-    const auto plant_model = c.plant_model();
     const int p = controller_model->parameter_count();
-    std::string not_comparable;
-    if (plant_model->parameter_count() != p) not_comparable = "the plant's model has another parameter set";
-    for (int k = 0; not_comparable.empty() && k < p; ++k) {
-      if (std::string(plant_model->parameter_name(k)) != controller_model->parameter_name(k)) {
-        not_comparable = "the plant's model has another parameter set";
-      }
-    }
-    if (not_comparable.empty() && c.plant_options.flexible) {
-      not_comparable = "elastic joints: the controller's theta holds the motors' B, the plant's rigid model does not";
-    }
-    if (not_comparable.empty() && c.plant_options.friction.model != FrictionModel::kNone) {
-      not_comparable = "plant friction is not in the plant's model parameters";
-    }
-    if (not_comparable.empty() && c.robot.rrr_closed_form && c.controller_robot.rrr_closed_form &&
-        (c.robot.rrr_closed_form->L2 != c.controller_robot.rrr_closed_form->L2 ||
-         c.robot.rrr_closed_form->g != c.controller_robot.rrr_closed_form->g)) {
-      not_comparable = "L2 or g differ: the controller's Y takes its own as known";
-    }
+    const ParameterTruth truth_of_plant = plant_parameter_truth(c);
+    const std::string& not_comparable = truth_of_plant.not_comparable;
     const bool comparable = not_comparable.empty();
-    const ParameterVector truth = comparable ? plant_model->dynamic_parameters() : ParameterVector();
+    const ParameterVector& truth = truth_of_plant.theta;
     nlohmann::json params = nlohmann::json::array();
     for (int k = 0; k < p; ++k) {
       params.push_back({{"name", controller_model->parameter_name(k)},
@@ -190,6 +171,7 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
                        {"projected_constraints", r.adaptation.projected_constraints},
                        {"start_projections", r.adaptation.start_projections},
                        {"adapted_parameters", r.adaptation.adapted},
+                       {"samples_dropped", r.parameters_dropped},
                        {"parameters", params}};
     if (!comparable) j["adaptation"]["plant_values"] = "not shown: " + not_comparable;
   }
