@@ -834,7 +834,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
                                 {"batch_channel", &c.lcm.batch_channel},
                                 {"timing_channel", &c.lcm.timing_channel},
                                 {"command_channel", &c.lcm.command_channel},
-                                {"status_channel", &c.lcm.status_channel}}) {
+                                {"status_channel", &c.lcm.status_channel},
+                                {"parameter_channel", &c.lcm.parameter_channel}}) {
         s.string(key, *field);
         if (field->empty() || field->size() > 200) throw ConfigError(s.child(key) + ": must be 1..200 characters");
       }

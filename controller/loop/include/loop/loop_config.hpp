@@ -68,6 +68,7 @@ struct LcmSettings {
   std::string timing_channel = "RRR_TIMING";        ///< loop_timing_t, one per state message
   std::string command_channel = "RRR_COMMAND";      ///< command_t, received
   std::string status_channel = "RRR_STATUS";        ///< status_t
+  std::string parameter_channel = "RRR_PARAMETERS";  ///< parameter_estimate_t (adaptive law), every 10 ms
   long publish_every = 1;                           ///< publish every Nth tick
   /// Ticks per message (1: arm_state_t per tick). 0 = automatic: 1 up to
   /// 2 kHz, rate / 1000 above (one message per ms), 100 in offline mode.
