@@ -4,10 +4,11 @@ namespace rrr {
 namespace {
 
 LoopChannels channels_for(bool telemetry, bool commands, SpscRing<TickSample>& samples, SpscRing<LoopEvent>& events,
-                          SpscRing<LoopCommand>& cmds, std::atomic<std::int64_t>& estop,
-                          std::atomic<bool>& closed) {
+                          SpscRing<LoopCommand>& cmds, std::atomic<std::int64_t>& estop, std::atomic<bool>& closed,
+                          SpscRing<ParameterSample>* parameters) {
   LoopChannels c;
   if (telemetry) c.telemetry = &samples;
+  c.parameters = parameters;
   c.events = &events;
   c.commands_closed = &closed;
   if (commands) {
@@ -23,11 +24,15 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
     : config_(config),
       samples_(telemetry_capacity),
       events_(1 << 12),
+      parameters_(1 << 10),
       commands_(64),
       trace_(trace),
       loop_(std::make_unique<ControlLoop>(config_, channels_for(trace || lcm, lcm != nullptr, samples_, events_,
-                                                                commands_, emergency_stop_, commands_closed_))),
+                                                                commands_, emergency_stop_, commands_closed_,
+                                                                lcm ? &parameters_ : nullptr))),
       publisher_(lcm, config_, samples_, events_, counters_, trace) {
+  // theta^'s telemetry, with what does not change in a run: the names, theta^(0), Gamma and the plant's truth.
+  if (lcm && loop_->result().adaptation.active) publisher_.publish_parameters_from(parameters_, loop_->result().adaptation);
   if (lcm) {
     server_ = std::make_unique<CommandServer>(*lcm, config_, commands_, emergency_stop_, commands_closed_, counters_,
                                               publisher_, *loop_);

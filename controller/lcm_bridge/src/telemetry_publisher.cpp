@@ -3,8 +3,10 @@
 #include <sys/time.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "lcm_bridge/message_mapping.hpp"
+#include "loop/parameter_truth.hpp"
 #include "rrr_msgs/status_t.hpp"
 
 namespace rrr {
@@ -39,6 +41,43 @@ TelemetryPublisher::TelemetryPublisher(lcm::LCM* lcm, const LoopConfig& config, 
 }
 
 TelemetryPublisher::~TelemetryPublisher() { finish(); }
+
+void TelemetryPublisher::publish_parameters_from(SpscRing<ParameterSample>& ring,
+                                                 const LoopResult::Adaptation& adaptation) {
+  parameters_ = &ring;
+  const auto model = config_.controller_arm_model();
+  const int p = model->parameter_count();
+  const ParameterTruth truth = plant_parameter_truth(config_);
+  rrr_msgs::parameter_estimate_t& m = parameter_msg_;
+  m.num_parameters = p;
+  m.names.clear();
+  for (int k = 0; k < p; ++k) m.names.emplace_back(model->parameter_name(k));
+  m.theta_start.assign(adaptation.initial.data(), adaptation.initial.data() + p);
+  m.gamma.assign(adaptation.gamma.data(), adaptation.gamma.data() + p);
+  m.truth_note = truth.not_comparable;
+  m.theta_true.assign(static_cast<std::size_t>(p), std::numeric_limits<double>::quiet_NaN());
+  if (truth.not_comparable.empty()) m.theta_true.assign(truth.theta.data(), truth.theta.data() + p);
+  m.theta_hat.assign(static_cast<std::size_t>(p), 0.0);
+}
+
+void TelemetryPublisher::publish_parameters(const ParameterSample& p) {
+  rrr_msgs::parameter_estimate_t& m = parameter_msg_;
+  m.utime = p.utime;
+  m.tick = p.tick;
+  m.t = p.t;
+  m.run_ended = p.run_ended;
+  for (int k = 0; k < m.num_parameters && k < p.count; ++k) m.theta_hat[static_cast<std::size_t>(k)] = p.theta_hat[k];
+  m.projection_ticks = p.projection_ticks;
+  m.projected_constraints = p.projected_constraints;
+  pace();  // one budget with the state messages (offline: receivers keep up)
+  if (lcm_->publish(config_.lcm.parameter_channel, &m) != 0) counters_.publish_failures.fetch_add(1);
+}
+
+void TelemetryPublisher::drain_parameters() {
+  if (!parameters_ || !lcm_) return;
+  ParameterSample p;
+  while (parameters_->try_pop(p)) publish_parameters(p);
+}
 
 void TelemetryPublisher::start() { thread_ = std::thread([this] { run(); }); }
 
@@ -147,13 +186,18 @@ void TelemetryPublisher::run() {
       any = true;
       publish_sample(s);
     }
+    if (parameters_ && parameters_->size() != 0) {
+      any = true;
+      drain_parameters();
+    }
     while (events_.try_pop(e)) {
       any = true;
       last_tick_.store(std::max<std::int64_t>(last_tick_.load(), e.tick));
       if (e.kind == LoopEvent::kRunEnded) {
-        // The last samples (the safe stop among them) go out before the final mode.
+        // The last samples (the safe stop among them) and the final theta^ go out before the final mode.
         while (samples_.try_pop(s)) publish_sample(s);
         if (lcm_ && batch_size_ > 1) flush_batch();
+        drain_parameters();
       }
       mode_.store(static_cast<int>(e.mode));
       if (e.kind == LoopEvent::kCommandApplied) {  // a command's second answer: the tick that applied it
@@ -170,7 +214,10 @@ void TelemetryPublisher::run() {
       publish_status(-1, true, "");
     }
     if (!any) {
-      if (done_.load(std::memory_order_acquire) && samples_.size() == 0 && events_.size() == 0) break;
+      if (done_.load(std::memory_order_acquire) && samples_.size() == 0 && events_.size() == 0 &&
+          (!parameters_ || parameters_->size() == 0)) {
+        break;
+      }
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
   }

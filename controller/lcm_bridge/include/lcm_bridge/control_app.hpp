@@ -58,6 +58,7 @@ class ControlApp {
   LoopConfig config_;
   SpscRing<TickSample> samples_;
   SpscRing<LoopEvent> events_;
+  SpscRing<ParameterSample> parameters_;  // theta^ (adaptive law), 10 s of samples at one per 10 ms
   SpscRing<LoopCommand> commands_;
   std::atomic<std::int64_t> emergency_stop_{-1};
   std::atomic<bool> commands_closed_{false};

@@ -1,8 +1,8 @@
 #pragma once
 /// \file telemetry_publisher.hpp
 /// Drains the loop's sample and event rings on its own thread and publishes
-/// arm_state_t (or arm_state_batch_t), loop_timing_t and status_t; writes the
-/// optional trace. Never on the real-time thread. Computes each sample's
+/// arm_state_t (or arm_state_batch_t), loop_timing_t and status_t, and with
+/// the adaptive law parameter_estimate_t; writes the optional trace. Never on the real-time thread. Computes each sample's
 /// derived fields (qdd, tool pose: TickDerivation) before both.
 ///
 /// Thread contract: start() / finish() / publish_final() from the owning
@@ -24,6 +24,7 @@
 #include "loop/loop_config.hpp"
 #include "loop/loop_result.hpp"
 #include "rrr_msgs/arm_state_batch_t.hpp"
+#include "rrr_msgs/parameter_estimate_t.hpp"
 
 namespace rrr {
 
@@ -33,6 +34,11 @@ class TelemetryPublisher {
   TelemetryPublisher(lcm::LCM* lcm, const LoopConfig& config, SpscRing<TickSample>& samples,
                      SpscRing<LoopEvent>& events, BridgeCounters& counters, TraceWriter* trace);
   ~TelemetryPublisher();
+  /// Before start(), with the adaptive law: drain `ring` too and publish
+  /// each ParameterSample as a parameter_estimate_t, completed with what
+  /// does not change during the run (the controller model's names,
+  /// `adaptation`'s theta^(0) and Gamma, the plant's truth). Allocates.
+  void publish_parameters_from(SpscRing<ParameterSample>& ring, const LoopResult::Adaptation& adaptation);
   void start();
   /// Drains what is left (the loop has ended) and stops the thread.
   void finish();
@@ -50,12 +56,16 @@ class TelemetryPublisher {
   void publish_sample(TickSample& s);  // fills the sample's derived fields
   void flush_batch();
   void publish_timing(const TickSample& s);
+  void publish_parameters(const ParameterSample& p);
+  void drain_parameters();
   void pace();
 
   lcm::LCM* lcm_;
   const LoopConfig& config_;
   SpscRing<TickSample>& samples_;
   SpscRing<LoopEvent>& events_;
+  SpscRing<ParameterSample>* parameters_ = nullptr;  // null: no adaptive law, or no LCM
+  rrr_msgs::parameter_estimate_t parameter_msg_;      // the constant fields filled once
   BridgeCounters& counters_;
   TraceWriter* trace_;
   TickDerivation derive_;  // qdd and tool pose from each sample, with this thread's own model
