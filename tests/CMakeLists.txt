@@ -118,7 +118,8 @@ foreach(t test_lcm_messages test_lcm_telemetry)
     rrr_add_test(${t} lcm)
   endif()
   target_link_libraries(${t} PRIVATE rrr_lcm_bridge)
-  target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}" RRR_PUMA_CONFIG="${RRR_PUMA_CONFIG}")
+  target_compile_definitions(${t} PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}" RRR_PUMA_CONFIG="${RRR_PUMA_CONFIG}"
+    RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG="${RRR_CONFIG_DIR}/puma560_adaptive_payload.json")
 endforeach()
 
 rrr_add_test(test_faults faults)

@@ -165,9 +165,15 @@ TEST_CASE("no heap allocation per tick where the adaptive law's pseudo-inertia p
   // puma560_adaptive_payload.json: link 6's estimate is projected on most
   // ticks (an eigen-decomposition of its 4 x 4 pseudo-inertia), which the
   // gamma_relative runs above never reach.
+  // With theta^'s telemetry: a ParameterSample every 10 ticks and one after the last.
   LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
   c.duration_s = 3.0;
-  ControlLoop loop(c, nullptr);
+  SpscRing<TickSample> ring(1 << 13);
+  SpscRing<ParameterSample> parameters(1 << 10);  // larger than the run: offline mode never waits
+  LoopChannels channels;
+  channels.telemetry = &ring;
+  channels.parameters = &parameters;
+  ControlLoop loop(c, channels);
   std::atomic<bool> stop{false};
   long n = 0;
   {
@@ -178,6 +184,7 @@ TEST_CASE("no heap allocation per tick where the adaptive law's pseudo-inertia p
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   INFO(loop.result().adaptation.projection_ticks << " projection ticks of " << loop.result().ticks);
   CHECK(loop.result().adaptation.projection_ticks > 1000);  // the path is exercised
+  CHECK(parameters.size() == 301);                         // ticks 0, 10, ..., 2990 and the last, 2999
   CHECK(n == 0);
 }
 

@@ -1,6 +1,7 @@
 // In-process LCM (memq://): every published sample arrives in order; a full
 // ring drops and counts without blocking the loop; commands change the
-// motion, bad ones are answered with a reason, an emergency stop stops.
+// motion, bad ones are answered with a reason, an emergency stop stops; the
+// adaptive law's theta^ arrives every 10 ms, the last one the summary's.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include "rrr_msgs/status_t.hpp"
 #include "rrr_msgs/arm_state_batch_t.hpp"
 #include "rrr_msgs/loop_timing_t.hpp"
+#include "rrr_msgs/parameter_estimate_t.hpp"
 #include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
 
@@ -28,6 +30,7 @@ struct Collector {
   std::mutex m;
   std::vector<rrr_msgs::arm_state_t> states;
   std::vector<rrr_msgs::status_t> statuses;
+  std::vector<rrr_msgs::parameter_estimate_t> parameters;
   void on_state(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::arm_state_t* s) {
     std::lock_guard<std::mutex> g(m);
     states.push_back(*s);
@@ -35,6 +38,10 @@ struct Collector {
   void on_status(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::status_t* s) {
     std::lock_guard<std::mutex> g(m);
     statuses.push_back(*s);
+  }
+  void on_parameters(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::parameter_estimate_t* p) {
+    std::lock_guard<std::mutex> g(m);
+    parameters.push_back(*p);
   }
 };
 
@@ -369,4 +376,100 @@ TEST_CASE("every state message carries the arm's frame origins at its q_true, ba
     // The arm moved: the last sample's frames are not the zero pose's.
     CHECK(std::abs(states.back().frame_origins[7][0] - zero_pose[7][0]) > 1e-3);
   }
+}
+
+TEST_CASE("the adaptive law's theta^ arrives every 10 ms with its names, gains and the plant's truth, the last one "
+          "the summary's final estimate",
+          "[lcm][telemetry][adaptive]") {
+  // puma560_adaptive_payload.json: the plant's link 6 carries 4 kg that the
+  // controller's model lacks; only link 6's ten parameters adapt.
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  Collector col;
+  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.duration_s = 1.0;  // offline (the file's mode): nothing is dropped
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  const LoopResult& r = app.wait();
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  REQUIRE(r.reason == StopReason::kCompleted);
+  REQUIRE(r.ticks == 1000);
+  // Ticks 0, 10, ..., 990 at 1 kHz, then one after the last tick, 999.
+  REQUIRE(col.parameters.size() == 101);
+  for (std::size_t i = 0; i < 100; ++i) {
+    CHECK(col.parameters[i].tick == static_cast<std::int64_t>(10 * i));
+    CHECK(col.parameters[i].t == Approx(0.01 * static_cast<double>(i)).margin(1e-12));
+    CHECK_FALSE(col.parameters[i].run_ended);
+  }
+  const rrr_msgs::parameter_estimate_t& last = col.parameters.back();
+  CHECK(last.tick == 999);
+  CHECK(last.run_ended);
+  // The PUMA's chain: 10 rigid-body parameters per link, then G^2 Jm and B per joint.
+  REQUIRE(last.num_parameters == 72);
+  CHECK(last.names[50] == "m_6 [kg]");
+  CHECK(last.names[59] == "Izz_6 [kg m^2]");
+  CHECK(last.names[71] == "B_6 [N m s/rad]");
+  // The final estimate is the summary's, bit for bit, and so are the projection counts.
+  for (int k = 0; k < 72; ++k) CHECK(last.theta_hat[static_cast<std::size_t>(k)] == r.adaptation.final[k]);
+  CHECK(last.projection_ticks == r.adaptation.projection_ticks);
+  CHECK(last.projected_constraints == r.adaptation.projected_constraints);
+  CHECK(last.projection_ticks > 0);
+  // Gamma as the file names it; the others 0 (not adapted).
+  CHECK(last.gamma[50] == 5000.0);
+  CHECK(last.gamma[59] == 0.5);
+  CHECK(last.gamma[0] == 0.0);
+  // The truth: Armstrong's link 6 (0.09 kg) with the 4 kg payload; the estimate starts at 0.09 kg.
+  CHECK(last.truth_note.empty());
+  CHECK(last.theta_true[50] == Approx(4.09).margin(1e-12));
+  CHECK(last.theta_start[50] == Approx(0.09).margin(1e-12));
+  // The estimate moves towards it as the messages go: measured m^_6 4.05 kg at 0.5 s, 4.14 kg at 1 s.
+  CHECK(std::abs(col.parameters[50].theta_hat[50] - 4.09) < 0.2);
+  CHECK(std::abs(col.parameters[0].theta_hat[50] - 0.09) < 0.05);  // after tick 0: one step of 1 ms
+  // Projection counts never decrease.
+  for (std::size_t i = 1; i < col.parameters.size(); ++i) {
+    CHECK(col.parameters[i].projection_ticks >= col.parameters[i - 1].projection_ticks);
+  }
+}
+
+TEST_CASE("theta^'s truth is NaN, with the reason, where the plant is outside the controller's parameter set",
+          "[lcm][telemetry][adaptive]") {
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  Collector col;
+  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.duration_s = 0.05;
+  c.plant_options.friction = puma560_friction(FrictionModel::kSmooth).resized(6);  // in the plant only
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  REQUIRE(app.wait().reason == StopReason::kCompleted);
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  REQUIRE(col.parameters.size() == 6);  // ticks 0, 10, 20, 30, 40, and 49 at the end
+  for (const auto& p : col.parameters) {
+    CHECK(p.truth_note == "plant friction is not in the plant's model parameters");
+    for (double v : p.theta_true) CHECK(std::isnan(v));
+  }
+}
+
+TEST_CASE("no parameter messages for a law without an estimate", "[lcm][telemetry]") {
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  Collector col;
+  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
+  lcm.subscribe("RRR_STATE", &Collector::on_state, &col);
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.controller = ControllerType::kComputedTorque;
+  c.duration_s = 0.05;
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  REQUIRE(app.wait().reason == StopReason::kCompleted);
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  CHECK(col.parameters.empty());
 }
