@@ -3,7 +3,12 @@
 a header naming every column and its unit (the state's frame origins, at
 q_true and at the measured q, as frame{k}_{x,y,z}_m and
 frame{k}_measured_{x,y,z}_m). State batches (RRR_STATE_BATCH) are
-expanded into one row per tick; commands (RRR_COMMAND) get a row each.
+expanded into one row per tick; commands (RRR_COMMAND) get a row each. The
+adaptive law's estimates (RRR_PARAMETERS) get a row per message, theta^ and
+the plant's truth per parameter ({symbol}_hat_{unit}, {symbol}_true_{unit};
+an empty cell where there is no truth), and a second file,
+RRR_PARAMETERS_table.csv, with one row per parameter: name, unit, theta^(0),
+Gamma and truth, which do not change in a run.
 Messages of unknown types and undecodable ones are counted and skipped (listed
 at the end, per channel); nothing already converted is lost. Ticks missing from
 a state channel (UDP multicast may lose datagrams at a busy receiver) are
@@ -28,6 +33,7 @@ def convert(log_path, out_dir, rrr_msgs):
     joints = {}  # state channel -> the (joints, motors, sliding, disturbance) counts of its CSV header
     frames = {}  # state channel -> the frame origins of its CSV header (the arm's, from its first sample)
     gaps = {}  # state channel -> the ticks seen on it, in log order
+    parameter_names = {}  # parameter channel -> the names of its CSV header (its first message's)
 
     def writer(channel, header):
         if channel not in writers:
@@ -83,6 +89,15 @@ def convert(log_path, out_dir, rrr_msgs):
                 writer(event.channel, common.STATUS_COLUMNS).writerow(common.status_row(msg))
             elif kind == "command":
                 writer(event.channel, common.COMMAND_COLUMNS).writerow(common.command_row(msg))
+            elif kind == "parameters":
+                if parameter_names.setdefault(event.channel, list(msg.names)) != list(msg.names):
+                    malformed[event.channel] = malformed.get(event.channel, 0) + 1  # another run's parameter set
+                    continue
+                if event.channel not in writers:
+                    table = event.channel + "_table"
+                    writer(table, common.PARAMETER_TABLE_COLUMNS).writerows(common.parameter_table(msg))
+                    counts[table] = msg.num_parameters
+                writer(event.channel, common.parameter_columns(msg.names)).writerow(common.parameter_row(msg))
             else:  # a kind this converter has no table for: say so, never drop it silently
                 unknown[event.channel] = unknown.get(event.channel, 0) + 1
                 continue

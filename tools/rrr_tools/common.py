@@ -184,11 +184,53 @@ def command_row(m):
     return [m.utime, m.seq, m.kind, m.num_waypoints, m.num_joints, wps, " ".join(repr(d) for d in m.duration)]
 
 
+def parameter_symbol_unit(name):
+    """ArmModel::parameter_name split into a symbol and a CSV unit:
+    "m_6 [kg]" -> ("m_6", "kg"), "Ixx_6 [kg m^2]" -> ("Ixx_6", "kgm2"),
+    "B_6 [N m s/rad]" -> ("B_6", "nms_rad"), the RRR's
+    "theta1 = I1 + L2^2 (m2/4 + m3) [kg m^2]" -> ("theta1", "kgm2")."""
+    head, _, unit = name.partition(" [")
+    symbol = head.split(" = ")[0].strip()
+    unit = unit.rstrip("]").replace("^", "").replace(" ", "").replace("/", "_").lower()
+    return symbol, unit
+
+
+def parameter_columns(names):
+    """The parameter CSV's header (parameter_estimate_t): per parameter its
+    estimate {symbol}_hat_{unit} and the plant's truth {symbol}_true_{unit}
+    (empty where the message has NaN)."""
+    cols = ["utime_us", "tick", "t_s", "run_ended", "projection_ticks", "projected_constraints"]
+    pairs = [parameter_symbol_unit(n) for n in names]
+    cols += [f"{s}_hat_{u}" for s, u in pairs]
+    cols += [f"{s}_true_{u}" for s, u in pairs]
+    return cols
+
+
+def finite_cell(x):
+    return repr(x) if x == x else ""  # NaN: an empty cell (no truth to show)
+
+
+def parameter_row(m):
+    return [m.utime, m.tick, repr(m.t), int(m.run_ended), m.projection_ticks, m.projected_constraints,
+            *(repr(x) for x in m.theta_hat), *(finite_cell(x) for x in m.theta_true)]
+
+
+PARAMETER_TABLE_COLUMNS = ["k", "name", "symbol", "unit", "start", "gamma", "true", "truth_note"]
+
+
+def parameter_table(m):
+    """What does not change during a run, one row per parameter: index, the
+    model's name, symbol, CSV unit, theta^(0), Gamma_kk, the plant's truth
+    (empty if none) and why there is none."""
+    return [[k, n, *parameter_symbol_unit(n), repr(m.theta_start[k]), repr(m.gamma[k]), finite_cell(m.theta_true[k]),
+             m.truth_note] for k, n in enumerate(m.names)]
+
+
 def decoders(rrr_msgs):
     """Fingerprint -> (kind, decode function)."""
     out = {}
     for kind, cls in [("state", rrr_msgs.arm_state_t), ("state_batch", rrr_msgs.arm_state_batch_t),
                       ("timing", rrr_msgs.loop_timing_t), ("status", rrr_msgs.status_t),
-                      ("command", rrr_msgs.command_t)]:
+                      ("command", rrr_msgs.command_t), ("parameters", rrr_msgs.parameter_estimate_t)]:
         out[cls._get_packed_fingerprint()] = (kind, cls.decode)
     return out
