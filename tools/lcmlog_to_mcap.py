@@ -52,7 +52,8 @@ def convert(log_path, out_path, rrr_msgs, every=1, channels=None, state_topic="R
     dec = common.decoders(rrr_msgs)
     classes = {kind: cls for cls, kind in ((rrr_msgs.arm_state_t, "state"), (rrr_msgs.arm_state_batch_t, "state_batch"),
                                             (rrr_msgs.loop_timing_t, "timing"), (rrr_msgs.status_t, "status"),
-                                            (rrr_msgs.command_t, "command"))}
+                                            (rrr_msgs.command_t, "command"),
+                                            (rrr_msgs.parameter_estimate_t, "parameters"))}
     comments = field_comments()
     counts, seen, skipped = {}, {}, {}
     try:
