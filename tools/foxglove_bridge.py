@@ -11,6 +11,9 @@ Topics, all JSON with JSON Schemas:
                    max_abs_error: max |q_des - q_true| (rad)}, per published state
   /timing          every loop_timing_t (microseconds)
   /status          every status_t
+  /parameters      every parameter_estimate_t (the adaptive law's theta^
+                   against the plant's truth, every 10 ms; only under
+                   controller.type "adaptive")
   /arm             a foxglove.SceneUpdate at --scene-hz (30 by default), frame
                    "base", any arm, from the messages' own frame origins
                    (arm_state_t.frame_origins: base, each joint frame, tool, as
@@ -118,6 +121,7 @@ def main():
     ap.add_argument("--batch-channel", default="RRR_STATE_BATCH")
     ap.add_argument("--timing-channel", default="RRR_TIMING")
     ap.add_argument("--status-channel", default="RRR_STATUS")
+    ap.add_argument("--parameter-channel", default="RRR_PARAMETERS")
     ap.add_argument("--types-path", default=None)
     ap.add_argument("--backlog", type=int, default=30000,
                     help="messages the server keeps per client before it drops the oldest (foxglove-sdk)")
@@ -142,9 +146,11 @@ def main():
         "status": foxglove.Channel("/status", message_encoding="json",
                                    schema=json_schema(rrr_msgs.status_t, comments)),
         "arm": foxglove.Channel("/arm", message_encoding="json", schema=SCENE_SCHEMA),
+        "parameters": foxglove.Channel("/parameters", message_encoding="json",
+                                       schema=json_schema(rrr_msgs.parameter_estimate_t, comments)),
     }
     served = dict.fromkeys(chans, 0)
-    received = {"states": 0, "timing": 0, "status": 0, "undecodable": 0}
+    received = {"states": 0, "timing": 0, "status": 0, "parameters": 0, "undecodable": 0}
     last_scene = [0.0]
     final = [None]  # the sender's final status (mode STOPPED or later): its telemetry_published
 
@@ -183,7 +189,7 @@ def main():
             m = decoded(rrr_msgs.arm_state_batch_t, data)
             for s in m.samples if m else []:
                 on_state(s)
-        else:  # timing and status: every message, as it is
+        else:  # timing, status and the adaptive law's theta^: every message, as it is
             key, cls = passthrough[channel]
             m = decoded(cls, data)
             if m:
@@ -194,10 +200,11 @@ def main():
                     final[0] = m
 
     passthrough = {a.timing_channel: ("timing", rrr_msgs.loop_timing_t),
-                   a.status_channel: ("status", rrr_msgs.status_t)}
+                   a.status_channel: ("status", rrr_msgs.status_t),
+                   a.parameter_channel: ("parameters", rrr_msgs.parameter_estimate_t)}
 
     lc = lcm.LCM(url)
-    for ch in (a.state_channel, a.batch_channel, a.timing_channel, a.status_channel):
+    for ch in (a.state_channel, a.batch_channel, a.timing_channel, a.status_channel, a.parameter_channel):
         lc.subscribe(ch, on_lcm).set_queue_capacity(100000)
     print(f"foxglove_bridge: serving ws://{a.host}:{server.port} from {url}", flush=True)
     start = time.monotonic()
