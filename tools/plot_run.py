@@ -19,6 +19,10 @@ of joints (the messages' num_joints):
   disturbance.png     (controller.observer: num_disturbance > 0) the
                       observer's estimate r per joint over the true torque it
                       estimates (disturbance_true), and the estimate's error
+  parameters.png      (controller.type adaptive: parameter_estimate_t on the
+                      log) each adapted parameter's estimate theta^ against
+                      the plant's true value (when the plant has one) and its
+                      start, and the ticks on which the projection acted
   arm.gif             (with --gif) an animation of the arm at its true angles
                       (the messages' frame origins): 25 frames/s, 500 px in
                       2-D; 12.5 frames/s, 320 px in 3-D
@@ -59,6 +63,7 @@ def read_log(path, rrr_msgs):
     dec = common.decoders(rrr_msgs)
     rows = {k: [] for k in [*STATE_FIELDS, *OPTIONAL_FIELDS, "t", "tick", "tip", "tip_des", "frames"]}
     lat, comp, period = [], [], None
+    params = []  # parameter_estimate_t messages (the adaptive law)
     skipped = 0
 
     def add(m):
@@ -84,6 +89,8 @@ def read_log(path, rrr_msgs):
         elif kind[0] == "state_batch":
             for s in msg.samples:
                 add(s)
+        elif kind[0] == "parameters":
+            params.append(msg)
         elif kind[0] == "timing":
             lat.append(msg.wake_latency_us)
             comp.append(msg.compute_us)
@@ -117,7 +124,79 @@ def read_log(path, rrr_msgs):
     data["extent"] = max([float(np.linalg.norm(p, axis=1).max()) for p in drawn] + [1e-3])
     data["joints"] = n
     data["latency_us"], data["compute_us"], data["period_us"] = np.asarray(lat), np.asarray(comp), period
+    if params:
+        data["parameters"] = parameter_series(params)
     return data
+
+
+def parameter_series(msgs):
+    """The adaptive law's estimates in tick order, each tick once: t (s),
+    theta_hat (messages x p), and the run's constants from the last message
+    (names, start, gamma, the plant's truth, NaN where none, and why)."""
+    by_tick = {}
+    for m in msgs:
+        by_tick[(m.tick, m.run_ended)] = m
+    ms = [by_tick[k] for k in sorted(by_tick)]
+    last = ms[-1]
+    return {"t": np.asarray([m.t for m in ms]), "theta_hat": np.asarray([m.theta_hat for m in ms]),
+            "projection_ticks": np.asarray([m.projection_ticks for m in ms]), "names": list(last.names),
+            "start": np.asarray(last.theta_start), "gamma": np.asarray(last.gamma),
+            "true": np.asarray(last.theta_true, dtype=float), "truth_note": last.truth_note}
+
+
+def plot_parameters(d, out, fmt, most=11):
+    """Each adapted parameter's theta^ over time against the plant's truth
+    (dashed) and its start (dotted), titled with its final relative error;
+    the last panel the projection's tick count. With more than `most`
+    adapted, the `most` that moved furthest relative to their scale."""
+    p = d["parameters"]
+    adapted = [k for k in range(len(p["names"])) if p["gamma"][k] > 0]
+    if not adapted:
+        return None
+    hat, start, true = p["theta_hat"], p["start"], p["true"]
+
+    def moved(k):
+        scale = max(abs(start[k]), abs(true[k]) if np.isfinite(true[k]) else 0.0, 1e-12)
+        return abs(hat[-1, k] - start[k]) / scale
+
+    shown = sorted(adapted, key=moved, reverse=True)[:most] if len(adapted) > most else adapted
+    shown = sorted(shown)
+    panels = len(shown) + 1
+    cols = min(3, panels)
+    rows = (panels + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 2.6 * rows), squeeze=False)
+    axes = axes.ravel()
+    for ax, k in zip(axes, shown, strict=False):
+        symbol, _ = common.parameter_symbol_unit(p["names"][k])
+        unit = p["names"][k].partition(" [")[2].rstrip("]")
+        ax.plot(p["t"], hat[:, k], color="C0", lw=1.2, label="estimate")
+        ax.axhline(start[k], color="0.5", ls=":", lw=1.0, label="start")
+        title = f"{symbol}: {hat[-1, k]:.4g} {unit}"
+        if np.isfinite(true[k]):
+            ax.axhline(true[k], color="C3", ls="--", lw=1.2, label="plant")
+            if abs(true[k]) >= 0.01 * np.abs(hat[:, k]).max():
+                title += f" ({100.0 * (hat[-1, k] - true[k]) / abs(true[k]):+.1f} % of plant)"
+            else:  # a plant value near 0 on this scale: a percentage would say nothing
+                title += f" (plant {true[k]:.2g}, off by {abs(hat[-1, k] - true[k]):.2g})"
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
+    axes[0].legend(loc="best", fontsize=7)
+    ax = axes[len(shown)]
+    ax.step(p["t"], p["projection_ticks"], where="post", color="C2")
+    ax.set_title(f"projection acted on {int(p['projection_ticks'][-1])} ticks", fontsize=9)
+    ax.set_ylabel("ticks")
+    ax.grid(alpha=0.3)
+    for ax in axes[panels:]:
+        ax.set_visible(False)
+    for ax in axes[:panels]:
+        ax.set_xlabel("t (s)")
+    head = f"Adaptive law: theta^ of {len(shown)} of {len(adapted)} adapted parameters ({len(p['names'])} in all)"
+    if p["truth_note"]:
+        head += f"\nno plant value: {p['truth_note']}"
+    fig.suptitle(head)
+    return save(fig, out, "parameters", fmt)
 
 
 def settings(summary_path, joints):
@@ -692,6 +771,8 @@ def main():
         paths.append(plot_sliding(d, a.out, a.format, s["summary"]))
     if "disturbance" in d:
         paths.append(plot_disturbance(d, a.out, a.format))
+    if "parameters" in d and (path := plot_parameters(d, a.out, a.format)):
+        paths.append(path)
     if a.gif:
         paths.append(animate(d, a.out, s))
     for p in paths:
