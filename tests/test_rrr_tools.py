@@ -430,3 +430,71 @@ def test_the_sliding_variable_and_the_observers_estimate_and_truth_reach_the_log
     assert last["disturbance_true"] == [float(rows[-1][f"disturbance_true{i}_nm"]) for i in range(1, 7)]
     bands = [p for p in kept["sliding"].axes[0].patches]  # the layer |s| <= phi, drawn from the summary
     assert len(bands) == 1
+
+
+def test_the_adaptive_laws_estimates_reach_the_csv_the_mcap_and_a_convergence_plot(tmp_path, figures):
+    """puma560_adaptive_payload.json logged through LCM's file provider: the
+    parameter channel carries theta^ every 10 ms and once after the last
+    tick; the CSV's last row is the summary's final estimate and its truth
+    the summary's plant value (the 4 kg payload on Armstrong's 0.09 kg link
+    6), the table Gamma as the file names it; the MCAP carries the same
+    values; plot_run draws one panel per adapted parameter and the
+    projection count. Under plant friction the truth is empty and the
+    reason is given."""
+    import csv
+    plot_run, kept = figures
+    log, summary = logged_run(tmp_path, "puma560_adaptive_payload.json", 3.0)
+    lcmlog_to_csv.convert(log, str(tmp_path / "csv"), rrr_msgs)
+    with open(tmp_path / "csv" / "RRR_PARAMETERS.csv") as f:
+        rows = list(csv.DictReader(f))
+    with open(tmp_path / "csv" / "RRR_PARAMETERS_table.csv") as f:
+        table = {r["symbol"]: r for r in csv.DictReader(f)}
+    assert len(rows) == 301  # ticks 0, 10, ..., 2990, then 2999 after the last tick
+    assert [int(r["tick"]) for r in rows] == [*range(0, 3000, 10), 2999]
+    assert [r["run_ended"] for r in rows] == ["0"] * 300 + ["1"]
+    adaptation = common.read_json(summary)["adaptation"]
+    by_symbol = {common.parameter_symbol_unit(p["name"]): p for p in adaptation["parameters"]}
+    assert len(by_symbol) == 72 == len(table)
+    for (symbol, unit), p in by_symbol.items():
+        assert float(rows[-1][f"{symbol}_hat_{unit}"]) == p["final"]  # the summary's, to the bit (repr)
+        assert float(rows[-1][f"{symbol}_true_{unit}"]) == p["plant"]
+        assert float(table[symbol]["start"]) == p["initial"]
+    assert int(rows[-1]["projection_ticks"]) == adaptation["projection_ticks"] > 0
+    assert float(rows[-1]["m_6_true_kg"]) == pytest.approx(4.09, abs=1e-12)  # 0.09 kg + 4 kg payload
+    assert float(table["m_6"]["gamma"]) == 5000.0 and float(table["Izz_6"]["gamma"]) == 0.5
+    assert float(table["m_5"]["gamma"]) == 0.0
+    # The estimate converges: measured m^_6 4.097 kg at 3 s (0.2 %); the
+    # issue's goal is 5 % by the end of the shipped trajectory.
+    assert abs(float(rows[-1]["m_6_hat_kg"]) - 4.09) < 0.05 * 4.09
+    assert float(rows[0]["m_6_hat_kg"]) < 0.2  # after one tick, still near the start (0.09 kg)
+    # MCAP: the same messages and values.
+    from mcap.reader import make_reader
+    lcmlog_to_mcap.convert(log, str(tmp_path / "run.mcap"), rrr_msgs)
+    with open(tmp_path / "run.mcap", "rb") as f:
+        msgs = [(sc, json.loads(m.data)) for sc, ch, m in make_reader(f).iter_messages()
+                if ch.topic == "RRR_PARAMETERS"]
+    assert len(msgs) == 301
+    jsonschema.validate(msgs[-1][1], json.loads(msgs[-1][0].data))
+    assert msgs[-1][1]["theta_hat"][50] == float(rows[-1]["m_6_hat_kg"])
+    # The convergence plot: ten adapted parameters and the projection count.
+    d = plot_run.read_log(log, rrr_msgs)
+    assert d["parameters"]["theta_hat"].shape == (301, 72)
+    assert plot_run.plot_parameters(d, str(tmp_path), "png")
+    axes = [ax for ax in kept["parameters"].axes if ax.get_visible()]
+    assert len(axes) == 11
+    assert axes[0].get_title().startswith("m_6: 4.") and "% of plant" in axes[0].get_title()
+    assert axes[-1].get_title() == f"projection acted on {adaptation['projection_ticks']} ticks"
+
+    # With friction in the plant the truth is not what theta^ converges to: empty cells, and why.
+    cfg = common.read_jsonc(os.path.join(CONFIG_DIR, "puma560_adaptive_payload.json"))
+    cfg["plant"]["friction"] = {"model": "smooth"}
+    path = tmp_path / "friction.json"
+    path.write_text(json.dumps(cfg))
+    log, _ = logged_run(tmp_path, str(path), 0.1)
+    lcmlog_to_csv.convert(log, str(tmp_path / "csv_friction"), rrr_msgs)
+    with open(tmp_path / "csv_friction" / "RRR_PARAMETERS.csv") as f:
+        rows = list(csv.DictReader(f))
+    with open(tmp_path / "csv_friction" / "RRR_PARAMETERS_table.csv") as f:
+        table = list(csv.DictReader(f))
+    assert len(rows) == 11 and rows[-1]["m_6_true_kg"] == "" and rows[-1]["m_6_hat_kg"] != ""
+    assert {r["truth_note"] for r in table} == {"plant friction is not in the plant's model parameters"}
