@@ -8,6 +8,7 @@
 #include "lcm_bridge/message_mapping.hpp"
 #include "rrr_msgs/arm_state_batch_t.hpp"
 #include "rrr_msgs/command_t.hpp"
+#include "rrr_msgs/parameter_estimate_t.hpp"
 #include "rrr_msgs/status_t.hpp"
 
 using namespace rrr;
@@ -227,6 +228,43 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   CHECK(st2.receive_errors == 32);
   CHECK(st2.trace_write_errors == 33);
   CHECK(st2.trace_missing_rows == 34);
+}
+
+TEST_CASE("every field of the parameter estimate survives an encode/decode round trip, NaN truth included", "[lcm]") {
+  rrr_msgs::parameter_estimate_t m;
+  m.utime = 41;
+  m.tick = 42;
+  m.t = 0.042;
+  m.run_ended = true;
+  m.num_parameters = 3;
+  m.names = {"m_1 [kg]", "mr_x_1 [kg m]", "Ixx_1 [kg m^2]"};
+  m.theta_hat = {1.5, -0.25, 0.125};
+  m.theta_start = {1.0, 0.0, 0.1};
+  m.theta_true = {2.0, std::nan(""), 0.2};
+  m.truth_note = "a note";
+  m.gamma = {5000.0, 100.0, 0.0};
+  m.projection_ticks = 43;
+  m.projected_constraints = 44;
+  const auto r = round_trip(m);
+  CHECK(r.utime == 41);
+  CHECK(r.tick == 42);
+  CHECK(r.t == 0.042);
+  CHECK(r.run_ended);
+  CHECK(r.num_parameters == 3);
+  CHECK(r.names == m.names);
+  CHECK(r.theta_hat == m.theta_hat);
+  CHECK(r.theta_start == m.theta_start);
+  CHECK(r.theta_true[0] == 2.0);
+  CHECK(std::isnan(r.theta_true[1]));
+  CHECK(r.theta_true[2] == 0.2);
+  CHECK(r.truth_note == "a note");
+  CHECK(r.gamma == m.gamma);
+  CHECK(r.projection_ticks == 43);
+  CHECK(r.projected_constraints == 44);
+  // A state message's bytes are not a parameter estimate.
+  const auto buf = encode(to_state_message(TickSample{}));
+  rrr_msgs::parameter_estimate_t p;
+  CHECK(p.decode(buf.data(), 0, static_cast<int>(buf.size())) < 0);
 }
 
 TEST_CASE("decoding bytes of one type as another fails on the fingerprint", "[lcm]") {
