@@ -629,12 +629,7 @@ std::vector<double> gamma_from_names(const json& g, const std::string& where, co
 }  // namespace
 
 LoopConfig parse_loop_config(const std::string& json_text, const std::string& origin, const std::string& base_dir) {
-  json root;
-  try {
-    root = json::parse(json_text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
-    throw ConfigError(json_error_text(origin, e));
-  }
+  const json root = parse_json_text(json_text, origin);  // errors name the origin; a key given twice is one
   LoopConfig c;
   {
     Section top(root, "");

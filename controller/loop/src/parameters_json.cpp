@@ -1,8 +1,10 @@
 #include "loop/parameters_json.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 #include <utility>
 
 namespace rrr {
@@ -52,6 +54,75 @@ RrrParameters parameters_from_json(const nlohmann::json& j, const std::string& w
   return p;
 }
 
+nlohmann::json parse_json_text(const std::string& text, const std::string& origin) {
+  // JSON allows a key twice in one object and nlohmann keeps the last, so a
+  // configuration that sets "kp" twice would lose the first silently. The
+  // parser's callback sees every key as it is read; each open object or
+  // array is a frame, so the error can name the key's whole path.
+  struct Frame {
+    bool object;
+    std::vector<std::string> keys;  // an object's keys so far
+    long index = 0;                 // an array's next element
+  };
+  std::vector<Frame> frames;
+  std::string duplicate;
+  const auto path_of = [&frames](const std::string& key) {
+    std::string path;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const Frame& f = frames[i];
+      const bool last = i + 1 == frames.size();
+      if (f.object) {
+        const std::string& k = last ? key : f.keys.back();
+        path += (path.empty() ? "" : ".") + k;
+      } else {
+        path += "[" + std::to_string(f.index) + "]";
+      }
+    }
+    return path;
+  };
+  const auto element_done = [&frames] {
+    if (!frames.empty() && !frames.back().object) ++frames.back().index;
+  };
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        frames.push_back(Frame{event == E::object_start, {}, 0});
+        break;
+      case E::object_end:
+      case E::array_end:
+        frames.pop_back();
+        element_done();
+        break;
+      case E::key: {
+        const std::string key = parsed.get<std::string>();
+        Frame& f = frames.back();
+        if (duplicate.empty() && std::find(f.keys.begin(), f.keys.end(), key) != f.keys.end()) {
+          duplicate = path_of(key);
+        }
+        f.keys.push_back(key);
+        break;
+      }
+      case E::value:
+        element_done();
+        break;
+    }
+    return true;
+  };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text, check, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
+    throw ConfigError(json_error_text(origin, e));
+  }
+  if (!duplicate.empty()) {
+    throw ConfigError(origin + ": \"" + duplicate + "\" is given twice (JSON would keep only the last; remove one)");
+  }
+  return j;
+}
+
 nlohmann::json read_json_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a configuration file");
@@ -59,11 +130,7 @@ nlohmann::json read_json_file(const std::string& path) {
   if (!in) throw ConfigError(path + ": cannot be opened");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  try {
-    return nlohmann::json::parse(buffer.str(), nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
-    throw ConfigError(json_error_text(path, e));
-  }
+  return parse_json_text(buffer.str(), path);
 }
 
 nlohmann::json parameters_to_json(const RrrParameters& p) {

@@ -22,7 +22,12 @@ RrrParameters parameters_from_json(const nlohmann::json& j, const std::string& w
 /// JSON", or for a number a double cannot hold (1e999) "out of range".
 std::string json_error_text(const std::string& origin, const nlohmann::json::exception& e);
 
-/// Reads a whole file as JSON (comments allowed); errors name the file, and
+/// Parses JSON text (comments allowed). Errors name `origin`; a key given
+/// twice in one object is an error naming its path ("controller.kp"), not
+/// silently the last value.
+nlohmann::json parse_json_text(const std::string& text, const std::string& origin);
+
+/// Reads a whole file as JSON (parse_json_text); errors name the file, and
 /// a directory is refused as such.
 nlohmann::json read_json_file(const std::string& path);
 
