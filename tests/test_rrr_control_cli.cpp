@@ -127,6 +127,12 @@ TEST_CASE("each class of bad configuration exits 2 naming the key", "[cli][confi
   } cases[] = {
       {R"({"loop": {"rate_hz": 0}})", "loop.rate_hz: must be in"},
       {R"({"loop": {"rate": 1000}})", "loop.rate: unknown key"},
+      // A key given twice: JSON would keep the last silently; the error names its path.
+      {R"({"controller": {"kp": [1, 2, 3], "kd": [1, 1, 1], "kp": [4, 5, 6]}})",
+       "\"controller.kp\" is given twice (JSON would keep only the last; remove one)"},
+      {R"({"trajectory": [{"q": [0.1, 0.2, 0.3], "duration": 1}, {"q": [0, 0, 0], "duration": 1, "duration": 2}]})",
+       "\"trajectory[1].duration\" is given twice"},
+      {R"({"loop": {"duration_s": 1}, "loop": {"duration_s": 2}})", "\"loop\" is given twice"},
       {R"({"loop": {"offline": "yes"}})", "loop.offline: must be true or false"},
       {R"({"loop": {"duration_s": -1}})", "loop.duration_s"},
       {R"({"plant": {"parameters": {"m2": -1}}})", "plant.parameters.m2 must be finite and > 0"},
