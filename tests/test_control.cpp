@@ -1,6 +1,7 @@
 // Closed-loop behaviour on the default demo trajectory (offline mode).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 
 #include "controller/computed_torque.hpp"
@@ -568,4 +569,48 @@ TEST_CASE("without plant.initial_q a joint whose range leaves 0 out starts at th
   // Given explicitly, the start is the configuration's (and outside its range, an error).
   CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "panda", "plant": {"initial_q": [0, 0, 0, 0, 0, 0, 0]}})", "t"),
                     Catch::Contains("plant.initial_q[3]"));
+}
+
+TEST_CASE("a command the loop cannot apply is answered not applied with the reason, and the motion goes on unchanged",
+          "[control][command]") {
+  // The command thread validates before the loop sees a command, so the
+  // loop's own refusal (LoopEvent::kCommandFailed) is reached here by
+  // handing it a command directly: one too many waypoints, then a valid HOLD.
+  LoopConfig c = test::default_config();
+  c.duration_s = 0.1;
+  SpscRing<LoopCommand> commands(8);
+  SpscRing<LoopEvent> events(64);
+  LoopChannels ch;
+  ch.commands = &commands;
+  ch.events = &events;
+  ControlLoop loop(c, ch);
+  LoopCommand bad;
+  bad.kind = LoopCommand::kTrajectory;
+  bad.seq = 7;
+  bad.num_waypoints = QuinticTrajectory::kMaxWaypoints + 1;
+  LoopCommand hold;
+  hold.kind = LoopCommand::kHold;
+  hold.seq = 8;
+  REQUIRE(commands.try_push(bad));
+  REQUIRE(commands.try_push(hold));
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult& r = loop.result();
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.commands_applied == 1);  // the HOLD only
+  std::vector<LoopEvent> got;
+  LoopEvent e;
+  while (events.try_pop(e)) got.push_back(e);
+  const auto failed = std::find_if(got.begin(), got.end(), [](const LoopEvent& x) { return x.kind == LoopEvent::kCommandFailed; });
+  REQUIRE(failed != got.end());
+  CHECK(failed->seq == 7);
+  CHECK(failed->tick == 0);  // the first tick, which popped it
+  REQUIRE(failed->reason != nullptr);
+  CHECK(std::string(failed->reason) == "too many waypoints");
+  CHECK(failed->mode == LoopMode::kRunning);  // the refused command changed nothing
+  const auto applied = std::find_if(got.begin(), got.end(), [](const LoopEvent& x) { return x.kind == LoopEvent::kCommandApplied; });
+  REQUIRE(applied != got.end());
+  CHECK(applied->seq == 8);
+  CHECK(applied->mode == LoopMode::kHolding);
+  CHECK(std::count_if(got.begin(), got.end(), [](const LoopEvent& x) { return x.kind == LoopEvent::kCommandFailed; }) == 1);
 }
