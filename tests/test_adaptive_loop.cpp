@@ -324,3 +324,36 @@ TEST_CASE("started off the surface, the telemetry's s is the adaptive law's e' +
   // parameter term is non-increasing): measured 3.5e-4 rad/s at 1 s; bound 2e-3 (5.7x).
   CHECK(s_end < 2e-3);
 }
+
+TEST_CASE("with noisy sensors the telemetry's s is the law's, formed from what the sensors read, not from the truth",
+          "[control][adaptive][telemetry]") {
+  // Angle noise of 1e-4 rad and backward-difference rates: the law sees q
+  // and qd as measured; the sample must carry s at those, so that a plot of
+  // s shows what the law acted on.
+  LoopConfig c = adaptive(mismatched_rrr());
+  c.duration_s = 0.3;
+  c.sensing.noise_std = 1e-4;
+  c.sensing.velocity = VelocitySource::kBackwardDifference;
+  const int n = c.dof();
+  LoopResult r;
+  const std::vector<TickSample> samples = run(c, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  REQUIRE(samples.size() > 100);
+  double from_measured = 0.0, from_truth = 0.0;
+  for (const TickSample& t : samples) {
+    REQUIRE(t.sliding_joints == n);
+    for (int i = 0; i < n; ++i) {
+      const double lambda = c.adaptive.lambda[i];
+      const double s_measured = (t.qd[i] - t.qd_d[i]) + lambda * (t.q[i] - t.q_d[i]);
+      const double s_true = (t.qd_true[i] - t.qd_d[i]) + lambda * (t.q_true[i] - t.q_d[i]);
+      from_measured = std::max(from_measured, std::abs(t.sliding[i] - s_measured));
+      from_truth = std::max(from_truth, std::abs(t.sliding[i] - s_true));
+    }
+  }
+  WARN("noisy sensors: max |s - s(measured)| " << from_measured << ", max |s - s(true)| " << from_truth << " rad/s");
+  // s is the measured one (measured: 0 exactly, the same operations); the
+  // true one differs by the noise's difference quotient, ~1e-4 rad / 1 ms
+  // (measured: 0.42 rad/s). Bounds: 1e-12, and the truth off by > 1e-2 (42x under).
+  CHECK(from_measured < 1e-12);
+  CHECK(from_truth > 1e-2);
+}
