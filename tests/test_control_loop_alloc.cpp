@@ -313,3 +313,40 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation on the loop thread in real time, with
   CHECK(app.counters().published.load() == r.ticks);
   CHECK(during_run == 0);
 }
+
+TEST_CASE("no heap allocation on the loop thread in real time under the adaptive law, theta^ published over memq",
+          "[alloc][memq]") {
+  // The payload configuration in real time: the parameter ring's real-time
+  // branch (a full ring drops and counts, never waits) runs every 10 ticks.
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.offline = false;
+  c.duration_s = 1.0;
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  std::atomic<long> parameter_messages{0};
+  struct Counter {
+    std::atomic<long>* n;
+    void on(const lcm::ReceiveBuffer*, const std::string&) { n->fetch_add(1); }
+  } counter{&parameter_messages};
+  lcm.subscribe("RRR_PARAMETERS", &Counter::on, &counter);
+  ControlApp app(c, &lcm, nullptr);
+  std::atomic<bool> stop{false};
+  long during_run = -1;
+  app.start(stop, {}, [&during_run](bool before) {
+    if (before) {
+      test::g_allocations = 0;
+      test::arm_this_thread(true);
+    } else {
+      test::arm_this_thread(false);
+      during_run = test::g_allocations.load();
+    }
+  });
+  const LoopResult& r = app.wait();
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  REQUIRE(r.reason == StopReason::kCompleted);
+  INFO(r.ticks << " ticks, " << r.overruns << " overruns, " << r.parameters_dropped << " parameter samples dropped");
+  CHECK(parameter_messages.load() + r.parameters_dropped == 101);  // every 10 ticks and the last: sent or counted
+  CHECK(r.parameters_dropped == 0);  // a 1024-sample ring drained every 0.1 ms
+  CHECK(during_run == 0);
+}
