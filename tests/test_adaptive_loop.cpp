@@ -4,11 +4,14 @@
 // and the summary's account of theta^ and of the projection.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "loop/control_law.hpp"
 #include "loop/summary.hpp"
 #include "loop_fixtures.hpp"
 
@@ -356,4 +359,51 @@ TEST_CASE("with noisy sensors the telemetry's s is the law's, formed from what t
   // (measured: 0.42 rad/s). Bounds: 1e-12, and the truth off by > 1e-2 (42x under).
   CHECK(from_measured < 1e-12);
   CHECK(from_truth > 1e-2);
+}
+
+TEST_CASE("the payload configuration's trajectory excites every adapted parameter, in its first segment and after it",
+          "[control][adaptive]") {
+  // Persistent excitation over a window: the Gram matrix
+  //   G = integral of Y_a(q_d, qd_d, qd_d, qdd_d)^T Y_a dt
+  // of the regressor's adapted columns (Gamma_k > 0: link 6's ten) is
+  // positive definite. Along the desired motion of the shipped file, at the
+  // loop's 1 kHz.
+  const LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  const auto model = c.controller_arm_model();
+  const ParameterVector gamma = adaptive_gamma(c, *model);
+  std::vector<int> adapted;
+  for (int k = 0; k < gamma.size(); ++k) {
+    if (gamma[k] > 0) adapted.push_back(k);
+  }
+  REQUIRE(adapted.size() == 10);
+  QuinticTrajectory traj;
+  REQUIRE_FALSE(QuinticTrajectory::build(c.initial.q, 0.0, c.trajectory, traj));
+  const int p = static_cast<int>(adapted.size());
+  const auto gram = [&](double t0, double t1) {
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p);
+    Regressor Y;
+    const double dt = c.period_s();
+    for (double t = t0; t < t1; t += dt) {
+      const DesiredState d = traj.evaluate(t);
+      model->regressor(d.q, d.qd, d.qd, d.qdd, Y);
+      Eigen::MatrixXd Ya(Y.rows(), p);
+      for (int j = 0; j < p; ++j) Ya.col(j) = Y.col(adapted[static_cast<std::size_t>(j)]);
+      G += Ya.transpose() * Ya * dt;
+    }
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues();
+  };
+  const Eigen::VectorXd first = gram(0.0, 2.0), demo = gram(2.0, traj.end_time());
+  WARN("Gram matrix of link 6's ten columns: first segment [0, 2) s eigenvalues " << first.minCoeff() << " .. "
+       << first.maxCoeff() << " (condition " << first.maxCoeff() / first.minCoeff() << "); the demo after it "
+       << demo.minCoeff() << " .. " << demo.maxCoeff() << " (condition " << demo.maxCoeff() / demo.minCoeff() << ")");
+  // Measured: eigenvalues 0.084 .. 555 (condition 6.6e3) over [0, 2) s, 0.17
+  // .. 1360 (condition 8.1e3) over the demo's 2-9 s (its first second
+  // alone is nearly singular, condition 1.5e7, from the log). Every
+  // direction is excited; the inertias still converge slowly (-10 to -16 %
+  // at 3 s) because their Gamma is 0.5 against the mass's 5000. Bounds 3x:
+  // min eigenvalue above 0.028 and 0.056, condition below 2e4 and 2.5e4.
+  CHECK(first.minCoeff() > 0.028);
+  CHECK(first.maxCoeff() / first.minCoeff() < 2e4);
+  CHECK(demo.minCoeff() > 0.056);
+  CHECK(demo.maxCoeff() / demo.minCoeff() < 2.5e4);
 }
