@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <new>
 #include <thread>
 
@@ -269,6 +270,24 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation per tick for a 7-joint arm, every int
   CHECK(allocations == 0);
 }
 
+namespace {
+
+// ControlApp's around-run hook: counts the loop thread's allocations while
+// the loop runs, into `during_run`.
+std::function<void(bool)> count_loop_thread_allocations(long& during_run) {
+  return [&during_run](bool before) {
+    if (before) {
+      test::g_allocations = 0;
+      test::arm_this_thread(true);
+    } else {
+      test::arm_this_thread(false);
+      during_run = test::g_allocations.load();
+    }
+  };
+}
+
+}  // namespace
+
 TEMPLATE_TEST_CASE_SIG("no heap allocation on the loop thread in real time, with memq telemetry and commands",
                        "[alloc][memq]", ((int M), M), 0, 1, 2) {
   LoopConfig c = test::default_config();
@@ -280,15 +299,7 @@ TEMPLATE_TEST_CASE_SIG("no heap allocation on the loop thread in real time, with
   ControlApp app(c, &lcm, nullptr);
   std::atomic<bool> stop{false};
   long during_run = -1;
-  app.start(stop, {}, [&during_run](bool before) {
-    if (before) {
-      test::g_allocations = 0;
-      test::arm_this_thread(true);
-    } else {
-      test::arm_this_thread(false);
-      during_run = test::g_allocations.load();
-    }
-  });
+  app.start(stop, {}, count_loop_thread_allocations(during_run));
   // Commands during the run: a trajectory and a hold, through the command
   // thread, the ring and the loop (apply_command on the loop thread).
   while (app.ticks_done() < 300) std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -332,15 +343,7 @@ TEST_CASE("no heap allocation on the loop thread in real time under the adaptive
   ControlApp app(c, &lcm, nullptr);
   std::atomic<bool> stop{false};
   long during_run = -1;
-  app.start(stop, {}, [&during_run](bool before) {
-    if (before) {
-      test::g_allocations = 0;
-      test::arm_this_thread(true);
-    } else {
-      test::arm_this_thread(false);
-      during_run = test::g_allocations.load();
-    }
-  });
+  app.start(stop, {}, count_loop_thread_allocations(during_run));
   const LoopResult& r = app.wait();
   while (lcm.handleTimeout(50) > 0) {
   }

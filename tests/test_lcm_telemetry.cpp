@@ -45,6 +45,20 @@ struct Collector {
   }
 };
 
+// Runs the app on memq with `c` and collects what arrives on the parameter
+// channel into `col`; `r`: the run's result.
+void run_collecting_parameters(const LoopConfig& c, Collector& col, LoopResult& r) {
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  r = app.wait();
+  while (lcm.handleTimeout(50) > 0) {  // the last messages, after the server thread stopped
+  }
+}
+
 LoopConfig realtime_config(double duration) {
   LoopConfig c = test::default_config();
   c.offline = false;
@@ -383,18 +397,11 @@ TEST_CASE("the adaptive law's theta^ arrives every 10 ms with its names, gains a
           "[lcm][telemetry][adaptive]") {
   // puma560_adaptive_payload.json: the plant's link 6 carries 4 kg that the
   // controller's model lacks; only link 6's ten parameters adapt.
-  lcm::LCM lcm("memq://");
-  REQUIRE(lcm.good());
-  Collector col;
-  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
   LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
   c.duration_s = 1.0;  // offline (the file's mode): nothing is dropped
-  std::atomic<bool> stop{false};
-  ControlApp app(c, &lcm, nullptr);
-  app.start(stop);
-  const LoopResult& r = app.wait();
-  while (lcm.handleTimeout(50) > 0) {
-  }
+  Collector col;
+  LoopResult r;
+  run_collecting_parameters(c, col, r);
   REQUIRE(r.reason == StopReason::kCompleted);
   REQUIRE(r.ticks == 1000);
   // Ticks 0, 10, ..., 990 at 1 kHz, then one after the last tick, 999.
@@ -436,19 +443,13 @@ TEST_CASE("the adaptive law's theta^ arrives every 10 ms with its names, gains a
 
 TEST_CASE("theta^'s truth is NaN, with the reason, where the plant is outside the controller's parameter set",
           "[lcm][telemetry][adaptive]") {
-  lcm::LCM lcm("memq://");
-  REQUIRE(lcm.good());
-  Collector col;
-  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
   LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
   c.duration_s = 0.05;
   c.plant_options.friction = puma560_friction(FrictionModel::kSmooth).resized(6);  // in the plant only
-  std::atomic<bool> stop{false};
-  ControlApp app(c, &lcm, nullptr);
-  app.start(stop);
-  REQUIRE(app.wait().reason == StopReason::kCompleted);
-  while (lcm.handleTimeout(50) > 0) {
-  }
+  Collector col;
+  LoopResult r;
+  run_collecting_parameters(c, col, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
   REQUIRE(col.parameters.size() == 6);  // ticks 0, 10, 20, 30, 40, and 49 at the end
   for (const auto& p : col.parameters) {
     CHECK(p.truth_note == "plant friction is not in the plant's model parameters");
@@ -457,19 +458,13 @@ TEST_CASE("theta^'s truth is NaN, with the reason, where the plant is outside th
 }
 
 TEST_CASE("no parameter messages for a law without an estimate", "[lcm][telemetry]") {
-  lcm::LCM lcm("memq://");
-  REQUIRE(lcm.good());
-  Collector col;
-  lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
-  lcm.subscribe("RRR_STATE", &Collector::on_state, &col);
   LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
   c.controller = ControllerType::kComputedTorque;
   c.duration_s = 0.05;
-  std::atomic<bool> stop{false};
-  ControlApp app(c, &lcm, nullptr);
-  app.start(stop);
-  REQUIRE(app.wait().reason == StopReason::kCompleted);
-  while (lcm.handleTimeout(50) > 0) {
-  }
+  Collector col;
+  LoopResult r;
+  run_collecting_parameters(c, col, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.ticks == 50);
   CHECK(col.parameters.empty());
 }
