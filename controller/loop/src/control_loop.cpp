@@ -299,6 +299,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const DesiredState d = trajectory_.evaluate(t);
     const std::int64_t law_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
     JointVector tau_cmd = controller_->compute(d, x);
+    law_tick_ = k;  // theta^ now holds this tick's update (the final parameter sample's label)
     if (c.profile_plant) r.law.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - law_start));
     if (observer_) {
       // r(t_k) from the state now and the torque applied over the tick just
@@ -426,8 +427,11 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
                                   ? LoopMode::kFault
                                   : r.reason == StopReason::kEmergencyStop ? LoopMode::kEmergencyStopped
                                                                            : LoopMode::kStopped;
-  if (adaptive_ && channels_.parameters) {  // the final theta^ (the summary's), before the run's end is told
-    hand_parameters(k - 1, static_cast<double>(k - 1) * period, now_ns(CLOCK_REALTIME) / 1000, true);
+  if (adaptive_ && channels_.parameters) {
+    // The final theta^ (the summary's), before the run's end is told, labelled
+    // with the last tick whose law ran (a fault breaks after it; -1: none ran).
+    hand_parameters(law_tick_, law_tick_ < 0 ? 0.0 : static_cast<double>(law_tick_) * period,
+                    now_ns(CLOCK_REALTIME) / 1000, true);
   }
   emit(LoopEvent::kRunEnded, final_mode, k, r.emergency_stop_seq);
   r.final_state = plant_->state();
@@ -454,13 +458,13 @@ TickSample* ControlLoop::claim_sample(bool wait) noexcept {
 
 void ControlLoop::hand_parameters(std::int64_t k, double t, std::int64_t utime, bool run_ended) noexcept {
   // Like the tick samples: offline waits for the consumer, real time drops
-  // and counts. The run's last one may wait a little (off the real-time path).
-  ParameterSample* slot = channels_.parameters->try_claim();
-  const bool wait = config_.offline || run_ended;
-  for (int i = 0; !slot && wait && (config_.offline || i < 100000); ++i) {
-    std::this_thread::yield();
-    slot = channels_.parameters->try_claim();
-  }
+  // and counts. One slot is kept for the run's final sample, so that it
+  // never waits nor is lost (a SCHED_FIFO loop thread yielding to a
+  // consumer on its own core would wait in vain).
+  SpscRing<ParameterSample>& ring = *channels_.parameters;
+  const auto has_room = [&ring, run_ended] { return run_ended || ring.size() + 1 < ring.capacity(); };
+  while (config_.offline && !has_room()) std::this_thread::yield();
+  ParameterSample* slot = has_room() ? ring.try_claim() : nullptr;
   if (!slot) {
     ++result_.parameters_dropped;
     return;
@@ -475,7 +479,7 @@ void ControlLoop::hand_parameters(std::int64_t k, double t, std::int64_t utime, 
   for (int i = 0; i < theta.size(); ++i) p.theta_hat[i] = theta[i];
   p.projection_ticks = adaptive_->projection_count();
   p.projected_constraints = adaptive_->projected_constraints();
-  channels_.parameters->commit();
+  ring.commit();
 }
 
 void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_offset_us) noexcept {

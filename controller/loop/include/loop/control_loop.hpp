@@ -75,6 +75,7 @@ class ControlLoop {
   // empty for the others. The telemetry's s is formed with it.
   JointVector sliding_lambda_;
   long parameter_every_ = 1;  // ticks between two parameter samples (parameter_sample_every)
+  std::int64_t law_tick_ = -1;  // the last tick whose law ran
   JointVector delayed_torque_;  // computed last tick, applied this tick (torque_delay_ticks = 1)
   QuinticTrajectory trajectory_;
   LoopResult result_;

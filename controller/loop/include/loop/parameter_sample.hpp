@@ -12,7 +12,7 @@
 namespace rrr {
 
 struct ParameterSample {
-  std::int64_t tick = 0;   ///< the tick whose update gave theta_hat (used from tick + 1)
+  std::int64_t tick = 0;   ///< the tick whose update gave theta_hat (used from tick + 1); -1: none ran
   double t = 0.0;          ///< that tick's sample time, s
   std::int64_t utime = 0;  ///< wall clock at that tick, us since the epoch
   bool run_ended = false;  ///< the sample after the run's last tick: the final theta^
@@ -22,8 +22,9 @@ struct ParameterSample {
   std::int64_t projected_constraints = 0;  ///< constraints it enforced so far
 };
 
-/// Ticks between two parameter samples: every 10 ms of simulated time, so
-/// that a 1 kHz PUMA loop hands over 100 samples of 84 parameters a second
+/// Ticks between two parameter samples: round(rate / 100), at least 1 (every
+/// 10 ms of simulated time at rates that are multiples of 100 Hz), so that a
+/// 1 kHz PUMA loop hands over 100 samples of its 72 parameters a second
 /// rather than 1000.
 inline long parameter_sample_every(double rate_hz) noexcept {
   const long every = static_cast<long>(rate_hz / 100.0 + 0.5);
