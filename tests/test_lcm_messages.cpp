@@ -202,6 +202,7 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   st.commands_not_applied = 27;
   st.telemetry_dropped = 28;
   st.events_dropped = 29;
+  st.parameters_dropped = 36;
   st.telemetry_published = 35;
   st.telemetry_publish_failures = 30;
   st.status_publish_failures = 31;
@@ -222,6 +223,7 @@ TEST_CASE("every field of every message type survives mapping and an encode/deco
   CHECK(st2.commands_not_applied == 27);
   CHECK(st2.telemetry_dropped == 28);
   CHECK(st2.events_dropped == 29);
+  CHECK(st2.parameters_dropped == 36);
   CHECK(st2.telemetry_published == 35);
   CHECK(st2.telemetry_publish_failures == 30);
   CHECK(st2.status_publish_failures == 31);

@@ -153,8 +153,8 @@ def timing_row(m):
 
 
 STATUS_COUNTERS = ["commands_accepted", "commands_rejected", "malformed_messages", "commands_not_applied",
-                   "telemetry_dropped", "events_dropped", "telemetry_published", "telemetry_publish_failures",
-                   "status_publish_failures",
+                   "telemetry_dropped", "events_dropped", "parameters_dropped", "telemetry_published",
+                   "telemetry_publish_failures", "status_publish_failures",
                    "receive_errors", "trace_write_errors", "trace_missing_rows"]
 STATUS_COLUMNS = ["utime_us", "tick", "mode", "mode_name", "fault", "command_seq", "command_accepted", "reason",
                   *STATUS_COUNTERS]

@@ -44,6 +44,7 @@ TelemetryPublisher::~TelemetryPublisher() { finish(); }
 
 void TelemetryPublisher::publish_parameters_from(SpscRing<ParameterSample>& ring,
                                                  const LoopResult::Adaptation& adaptation) {
+  if (!lcm_) return;  // nothing to publish to: the ring stays unused (the loop then drops and counts)
   parameters_ = &ring;
   const auto model = config_.controller_arm_model();
   const int p = model->parameter_count();
@@ -74,7 +75,7 @@ void TelemetryPublisher::publish_parameters(const ParameterSample& p) {
 }
 
 void TelemetryPublisher::drain_parameters() {
-  if (!parameters_ || !lcm_) return;
+  if (!parameters_) return;
   ParameterSample p;
   while (parameters_->try_pop(p)) publish_parameters(p);
 }
@@ -102,6 +103,7 @@ void TelemetryPublisher::publish_final(const LoopResult& result) {
     fault_ = result.fault;
     events_dropped_ = result.events_dropped;
     telemetry_dropped_ = result.telemetry_dropped;
+    parameters_dropped_ = result.parameters_dropped;
   }
   publish_status(-1, true, "");
 }
@@ -119,6 +121,7 @@ void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted,
     st.fault = st.mode >= static_cast<std::int8_t>(LoopMode::kFault) ? fault_ : "";
     st.events_dropped = events_dropped_;
     st.telemetry_dropped = telemetry_dropped_;
+    st.parameters_dropped = parameters_dropped_;
   }
   st.command_seq = command_seq;
   st.command_accepted = accepted;

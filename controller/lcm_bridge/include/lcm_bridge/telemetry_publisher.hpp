@@ -75,7 +75,7 @@ class TelemetryPublisher {
   std::atomic<int> mode_{static_cast<int>(LoopMode::kRunning)};
   std::mutex final_mutex_;  // guards the final figures below (read by publish_status)
   std::string fault_;
-  std::int64_t events_dropped_ = 0, telemetry_dropped_ = 0;
+  std::int64_t events_dropped_ = 0, telemetry_dropped_ = 0, parameters_dropped_ = 0;
   rrr_msgs::arm_state_batch_t batch_;
   TickSample last_batched_{};  // the newest sample in batch_, for its timing message
   long batch_size_;
