@@ -15,7 +15,7 @@ ParameterTruth plant_parameter_truth(const LoopConfig& c) {
     }
   }
   if (why.empty() && c.plant_options.flexible) {
-    why = "elastic joints: the controller's theta holds the motors' B, the plant's rigid model does not";
+    why = "elastic joints: the controller's theta holds the motors' inertia G^2 Jm, the plant's rigid model does not";
   }
   if (why.empty() && c.plant_options.friction.model != FrictionModel::kNone) {
     why = "plant friction is not in the plant's model parameters";

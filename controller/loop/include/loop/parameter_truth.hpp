@@ -21,9 +21,10 @@ struct ParameterTruth {
 
 /// Comparable when the plant's model has the same parameter set (same
 /// names), nothing in the plant lies outside its rigid-body model (elastic
-/// joints, whose B the controller folds into theta; friction, whose viscous
-/// part is not the model's b), and for the RRR the two share L2 and g, which
-/// the closed-form Y takes as known. Start-up only (allocates).
+/// joints, whose motor inertia G^2 Jm the controller folds into theta;
+/// friction, whose viscous part is not the model's B), and for the RRR the
+/// two share L2 and g, which the closed-form Y takes as known. Start-up only
+/// (allocates).
 ParameterTruth plant_parameter_truth(const LoopConfig& c);
 
 }  // namespace rrr
