@@ -31,6 +31,8 @@ struct Collector {
   std::vector<rrr_msgs::arm_state_t> states;
   std::vector<rrr_msgs::status_t> statuses;
   std::vector<rrr_msgs::parameter_estimate_t> parameters;
+  // Arrival order of parameter ('p', 'P' for the run_ended one) and status ('s', 'S' once STOPPED or later) messages.
+  std::string order;
   void on_state(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::arm_state_t* s) {
     std::lock_guard<std::mutex> g(m);
     states.push_back(*s);
@@ -38,10 +40,12 @@ struct Collector {
   void on_status(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::status_t* s) {
     std::lock_guard<std::mutex> g(m);
     statuses.push_back(*s);
+    order += s->mode >= rrr_msgs::status_t::STOPPED ? 'S' : 's';
   }
   void on_parameters(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::parameter_estimate_t* p) {
     std::lock_guard<std::mutex> g(m);
     parameters.push_back(*p);
+    order += p->run_ended ? 'P' : 'p';
   }
 };
 
@@ -51,6 +55,7 @@ void run_collecting_parameters(const LoopConfig& c, Collector& col, LoopResult& 
   lcm::LCM lcm("memq://");
   REQUIRE(lcm.good());
   lcm.subscribe("RRR_PARAMETERS", &Collector::on_parameters, &col);
+  lcm.subscribe("RRR_STATUS", &Collector::on_status, &col);
   std::atomic<bool> stop{false};
   ControlApp app(c, &lcm, nullptr);
   app.start(stop);
@@ -117,6 +122,72 @@ TEST_CASE("a full ring drops and counts samples without blocking the loop", "[lc
   CHECK(r.ticks == 500);
   CHECK(r.telemetry_dropped == 500 - 4);
   CHECK(wall < 5.0);  // never waited for the consumer (a blocking ring would hang here)
+}
+
+TEST_CASE("a full parameter ring drops and counts theta^ samples in real time, and keeps a slot for the final one",
+          "[lcm][telemetry][adaptive]") {
+  // A stalled consumer: a ring of 4 samples that nobody drains, 0.1 s of the
+  // adaptive payload run in real time: theta^ at ticks 0, 10, ..., 90 and the final.
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.offline = false;
+  c.duration_s = 0.1;
+  SpscRing<ParameterSample> ring(4);
+  LoopChannels ch;
+  ch.parameters = &ring;
+  ControlLoop loop(c, ch);
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult& r = loop.result();
+  REQUIRE(r.reason == StopReason::kCompleted);
+  REQUIRE(r.ticks == 100);
+  // Three periodic samples fit (ticks 0, 10, 20), the fourth slot is the
+  // final one's: 10 periodic - 3 = 7 dropped and counted.
+  CHECK(r.parameters_dropped == 7);
+  REQUIRE(ring.size() == 4);
+  ParameterSample p;
+  std::vector<std::int64_t> ticks;
+  bool last_is_final = false;
+  while (ring.try_pop(p)) {
+    ticks.push_back(p.tick);
+    last_is_final = p.run_ended;
+  }
+  CHECK(ticks == std::vector<std::int64_t>{0, 10, 20, 99});
+  CHECK(last_is_final);
+  for (int k = 0; k < p.count; ++k) CHECK(p.theta_hat[k] == r.adaptation.final[k]);
+}
+
+TEST_CASE("the final theta^ sample names the last tick whose law ran: the fault's tick, or -1 when none ran",
+          "[lcm][telemetry][adaptive]") {
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.duration_s = 0.1;
+  const auto final_sample = [](const LoopConfig& cfg, bool stop_at_once, LoopResult& r) {
+    SpscRing<ParameterSample> ring(1 << 10);
+    LoopChannels ch;
+    ch.parameters = &ring;
+    ControlLoop loop(cfg, ch);
+    std::atomic<bool> stop{stop_at_once};
+    loop.run(stop);
+    r = loop.result();
+    ParameterSample p, last;
+    while (ring.try_pop(p)) last = p;
+    return last;
+  };
+  LoopResult r;
+  // A NaN torque at tick 25: the law ran at tick 25 (its update is in theta^), then the fault.
+  LoopConfig nan = c;
+  nan.faults.nan_torque_tick = 25;
+  const ParameterSample at_fault = final_sample(nan, false, r);
+  REQUIRE(r.reason == StopReason::kFault);
+  CHECK(at_fault.run_ended);
+  CHECK(at_fault.tick == 25);
+  CHECK(at_fault.t == Approx(0.025).margin(1e-12));
+  // Stopped before tick 0: theta^ is the start, tick -1 at t = 0.
+  const ParameterSample none = final_sample(c, true, r);
+  REQUIRE(r.ticks == 0);
+  CHECK(none.run_ended);
+  CHECK(none.tick == -1);
+  CHECK(none.t == 0.0);
+  for (int k = 0; k < none.count; ++k) CHECK(none.theta_hat[k] == r.adaptation.initial[k]);
 }
 
 TEST_CASE("commands over LCM: applied, rejected with reasons, emergency stop", "[lcm][command]") {
@@ -398,7 +469,7 @@ TEST_CASE("the adaptive law's theta^ arrives every 10 ms with its names, gains a
   // puma560_adaptive_payload.json: the plant's link 6 carries 4 kg that the
   // controller's model lacks; only link 6's ten parameters adapt.
   LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
-  c.duration_s = 1.0;  // offline (the file's mode): nothing is dropped
+  c.duration_s = 1.0;  // offline (shipped_config's mode): nothing is dropped
   Collector col;
   LoopResult r;
   run_collecting_parameters(c, col, r);
@@ -414,6 +485,11 @@ TEST_CASE("the adaptive law's theta^ arrives every 10 ms with its names, gains a
   const rrr_msgs::parameter_estimate_t& last = col.parameters.back();
   CHECK(last.tick == 999);
   CHECK(last.run_ended);
+  // The final estimate comes before the status that says the run ended, and once.
+  INFO(col.order);
+  CHECK(col.order.find('P') != std::string::npos);
+  CHECK(col.order.find('P') < col.order.find('S'));
+  CHECK(std::count(col.order.begin(), col.order.end(), 'P') == 1);
   // The PUMA's chain: 10 rigid-body parameters per link, then G^2 Jm and B per joint.
   REQUIRE(last.num_parameters == 72);
   CHECK(last.names[50] == "m_6 [kg]");
@@ -439,6 +515,25 @@ TEST_CASE("the adaptive law's theta^ arrives every 10 ms with its names, gains a
   for (std::size_t i = 1; i < col.parameters.size(); ++i) {
     CHECK(col.parameters[i].projection_ticks >= col.parameters[i - 1].projection_ticks);
   }
+}
+
+TEST_CASE("in real time too the final theta^ comes once, before the status that says the run ended",
+          "[lcm][telemetry][adaptive]") {
+  // Offline, the publisher's pacing leaves it far behind the loop; in real
+  // time it drains as the loop goes, and the end is a race the publisher
+  // must order: the final sample, then the run's end.
+  LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  c.offline = false;
+  c.duration_s = 0.3;
+  Collector col;
+  LoopResult r;
+  run_collecting_parameters(c, col, r);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  INFO(col.order);
+  CHECK(r.parameters_dropped == 0);
+  CHECK(col.parameters.size() == 31);
+  CHECK(std::count(col.order.begin(), col.order.end(), 'P') == 1);
+  CHECK(col.order.find('P') < col.order.find('S'));
 }
 
 TEST_CASE("theta^'s truth is NaN, with the reason, where the plant is outside the controller's parameter set",
