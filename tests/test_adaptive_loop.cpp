@@ -328,7 +328,7 @@ TEST_CASE("started off the surface, the telemetry's s is the adaptive law's e' +
   CHECK(s_end < 2e-3);
 }
 
-TEST_CASE("with noisy sensors the telemetry's s is the law's, formed from what the sensors read, not from the truth",
+TEST_CASE("with noisy sensors the telemetry's s is formed at the measured state the law sees, not at the truth",
           "[control][adaptive][telemetry]") {
   // Angle noise of 1e-4 rad and backward-difference rates: the law sees q
   // and qd as measured; the sample must carry s at those, so that a plot of
@@ -361,49 +361,65 @@ TEST_CASE("with noisy sensors the telemetry's s is the law's, formed from what t
   CHECK(from_truth > 1e-2);
 }
 
-TEST_CASE("the payload configuration's trajectory excites every adapted parameter, in its first segment and after it",
+TEST_CASE("each shipped PUMA trajectory excites every parameter the payload run adapts, weighted by its Gamma",
           "[control][adaptive]") {
-  // Persistent excitation over a window: the Gram matrix
-  //   G = integral of Y_a(q_d, qd_d, qd_d, qdd_d)^T Y_a dt
-  // of the regressor's adapted columns (Gamma_k > 0: link 6's ten) is
-  // positive definite. Along the desired motion of the shipped file, at the
-  // loop's 1 kHz.
-  const LoopConfig c = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
-  const auto model = c.controller_arm_model();
-  const ParameterVector gamma = adaptive_gamma(c, *model);
+  // Persistent excitation over a window, in the law's own scale. With the
+  // sliding dynamics M s' + C s + K_D s = Y theta~ slow beside K_D / M, s ~=
+  // K_D^-1 Y theta~, and theta^' = -Gamma Y^T s gives
+  //   theta~' ~= -Gamma Y^T K_D^-1 Y theta~,
+  // so the eigenvalues of
+  //   G = integral of Gamma_a^1/2 Y_a^T K_D^-1 Y_a Gamma_a^1/2 dt
+  // (dimensionless) are how many e-folds each direction of theta~ decays over
+  // the window. Y_a = Y(q_d, qd_d, qd_d, qdd_d)'s adapted columns (Gamma_k >
+  // 0 in puma560_adaptive_payload.json: link 6's ten), along the desired
+  // motion at the loop's 1 kHz.
+  const LoopConfig payload = test::shipped_config(RRR_PUMA_ADAPTIVE_PAYLOAD_CONFIG);
+  const auto model = payload.controller_arm_model();
+  const ParameterVector gamma = adaptive_gamma(payload, *model);
   std::vector<int> adapted;
   for (int k = 0; k < gamma.size(); ++k) {
     if (gamma[k] > 0) adapted.push_back(k);
   }
   REQUIRE(adapted.size() == 10);
-  QuinticTrajectory traj;
-  REQUIRE_FALSE(QuinticTrajectory::build(c.initial.q, 0.0, c.trajectory, traj));
   const int p = static_cast<int>(adapted.size());
-  const auto gram = [&](double t0, double t1) {
+  const JointVector kd_sqrt = payload.adaptive.damping.cwiseSqrt();  // K_D^1/2, (N m s/rad)^1/2
+  const auto gram = [&](const LoopConfig& c, double t0, double t1) {
+    QuinticTrajectory traj;
+    REQUIRE_FALSE(QuinticTrajectory::build(c.initial.q, 0.0, c.trajectory, traj));
+    if (t1 < 0) t1 = traj.end_time();
     Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p);
     Regressor Y;
+    Eigen::MatrixXd Ya(c.dof(), p);
     const double dt = c.period_s();
     for (double t = t0; t < t1; t += dt) {
       const DesiredState d = traj.evaluate(t);
       model->regressor(d.q, d.qd, d.qd, d.qdd, Y);
-      Eigen::MatrixXd Ya(Y.rows(), p);
-      for (int j = 0; j < p; ++j) Ya.col(j) = Y.col(adapted[static_cast<std::size_t>(j)]);
+      for (int j = 0; j < p; ++j) {
+        const int k = adapted[static_cast<std::size_t>(j)];
+        Ya.col(j) = Y.col(k).cwiseQuotient(kd_sqrt) * std::sqrt(gamma[k]);
+      }
       G += Ya.transpose() * Ya * dt;
     }
-    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues();
+    return Eigen::VectorXd(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues());
   };
-  const Eigen::VectorXd first = gram(0.0, 2.0), demo = gram(2.0, traj.end_time());
-  WARN("Gram matrix of link 6's ten columns: first segment [0, 2) s eigenvalues " << first.minCoeff() << " .. "
-       << first.maxCoeff() << " (condition " << first.maxCoeff() / first.minCoeff() << "); the demo after it "
-       << demo.minCoeff() << " .. " << demo.maxCoeff() << " (condition " << demo.maxCoeff() / demo.minCoeff() << ")");
-  // Measured: eigenvalues 0.084 .. 555 (condition 6.6e3) over [0, 2) s, 0.17
-  // .. 1360 (condition 8.1e3) over the demo's 2-9 s (its first second
-  // alone is nearly singular, condition 1.5e7, from the log). Every
-  // direction is excited; the inertias still converge slowly (-10 to -16 %
-  // at 3 s) because their Gamma is 0.5 against the mass's 5000. Bounds 3x:
-  // min eigenvalue above 0.028 and 0.056, condition below 2e4 and 2.5e4.
-  CHECK(first.minCoeff() > 0.028);
-  CHECK(first.maxCoeff() / first.minCoeff() < 2e4);
-  CHECK(demo.minCoeff() > 0.056);
-  CHECK(demo.maxCoeff() / demo.minCoeff() < 2.5e4);
+  const Eigen::VectorXd first = gram(payload, 0.0, 2.0), after = gram(payload, 2.0, -1.0);
+  const Eigen::VectorXd demo = gram(test::shipped_config(RRR_PUMA_CONFIG), 0.0, -1.0);
+  const auto line = [](const char* what, const Eigen::VectorXd& e) {
+    std::ostringstream os;
+    os << what << " " << e.minCoeff() << " .. " << e.maxCoeff() << " (condition " << e.maxCoeff() / e.minCoeff() << ")";
+    return os.str();
+  };
+  WARN("e-folds of theta~ per direction (G's eigenvalues), link 6's ten parameters: " << line("payload file, first segment [0, 2) s", first)
+       << "; " << line("payload file after it", after) << "; " << line("puma560.json, its whole demo", demo));
+  // Measured, smallest .. largest: 1.6e-3 .. 1346 over the payload file's
+  // first segment, 3.4e-3 .. 3544 after it, 3.0e-2 .. 5371 over
+  // puma560.json's demo. Every direction is excited (G positive definite),
+  // but with these gains the slowest (a combination of link 6's inertias,
+  // Gamma 0.5 against the mass's 5000) decays by a few thousandths of an
+  // e-fold: persistently exciting in theory, not identified in practice,
+  // while m_6 converges at once. Bounds: the smallest eigenvalue 3x below
+  // its measured figure.
+  CHECK(first.minCoeff() > 5e-4);
+  CHECK(after.minCoeff() > 1.1e-3);
+  CHECK(demo.minCoeff() > 1e-2);
 }
