@@ -443,7 +443,7 @@ def test_the_adaptive_laws_estimates_reach_the_csv_the_mcap_and_a_convergence_pl
     reason is given."""
     import csv
     plot_run, kept = figures
-    log, summary = logged_run(tmp_path, "puma560_adaptive_payload.json", 3.0)
+    log, summary = logged_run(tmp_path, "puma560_adaptive_payload.json", 3.0, "--offline")  # deterministic
     lcmlog_to_csv.convert(log, str(tmp_path / "csv"), rrr_msgs)
     with open(tmp_path / "csv" / "RRR_PARAMETERS.csv") as f:
         rows = list(csv.DictReader(f))
@@ -460,12 +460,33 @@ def test_the_adaptive_laws_estimates_reach_the_csv_the_mcap_and_a_convergence_pl
         assert float(rows[-1][f"{symbol}_true_{unit}"]) == p["plant"]
         assert float(table[symbol]["start"]) == p["initial"]
     assert int(rows[-1]["projection_ticks"]) == adaptation["projection_ticks"] > 0
-    assert float(rows[-1]["m_6_true_kg"]) == pytest.approx(4.09, abs=1e-12)  # 0.09 kg + 4 kg payload
+    # The truth by hand: Armstrong's link 6 (0.09 kg, centre of mass 0.032 m
+    # along z, I_c = diag(1.5e-4, 1.5e-4, 4e-5) kg m^2) with a 4 kg point at
+    # 0.1 m along z; first moments m r, inertias about the frame's origin by
+    # the parallel-axis theorem, I = I_c + m (|r|^2 1 - r r^T).
+    truth = {"m_6_true_kg": 0.09 + 4.0, "mr_x_6_true_kgm": 0.0, "mr_z_6_true_kgm": 0.09 * 0.032 + 4.0 * 0.1,
+             "Ixx_6_true_kgm2": 1.5e-4 + 0.09 * 0.032**2 + 4.0 * 0.1**2,
+             "Iyy_6_true_kgm2": 1.5e-4 + 0.09 * 0.032**2 + 4.0 * 0.1**2, "Izz_6_true_kgm2": 4e-5,
+             "Ixy_6_true_kgm2": 0.0}
+    for column, value in truth.items():
+        assert float(rows[-1][column]) == pytest.approx(value, abs=1e-12), column
     assert float(table["m_6"]["gamma"]) == 5000.0 and float(table["Izz_6"]["gamma"]) == 0.5
     assert float(table["m_5"]["gamma"]) == 0.0
-    # The estimate converges: measured m^_6 4.097 kg at 3 s (0.2 %); the
-    # issue's goal is 5 % by the end of the shipped trajectory.
-    assert abs(float(rows[-1]["m_6_hat_kg"]) - 4.09) < 0.05 * 4.09
+    # Where the estimates are at 3 s, as the READMEs quote them (offline runs
+    # are bit-reproducible): m_6 +0.18 %, mr_z_6 -13.7 %, Ixx_6 -16.2 %,
+    # Iyy_6 -9.9 %; bounds +-1 point around each. The issue's goal for the
+    # mass is 5 % by the end of the shipped trajectory.
+    def off(symbol_unit):
+        return 100.0 * (float(rows[-1][f"{symbol_unit[0]}_hat_{symbol_unit[1]}"]) /
+                        float(rows[-1][f"{symbol_unit[0]}_true_{symbol_unit[1]}"]) - 1.0)
+    errors = {s: off(s) for s in (("m_6", "kg"), ("mr_z_6", "kgm"), ("Ixx_6", "kgm2"), ("Iyy_6", "kgm2"))}
+    warnings.warn(f"theta^ at 3 s, % off the plant: {errors}; projection on {adaptation['projection_ticks']} ticks",
+                  stacklevel=1)
+    assert -0.82 < errors[("m_6", "kg")] < 1.18
+    assert -14.7 < errors[("mr_z_6", "kgm")] < -12.7
+    assert -17.2 < errors[("Ixx_6", "kgm2")] < -15.2
+    assert -10.9 < errors[("Iyy_6", "kgm2")] < -8.9
+    assert 2400 < adaptation["projection_ticks"] < 2800  # measured 2589
     assert float(rows[0]["m_6_hat_kg"]) < 0.2  # after one tick, still near the start (0.09 kg)
     # MCAP: the same messages and values.
     from mcap.reader import make_reader
@@ -474,6 +495,9 @@ def test_the_adaptive_laws_estimates_reach_the_csv_the_mcap_and_a_convergence_pl
         msgs = [(sc, json.loads(m.data)) for sc, ch, m in make_reader(f).iter_messages()
                 if ch.topic == "RRR_PARAMETERS"]
     assert len(msgs) == 301
+    import lcm
+    sizes = {len(e.data) for e in lcm.EventLog(log, "r") if e.channel == "RRR_PARAMETERS"}
+    assert sizes == {3688}  # the PUMA's 72 parameters, as lcm_types/README.md gives it
     jsonschema.validate(msgs[-1][1], json.loads(msgs[-1][0].data))
     assert msgs[-1][1]["theta_hat"][50] == float(rows[-1]["m_6_hat_kg"])
     # The convergence plot: ten adapted parameters and the projection count.
