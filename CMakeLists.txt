@@ -93,6 +93,16 @@ if(NOT lcm_FOUND)
 endif()
 message(STATUS "LCM ${LCM_VERSION} from ${lcm_DIR}")
 
+# CasADi (the planner's solvers): the pinned PyPI wheel in .venv ships the C++
+# headers, libcasadi, its plugins (sqpmethod, qrqp, osqp, ...) and
+# casadi-config.cmake; a system-wide CasADi (casadi_DIR) works too.
+file(GLOB RRR_VENV_CASADI_DIRS "${CMAKE_SOURCE_DIR}/.venv/lib/python3*/site-packages/casadi/cmake")
+find_package(casadi CONFIG HINTS ${RRR_VENV_CASADI_DIRS})
+if(NOT casadi_FOUND)
+  message(FATAL_ERROR "CasADi not found: install the pinned casadi wheel into .venv or set casadi_DIR; ${RRR_INSTALL_HINT}")
+endif()
+message(STATUS "CasADi from ${casadi_DIR}")
+
 find_package(CLI11 2.1 CONFIG)
 if(NOT CLI11_FOUND)
   message(FATAL_ERROR "CLI11 not found (Debian: libcli11-dev); ${RRR_INSTALL_HINT}")

@@ -11,7 +11,8 @@
 #                    config, lcm-gen, lcm-logger, Python module), numpy,
 #                    matplotlib, mcap, jsonschema, pytest, ruff, foxglove-sdk,
 #                    websockets, example-robot-data (URDFs of the shipped
-#                    UR5 and Panda, ~131 MB); with --with-pinocchio also pin==4.1.0
+#                    UR5 and Panda, ~131 MB), casadi (C++ headers, libcasadi and
+#                    its solver plugins for controller/planner, ~277 MB); with --with-pinocchio also pin==4.1.0
 #                    (headers for the benchmark baseline)
 set -euo pipefail
 
@@ -22,7 +23,8 @@ PY_PACKAGES=("lcm==${LCM_VERSION}" "numpy==2.2.6" "matplotlib==3.10.8"
              "mcap==1.6.0" "jsonschema==4.26.0" "pytest==9.2.0"  # MCAP export and its tests
              "ruff==0.17.7"  # lint of the Python tools (CTest py_ruff)
              "foxglove-sdk==0.30.3" "websockets==17.4"  # the live Foxglove bridge and its protocol test
-             "example-robot-data==6.0.0")  # robots/ur_description, robots/panda_description (shipped "ur5", "panda")
+             "example-robot-data==6.0.0"  # robots/ur_description, robots/panda_description (shipped "ur5", "panda")
+             "casadi==3.8.2")  # the planner's solvers: C++ headers, libcasadi, sqpmethod, HPIPM (controller/planner)
 # --with-pinocchio: also Pinocchio 4.1 (PyPI pin), the baseline of bench_pinocchio only.
 if [ "${1:-}" = "--with-pinocchio" ]; then PY_PACKAGES+=("pin==4.1.0"); fi
 
