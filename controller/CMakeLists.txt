@@ -2,6 +2,7 @@
 # the ones listed before it:
 #   description/   an arm from a URDF, a DH table or a shipped name      (core)
 #   (this folder)  control laws, limits, trajectories, task-space goals  (core)
+#   planner/       nonlinear MPC around obstacles (CasADi)               (+ core)
 #   loop/          configuration, the fixed-step loop, summary           (+ controller)
 #   lcm_bridge/    telemetry publisher, command server, trace, app       (+ loop, LCM)
 #   rrr_control/   the executable and its shipped configurations         (+ lcm_bridge)
@@ -16,6 +17,7 @@ target_include_directories(rrr_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(rrr_controller PUBLIC rrr_core)
 
 add_subdirectory(description)
+add_subdirectory(planner)
 add_subdirectory(loop)
 add_subdirectory(lcm_bridge)
 add_subdirectory(rrr_control)

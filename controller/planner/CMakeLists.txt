@@ -1,0 +1,15 @@
+# planner: nonlinear model-predictive planning around obstacles, by CasADi
+# (multiple shooting, sqpmethod with a Gauss-Newton Hessian). Uses core only;
+# not real-time (it allocates): a planner thread, or synchronous offline runs.
+add_library(rrr_planner STATIC
+  src/planner_settings.cpp
+  src/symbolic_arm.cpp
+  src/nmpc_planner.cpp
+)
+target_include_directories(rrr_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rrr_planner PUBLIC rrr_core casadi::casadi)
+# libcasadi loads its solver plugins (libcasadi_nlpsol_sqpmethod.so, ...) from
+# its own folder; the executables find libcasadi itself through their rpath.
+get_target_property(RRR_CASADI_LIB casadi::casadi IMPORTED_LOCATION_RELEASE)
+get_filename_component(RRR_CASADI_LIBDIR "${RRR_CASADI_LIB}" DIRECTORY)
+set(RRR_CASADI_LIBDIR "${RRR_CASADI_LIBDIR}" CACHE INTERNAL "libcasadi's folder")
