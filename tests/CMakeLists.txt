@@ -76,8 +76,12 @@ rrr_add_test(test_adaptive controller)
 rrr_add_test(test_dls_ik controller)
 target_link_libraries(test_dls_ik PRIVATE rrr_loop)  # the trajectory's pose goals (dls_pose_goal)
 target_include_directories(test_dls_ik PRIVATE ${PROJECT_SOURCE_DIR}/controller/loop/src)
-rrr_add_test(test_planner planner)
-target_link_libraries(test_planner PRIVATE rrr_planner)
+rrr_add_test(test_planner_model planner_model)
+target_link_libraries(test_planner_model PRIVATE rrr_planner)
+# CasADi's solvers: dlopen(RTLD_DEEPBIND), which AddressSanitizer cannot run
+# (tests/run_sanitized.sh leaves the label out there).
+rrr_add_test(test_nmpc_planner planner)
+target_link_libraries(test_nmpc_planner PRIVATE rrr_planner)
 
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop test_adaptive_loop

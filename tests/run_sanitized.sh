@@ -44,5 +44,9 @@ else
   # dispatch (reading a pointer whose value is the process id) before any of
   # our code runs; it does not happen in normal builds, and the cross-process
   # LCM path is tested in the namespace test. Left out here, noted in README.
-  ctest --test-dir "$BUILD" -LE "alloc|memq|load|tools" --output-on-failure -j2
+  # planner: CasADi loads its solver plugins with dlopen(RTLD_DEEPBIND),
+  # which the sanitizer runtime refuses ("incompatible with sanitizer
+  # runtime", google/sanitizers#611); the planner's model (planner_model)
+  # runs here, its solves in the main build only.
+  ctest --test-dir "$BUILD" -LE "alloc|memq|load|tools|^planner$" --output-on-failure -j2
 fi
