@@ -61,6 +61,9 @@ target_compile_definitions(test_rrr_model_cli PRIVATE
   RRR_MODEL_EXE="$<TARGET_FILE:rrr_model>"
   RRR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 add_dependencies(test_rrr_model_cli rrr_model)
+rrr_add_test(test_rrr_model_plan planner)  # CasADi's solvers: not under AddressSanitizer (see test_nmpc_planner)
+target_compile_definitions(test_rrr_model_plan PRIVATE RRR_MODEL_EXE="$<TARGET_FILE:rrr_model>")
+add_dependencies(test_rrr_model_plan rrr_model)
 
 rrr_add_test(test_plant plant)
 rrr_add_test(test_plant_friction plant)

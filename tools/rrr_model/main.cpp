@@ -12,6 +12,9 @@
 //                       [--theta (n)] [--thetad (n)]]
 //                      [--friction none|smooth|stick_slip [--viscous (n)] [--coulomb (n) |
 //                       --coulomb-positive (n) --coulomb-negative (n)] [--static-ratio S] [--smooth-velocity V]]
+//   rrr_model plan     ARM --q0 (n) [--qd0 (n)] --goal-q (n) [--obstacle x,y,z,r ...] [--horizon 20]
+//                      [--dt 0.05] [--duration 5] [--obstacle-mode constraint|penalty] [--goal-tol 1e-3]
+//                      [--solve-mode rti|full]
 //   ARM: [--robot rrr|puma560|ur5|panda] [--params FILE (the RRR only)]
 //        | --urdf FILE --base-link B --tip-link T | --dh FILE
 //        (n joints: 3 for the RRR arm, 6 for the PUMA 560 and the UR5, 7 for the Panda)
@@ -42,6 +45,7 @@
 #include "core/rrr_dynamics.hpp"
 #include "description/load_robot.hpp"
 #include "loop/parameters_json.hpp"
+#include "planned_move.hpp"
 
 namespace {
 
@@ -99,6 +103,11 @@ struct Flags {
   // simulate: plant friction (joint_friction.hpp)
   std::string friction, viscous, coulomb, coulomb_positive, coulomb_negative;
   double static_ratio = -1, smooth_velocity = -1;
+  // plan: the planner in closed loop (planned_move.hpp)
+  std::string q0, qd0, goal_q, obstacle_mode = "constraint", solve_mode = "rti";
+  std::vector<std::string> obstacles;
+  int horizon = 20;
+  double plan_dt = 0.05, plan_duration = 5.0, goal_tol = 1e-3;
 };
 
 std::string known_robots() {
@@ -449,6 +458,42 @@ json command_simulate(const Flags& f) {
   return out;
 }
 
+// The planner in closed loop with the plant and computed torque, offline
+// (planned_move.hpp): the executed t, q, qd, tau at the loop's rate, the
+// smallest clearance over every link and sphere, reached, the solve times.
+json command_plan(const Flags& f) {
+  const rrr::RobotDescription d = description(f);
+  const int n = d.dof();
+  rrr::tools::PlannedMove m;
+  m.q0 = joints(f.q0, n, "--q0");
+  m.qd0 = f.qd0.empty() ? rrr::JointVector(rrr::JointVector::Zero(n)) : joints(f.qd0, n, "--qd0");
+  m.goal = joints(f.goal_q, n, "--goal-q");
+  for (const std::string& text : f.obstacles) {
+    const auto v = rrr::tools::parse_list(text, 4, "--obstacle (x,y,z,r in m)");
+    rrr::planner::SphereObstacle o;
+    o.center = rrr::Vector3(v[0], v[1], v[2]);
+    o.radius = v[3];
+    m.obstacles.push_back(o);
+  }
+  const auto mode = rrr::planner::obstacle_mode_from_string(f.obstacle_mode);
+  if (!mode) throw UsageError("--obstacle-mode: unknown '" + f.obstacle_mode + "' (constraint, penalty)");
+  const auto solve = rrr::planner::solve_mode_from_string(f.solve_mode);
+  if (!solve) throw UsageError("--solve-mode: unknown '" + f.solve_mode + "' (rti, full)");
+  m.settings.obstacle_mode = *mode;
+  m.settings.solve_mode = *solve;
+  m.settings.horizon = f.horizon;
+  m.settings.dt = f.plan_dt;
+  m.settings.max_obstacles = static_cast<int>(m.obstacles.size());
+  m.duration = f.plan_duration;
+  m.goal_tol = f.goal_tol;
+  if (auto e = rrr::planner::validate(m.settings)) throw UsageError(*e);
+  try {
+    return rrr::tools::run_planned_move(d, m);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 // CLI11's number check, plus finiteness (it accepts "nan" and "inf").
 const CLI::Validator kFinite(
     [](std::string& text) {
@@ -505,10 +550,14 @@ int main(int argc, char** argv) {
   auto* sim = app.add_subcommand("simulate",
                                  "open-loop simulation, zero-order-hold torque, of the RRR (default) or any chain -> "
                                  "{t, q, qd, energy, ...}");
+  auto* plan = app.add_subcommand("plan",
+                                  "the NMPC planner in closed loop with the plant and computed torque, offline -> "
+                                  "{t, q, qd, tau (at the loop's 1 kHz), min_clearance (m), reached, final_error "
+                                  "(rad), solve_ms {median, p99, max}, failed_solves, ...}");
   const std::string robot_help = "a shipped arm: " + known_robots() +
                                  " (default rrr); --q etc. then take one value per joint (6 for puma560 and ur5, 7 "
                                  "for panda)";
-  for (auto* c : {fk, jac, dyn, reg, sim}) {
+  for (auto* c : {fk, jac, dyn, reg, sim, plan}) {
     c->add_option("--robot", f.robot, robot_help);
     c->add_option("--urdf", f.urdf, "the arm from a URDF file: the chain from --base-link to --tip-link");
     c->add_option("--base-link", f.base_link, "with --urdf: the chain's base link (its frame is the base frame)");
@@ -518,7 +567,7 @@ int main(int argc, char** argv) {
                   "(modified DH; see controller/description/README.md)");
     c->add_option("--params", f.params, kParamsHelp);
   }
-  for (auto* c : {dyn, reg, sim}) {
+  for (auto* c : {dyn, reg, sim, plan}) {
     c->add_flag("--no-motor-inertia", f.no_motor_inertia,
                 "a chain: leave the reflected motor inertia G^2 Jm out of M (the PUMA 560's; URDFs have none)");
   }
@@ -561,13 +610,30 @@ int main(int argc, char** argv) {
       ->check(kFinite);
   sim->add_option("--smooth-velocity", f.smooth_velocity, "v_eps of the smooth model, rad/s (default 1e-3)")
       ->check(kFinite);
+  plan->add_option("--q0", f.q0, "start, rad, one per joint (RRR: q2 absolute)")->required();
+  plan->add_option("--qd0", f.qd0, "start rates, rad/s (default 0)");
+  plan->add_option("--goal-q", f.goal_q, "goal, rad, one per joint")->required();
+  plan->add_option("--obstacle", f.obstacles,
+                   "a sphere x,y,z,r in the base frame, m (the RRR moves in its x-y plane: z = 0); repeatable");
+  plan->add_option("--horizon", f.horizon, "shooting intervals N")->capture_default_str();
+  plan->add_option("--dt", f.plan_dt, "interval length and planner period, s (a multiple of the 1 ms tick)")
+      ->capture_default_str()
+      ->check(kFinite);
+  plan->add_option("--duration", f.plan_duration, "simulated time, s")->capture_default_str()->check(kFinite);
+  plan->add_option("--obstacle-mode", f.obstacle_mode, "constraint | penalty (the seed author's cost term)")
+      ->capture_default_str();
+  plan->add_option("--solve-mode", f.solve_mode, "rti (one SQP step per sample) | full (converge every sample)")
+      ->capture_default_str();
+  plan->add_option("--goal-tol", f.goal_tol, "reached: max |q - goal| below this at the end, rad")
+      ->capture_default_str()
+      ->check(kFinite);
   // CLI11 says only "A subcommand is required" for these; name the commands.
   const std::string first = argc > 1 ? argv[1] : "";
   bool known = false;
   for (const CLI::App* c : app.get_subcommands([](CLI::App*) { return true; })) known = known || c->get_name() == first;
   if (argc < 2 || (first[0] != '-' && !known)) {
     std::cerr << "rrr_model: error: " << (argc < 2 ? "missing command" : "unknown command '" + first + "'")
-              << " (fk, jacobian, dynamics, regressor, simulate; see --help)\n";
+              << " (fk, jacobian, dynamics, regressor, simulate, plan; see --help)\n";
     return 2;
   }
   try {
@@ -586,6 +652,7 @@ int main(int argc, char** argv) {
     else if (jac->parsed()) out = command_jacobian(f);
     else if (dyn->parsed()) out = command_dynamics(f);
     else if (reg->parsed()) out = command_regressor(f);
+    else if (plan->parsed()) out = command_plan(f);
     else out = command_simulate(f);
     std::cout << out.dump() << "\n";
     return 0;

@@ -1,0 +1,107 @@
+// rrr_model plan: the planner in closed loop with the plant and computed
+// torque, checked from its JSON with the test's own geometry; and its usage
+// errors. CasADi's solvers are loaded with dlopen(RTLD_DEEPBIND), which
+// AddressSanitizer cannot run: label planner, left out of the sanitizer build.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "run_command.hpp"
+
+using nlohmann::json;
+using rrr::test::Run;
+
+namespace {
+
+Run run_model(const std::string& args) { return rrr::test::run_command(RRR_MODEL_EXE, args); }
+
+void check_usage_error(const std::string& args, const std::string& needle) {
+  const Run r = run_model(args);
+  INFO(args << "\nstderr: " << r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err.find(needle) != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+}
+
+}  // namespace
+
+namespace {
+
+/// The RRR's links as the test draws them (seed geometry, q2 absolute, the
+/// shipped L2 = 0.4 m, L3 = 0.35 m): the smallest distance from the circle
+/// (cx, cy, r) to the two capsules (0.05 m) and the tool circle (0.05 m),
+/// sampling each link at 200 points.
+double rrr_sampled_clearance(double q1, double q2, double cx, double cy, double r) {
+  const double ex = 0.4 * std::cos(q1), ey = 0.4 * std::sin(q1);
+  const double tx = ex + 0.35 * std::cos(q2), ty = ey + 0.35 * std::sin(q2);
+  double best = std::hypot(tx - cx, ty - cy) - 0.05 - r;
+  for (int i = 0; i <= 200; ++i) {
+    const double s = i / 200.0;
+    best = std::min(best, std::hypot(s * ex - cx, s * ey - cy) - 0.05 - r);
+    best = std::min(best, std::hypot(ex + s * (tx - ex) - cx, ey + s * (ty - ey) - cy) - 0.05 - r);
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop, within its torque limits", "[planner]") {
+  const std::string move = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 2";
+  const Run r = run_model(move);
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j["t"].size() == 2001);  // 1 kHz, both ends
+  CHECK(j["t"][1].get<double>() == Approx(0.001));
+  CHECK(j["q"][0] == json::array({-0.3, 0.2, 0.0}));
+  CHECK(j["solves"] == 40);
+  CHECK(j["failed_solves"] == 0);
+  double worst = INFINITY;
+  for (const auto& q : j["q"]) worst = std::min(worst, rrr_sampled_clearance(q[0], q[1], 0.45, 0.45, 0.08));
+  INFO("sampled clearance " << worst << " m, reported " << j["min_clearance"]);
+  CHECK(worst > 0.0);
+  CHECK(j["min_clearance"].get<double>() == Approx(worst).margin(1e-3));
+  // The torque the plant got is within the shipped limits (20, 10, 2 N m).
+  const double limit[3] = {20.0, 10.0, 2.0};
+  for (const auto& tau : j["tau"])
+    for (int i = 0; i < 3; ++i) CHECK(std::abs(tau[i].get<double>()) <= limit[i]);
+  // Moved towards the goal: the tool roll (no obstacle in its way) is there.
+  CHECK(j["q"].back()[2].get<double>() == Approx(0.5).margin(1e-3));
+}
+
+TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the penalty mode goes through the sphere the constraint clears",
+          "[planner]") {
+  const Run free = run_model("plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --duration 3");
+  REQUIRE(free.exit_code == 0);
+  const json f = json::parse(free.out);
+  CHECK(f["reached"] == true);
+  const auto& last = f["q"].back();
+  CHECK(std::abs(last[0].get<double>() - 1.2) < 1e-3);
+  CHECK(std::abs(last[1].get<double>() - 1.9) < 1e-3);
+  CHECK(std::abs(last[2].get<double>() - 0.5) < 1e-3);
+
+  const Run pen = run_model(
+      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 3 --obstacle-mode penalty");
+  REQUIRE(pen.exit_code == 0);
+  const json p = json::parse(pen.out);
+  double worst = INFINITY;
+  for (const auto& q : p["q"]) worst = std::min(worst, rrr_sampled_clearance(q[0], q[1], 0.45, 0.45, 0.08));
+  INFO("penalty: sampled clearance " << worst << " m");
+  CHECK(worst < 0.0);
+  CHECK(p["min_clearance"].get<double>() < 0.0);
+}
+
+TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", "[planner]") {
+  const std::string base = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 ";
+  check_usage_error(base + "--obstacle 0.45,0.45,0.08", "--obstacle (x,y,z,r in m) expects 4");
+  check_usage_error(base + "--obstacle 0.45,0.45,0,-0.1", "radius must be");
+  check_usage_error(base + "--obstacle-mode wall", "--obstacle-mode: unknown 'wall'");
+  check_usage_error(base + "--solve-mode fast", "--solve-mode: unknown 'fast'");
+  check_usage_error(base + "--horizon 0", "planner.horizon");
+  check_usage_error(base + "--dt 0.0505", "whole multiple");
+  check_usage_error("plan --q0 -0.3,0.2,0 --goal-q 1.2,9,0.5", "--goal-q: joint 2 (elbow) is outside its limits");
+  check_usage_error("plan --robot puma560 --q0 0,0,0 --goal-q 0,0,0", "--q0 expects 6");
+}

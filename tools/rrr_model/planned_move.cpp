@@ -1,0 +1,146 @@
+#include "planned_move.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "controller/computed_torque.hpp"
+#include "controller/limits.hpp"
+#include "core/plant.hpp"
+#include "planner/capsule_clearance.hpp"
+#include "planner/nmpc_planner.hpp"
+
+namespace rrr::tools {
+
+namespace {
+
+nlohmann::json row(const JointVector& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  return out;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
+}
+
+}  // namespace
+
+nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m) {
+  const int n = d.dof();
+  if (m.q0.size() != n || m.qd0.size() != n || m.goal.size() != n)
+    throw std::invalid_argument("--q0, --qd0 and --goal-q need " + std::to_string(n) + " values each");
+  if (!(m.duration > 0) || m.duration > 600) throw std::invalid_argument("--duration must be in (0, 600] s");
+  if (!(m.goal_tol > 0)) throw std::invalid_argument("--goal-tol must be > 0 rad");
+  const double every_real = m.settings.dt / m.loop_dt;
+  const long every = std::lround(every_real);
+  if (every < 1 || std::abs(every_real - every) > 1e-9)
+    throw std::invalid_argument("--dt must be a whole multiple of the loop's tick (" + std::to_string(m.loop_dt) +
+                                " s)");
+  if (auto e = planner::validate(m.obstacles)) throw std::invalid_argument("--obstacle: " + *e);
+  for (int j = 0; j < n; ++j) {
+    const JointDescription& jd = d.joints[j];
+    for (const auto& [q, name] : {std::pair{m.q0[j], "--q0"}, std::pair{m.goal[j], "--goal-q"}})
+      if (!(q >= jd.q_min && q <= jd.q_max))
+        throw std::invalid_argument(std::string(name) + ": joint " + std::to_string(j + 1) + " (" + jd.name +
+                                    ") is outside its limits [" + std::to_string(jd.q_min) + ", " +
+                                    std::to_string(jd.q_max) + "] rad");
+  }
+
+  planner::PlannerSettings settings = m.settings;
+  settings.max_obstacles = std::max<int>(settings.max_obstacles, static_cast<int>(m.obstacles.size()));
+  planner::NmpcPlanner planner(d, settings);
+  const auto arm = make_arm_model(d);
+  IntegratorSettings integrator;
+  integrator.max_steps_per_tick = 10000000;  // offline
+  auto plant = make_plant(*arm, integrator, 0.0, PlantState(m.q0, m.qd0));
+  ComputedTorqueController law(*arm, JointGains::uniform(n, m.kp, m.kd));
+  JointLimits limits;
+  limits.tau_max.resize(n);
+  for (int j = 0; j < n; ++j) limits.tau_max[j] = d.joints[j].tau_max;
+
+  const long ticks = std::lround(m.duration / m.loop_dt);
+  nlohmann::json t_out = nlohmann::json::array(), q_out = nlohmann::json::array(), qd_out = nlohmann::json::array(),
+                 tau_out = nlohmann::json::array();
+  std::vector<double> solve_ms;
+  std::map<std::string, int> refused;
+  int failed = 0, failed_in_row = 0, worst_failed_in_row = 0;
+  double min_clearance = std::numeric_limits<double>::infinity(), worst_dynamics = 0.0;
+  planner::Plan plan;
+  for (long k = 0; k <= ticks; ++k) {
+    const double t = k * m.loop_dt;
+    const PlantState x = plant->state();
+    min_clearance = std::min(min_clearance,
+                             planner::min_clearance(arm->frame_origins(x.q), planner.segments(),
+                                                    planner.segment_radii(), settings.tool_radius, m.obstacles, t));
+    if (k == ticks) {
+      t_out.push_back(t);
+      q_out.push_back(row(x.q));
+      qd_out.push_back(row(x.qd));
+      break;
+    }
+    if (k % every == 0) {
+      // The spheres where they are now, moving on at their velocity.
+      std::vector<planner::SphereObstacle> now = m.obstacles;
+      for (auto& o : now) o.center += t * o.velocity;
+      const planner::SolveReport r = planner.solve(t, x.q, x.qd, m.goal, now, plan);
+      solve_ms.push_back(1e3 * r.solve_time_s);
+      worst_dynamics = std::max(worst_dynamics, r.dynamics_violation);
+      if (r.accepted) {
+        failed_in_row = 0;
+      } else {
+        ++failed;
+        ++refused[r.status];
+        worst_failed_in_row = std::max(worst_failed_in_row, ++failed_in_row);
+      }
+    }
+    DesiredState desired;
+    if (plan.empty()) {  // no plan yet: hold the start
+      desired.q = m.q0;
+      desired.qd = desired.qdd = JointVector::Zero(n);
+    } else {
+      const planner::PlanPoint p = plan.sample(t);
+      desired.q = p.q;
+      desired.qd = p.qd;
+      desired.qdd = p.qdd;
+    }
+    const JointVector tau = saturate(law.compute(desired, x), limits).applied;
+    t_out.push_back(t);
+    q_out.push_back(row(x.q));
+    qd_out.push_back(row(x.qd));
+    tau_out.push_back(row(tau));
+    const StepResult step = plant->step_to(tau, (k + 1) * m.loop_dt);
+    if (!step.ok) throw std::runtime_error("the plant failed at t = " + std::to_string(t) + " s");
+  }
+  const PlantState end = plant->state();
+  const double error = (end.q - m.goal).cwiseAbs().maxCoeff();
+  nlohmann::json statuses = nlohmann::json::object();
+  for (const auto& [s, c] : refused) statuses[s] = c;
+  return {{"robot", d.name},
+          {"obstacle_mode", planner::to_string(settings.obstacle_mode)},
+          {"horizon", settings.horizon},
+          {"dt", settings.dt},
+          {"loop_dt", m.loop_dt},
+          {"t", t_out},
+          {"q", q_out},
+          {"qd", qd_out},
+          {"tau", tau_out},
+          {"min_clearance", min_clearance},
+          {"final_error", error},
+          {"final_speed", end.qd.cwiseAbs().maxCoeff()},
+          {"reached", error < m.goal_tol},
+          {"solves", static_cast<int>(solve_ms.size())},
+          {"failed_solves", failed},
+          {"failed_in_a_row", worst_failed_in_row},
+          {"refused", statuses},
+          {"solve_ms", {{"median", percentile(solve_ms, 0.5)}, {"p99", percentile(solve_ms, 0.99)},
+                        {"max", percentile(solve_ms, 1.0)}}},
+          {"max_dynamics_violation", worst_dynamics}};
+}
+
+}  // namespace rrr::tools

@@ -1,0 +1,34 @@
+#pragma once
+// rrr_model plan: the planner (controller/planner) in closed loop with the
+// plant and the computed-torque law, offline and deterministic: at every
+// planner sample (every dt of the plan, in simulated time) the planner
+// solves from the measured state, synchronously; in between, the loop
+// follows the last accepted plan at its own rate (1 kHz), with the torque
+// saturated at the arm's limits. A refused solve keeps the last plan,
+// which ends at rest: the arm holds where that plan ends.
+//
+// Units: s, rad, rad/s, N m, m.
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "core/robot_description.hpp"
+#include "planner/planner_settings.hpp"
+
+namespace rrr::tools {
+
+struct PlannedMove {
+  JointVector q0, qd0, goal;                   ///< rad, rad/s, rad
+  std::vector<planner::SphereObstacle> obstacles;  ///< centres at t = 0, m; velocities m/s
+  planner::PlannerSettings settings;
+  double duration = 5.0;      ///< s
+  double loop_dt = 1e-3;      ///< the loop's tick, s
+  double goal_tol = 1e-3;     ///< reached: max_j |q_j - goal_j| below this at the end, rad
+  double kp = 400.0, kd = 40.0;  ///< computed torque, 1/s^2 and 1/s (the shipped configuration's)
+};
+
+/// Runs the move; the JSON of `rrr_model plan` (tools/README.md). Throws
+/// std::invalid_argument naming a value out of range, std::runtime_error if
+/// the plant fails.
+nlohmann::json run_planned_move(const RobotDescription& arm, const PlannedMove& move);
+
+}  // namespace rrr::tools
