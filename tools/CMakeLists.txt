@@ -54,3 +54,7 @@ if(RRR_PINOCCHIO_BENCH)
                         ${RRR_CMEEL_PREFIX}/lib/libpinocchio_parsers.so)
   set_target_properties(bench_pinocchio PROPERTIES BUILD_RPATH "${RRR_CMEEL_PREFIX}/lib")
 endif()
+
+# The planner's time per solve (controller/planner): RTI and full convergence.
+add_executable(bench_planner bench/bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE rrr_planner rrr_tools_common nlohmann_json::nlohmann_json)
