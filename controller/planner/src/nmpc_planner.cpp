@@ -68,6 +68,7 @@ struct NmpcPlanner::Problem {
   Function clearances;       // (w, p) -> distance - radii at every checked point (m)
   std::vector<double> lbg, ubg;
   std::vector<int> g_kind;   // per row: 0 dynamics, 1 torque, 2 clearance
+  std::vector<int> g_slot;   // per row: the obstacle slot of a clearance row, else -1
   std::vector<double> tau_max;  // per torque row, N m
   std::vector<double> lbx, ubx;  // without x_0, which each solve sets
   // Warm start: the last accepted solution and its multipliers.
@@ -175,6 +176,7 @@ NmpcPlanner::NmpcPlanner(const RobotDescription& arm, const PlannerSettings& set
       P->lbg.push_back(0.0);
       P->ubg.push_back(0.0);
       P->g_kind.push_back(0);
+      P->g_slot.push_back(-1);
       P->tau_max.push_back(0.0);
     }
     // Every other constraint of interval k is a function of (x_k, u_k) only
@@ -188,6 +190,7 @@ NmpcPlanner::NmpcPlanner(const RobotDescription& arm, const PlannerSettings& set
       P->lbg.push_back(-tau_limit[j]);
       P->ubg.push_back(tau_limit[j]);
       P->g_kind.push_back(1);
+      P->g_slot.push_back(-1);
       P->tau_max.push_back(tau_limit[j]);
     }
     // Obstacles at the checked points of the interval, s = i / points.
@@ -209,6 +212,7 @@ NmpcPlanner::NmpcPlanner(const RobotDescription& arm, const PlannerSettings& set
             P->lbg.push_back(0.0);
             P->ubg.push_back(kInf);
             P->g_kind.push_back(2);
+            P->g_slot.push_back(j);
             P->tau_max.push_back(0.0);
           } else {
             R.push_back(sw_pen * fmax(0, needed - sqrt(d2 + 1e-12)));
@@ -304,6 +308,11 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
     report.status = "refused: the state and the goal must be " + std::to_string(n) + " finite values each";
     return report;
   }
+  for (int j = 0; j < n; ++j)
+    if (!(q_goal[j] >= P.lbx[j] && q_goal[j] <= P.ubx[j])) {
+      report.status = "refused: the goal of joint " + std::to_string(j + 1) + " is outside its limits";
+      return report;
+    }
   if (static_cast<int>(obstacles.size()) > P.K) {
     report.status = "refused: " + std::to_string(obstacles.size()) + " obstacles, the problem has " +
                     std::to_string(P.K) + " slots (planner.max_obstacles)";
@@ -339,7 +348,9 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
       const int from = std::min(k + shift, N);
       for (int i = 0; i < P.nx; ++i) {
         w0[k * P.block + i] = P.w[from * P.block + i];
-        lam_x0[k * P.block + i] = P.lam_x[from * P.block + i];
+        // x_N's multipliers belong to its own bounds (qd_N = 0), not to the
+        // rate limits of the nodes that repeat it.
+        lam_x0[k * P.block + i] = (from == N && k < N) ? 0.0 : P.lam_x[from * P.block + i];
       }
       if (k < N && k + shift < N)
         for (int i = 0; i < P.nu; ++i) {
@@ -363,10 +374,15 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
     lbx[n + j] = ubx[n + j] = qd[j];
   }
 
+  // The rows of unused slots are relaxed, not only parked far away: their
+  // values (~1e6 m^2) would otherwise sit in the QP as inequalities.
+  std::vector<double> lbg = P.lbg;
+  for (int i = 0; i < P.ng; ++i)
+    if (P.g_slot[i] >= static_cast<int>(obstacles.size())) lbg[i] = -kInf;
   const bool full = !warm || settings_.solve_mode == SolveMode::kFullConvergence;
   const Function& solver = full ? P.solver_full : P.solver_rti;
   const casadi::DMDict arg{{"x0", DM(w0)},   {"p", DM(pv)},         {"lbx", DM(lbx)},      {"ubx", DM(ubx)},
-                           {"lbg", DM(P.lbg)}, {"ubg", DM(P.ubg)}, {"lam_x0", DM(lam_x0)}, {"lam_g0", DM(lam_g0)}};
+                           {"lbg", DM(lbg)}, {"ubg", DM(P.ubg)}, {"lam_x0", DM(lam_x0)}, {"lam_g0", DM(lam_g0)}};
   const auto start = std::chrono::steady_clock::now();
   casadi::DMDict res;
   try {
@@ -395,7 +411,7 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
   report.min_clearance_m = kInf;
   for (double c : cv) report.min_clearance_m = std::min(report.min_clearance_m, c);
   for (int i = 0; i < P.ng; ++i) {
-    const double over = std::max({P.lbg[i] - gv[i], gv[i] - P.ubg[i], 0.0});
+    const double over = std::max({lbg[i] - gv[i], gv[i] - P.ubg[i], 0.0});
     if (P.g_kind[i] == 0) report.dynamics_violation = std::max(report.dynamics_violation, over);
     if (P.g_kind[i] == 1) report.torque_violation_Nm = std::max(report.torque_violation_Nm, over);
   }
@@ -410,6 +426,7 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
     if (P.g_kind[i] == 1 && std::isfinite(P.tau_max[i]))
       worst_torque_fraction = std::max(worst_torque_fraction, std::max(std::abs(gv[i]) - P.tau_max[i], 0.0) / P.tau_max[i]);
   const bool converged = unified == "SOLVER_RET_SUCCESS" || (unified.empty() && stats.at("success").to_bool());
+  report.converged = full && converged;
   // An iteration limit is an answer, not a failure: a real-time iteration
   // stops at its one step by design, and a full solve that ran out of
   // iterations still returns a plan, which the checks below accept only if

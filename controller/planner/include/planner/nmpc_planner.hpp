@@ -21,9 +21,12 @@
 /// is cheaper than forward dynamics (no M^-1).
 ///
 /// Why the terminal set qd_N = 0: a state at rest is held by the gravity
-/// torque, which is within the limits wherever the arm can be; so the
-/// shifted last plan, extended by holding, is feasible at the next sample
-/// (recursive feasibility), and the goal is reached through the cost
+/// torque (assumed within the limits; not a constraint at x_N); so, for
+/// static obstacles and a measured state on the last plan, the shifted last
+/// plan, extended by holding, is feasible at the next sample (recursive
+/// feasibility). Tracking error or a moving sphere can break that: the
+/// clearance rows have no slack yet, and an infeasible solve is refused (the
+/// last plan stays). The goal is reached through the cost
 ///   sum_k w_q |q_k - q_goal|^2 + w_qd |qd_k|^2 + w_qdd |u_k|^2 + w_terminal |q_N - q_goal|^2.
 ///
 /// The cost is a sum of squares |R(w)|^2, so each SQP step uses the
@@ -54,7 +57,10 @@ struct SolveReport {
   int iterations = 0;         ///< SQP iterations
   double solve_time_s = 0.0;  ///< wall time of the solver call, s
   double qp_time_s = 0.0;     ///< of which in the QP solver, s (CasADi's t_wall_QP)
-  bool full_convergence = false;  ///< solved to convergence (first solve, or SolveMode::kFullConvergence)
+  /// The full-convergence solver ran (the first solve, or SolveMode::kFullConvergence):
+  /// SQP iterations up to max_sqp_iterations; `converged` says whether it met its tolerance.
+  bool full_convergence = false;
+  bool converged = false;     ///< the full-convergence solver met sqp_tolerance (a plan at the limit may still be accepted)
   double cost = 0.0;          ///< |R(w)|^2 at the returned plan
   /// The smallest distance between a link capsule (or the tool sphere) and
   /// an obstacle over the plan's checked points, m (negative: they overlap;
@@ -76,10 +82,12 @@ class NmpcPlanner {
   NmpcPlanner& operator=(const NmpcPlanner&) = delete;
 
   /// Plans from the measured state (q rad, qd rad/s) at time t (s) to q_goal
-  /// (rad) around `obstacles` (at most settings().max_obstacles). On
+  /// (rad, within the joint limits) around `obstacles` (at most
+  /// settings().max_obstacles; centres at time t, moving on at their
+  /// velocity). On
   /// acceptance writes `out` (out.t0 = t) and keeps it as the next warm
   /// start; otherwise leaves `out` alone. The first solve after construction
-  /// or reset() converges fully.
+  /// or reset() runs the full-convergence solver.
   SolveReport solve(double t, const JointVector& q, const JointVector& qd, const JointVector& q_goal,
                     const std::vector<SphereObstacle>& obstacles, Plan& out);
 

@@ -47,11 +47,13 @@ struct PlannerSettings {
   /// Empty: 0.05 m for the RRR, 0.08 m for any other arm.
   std::vector<double> link_radius;
   double tool_radius = 0.05;  ///< sphere around the tool origin, m
-  /// Clearance the constraint keeps beyond touching, m: it covers the
-  /// tracking error and the motion between the checked points.
+  /// Clearance the constraint keeps beyond touching at the checked points, m:
+  /// room for the tracking error and for the motion between the checked
+  /// points (not a bound on it: a fast link moves further than this).
   double clearance_margin = 0.02;
-  /// Collision points per interval: 1 checks the nodes, 2 also each
-  /// interval's midpoint (the plan is quadratic in time, so exact there).
+  /// Checked points per interval, at s = i / points of it: 1 checks the
+  /// nodes, 2 also each interval's midpoint (the plan's state there is the
+  /// double integrator's, exactly).
   int points_per_interval = 2;
   // Cost, summed over the nodes k = 0..N-1, plus the terminal term at N:
   //   l = w_q |q_k - q_goal|^2 + w_qd |qd_k|^2 + w_qdd |qdd_k|^2,  l_N = w_terminal |q_N - q_goal|^2

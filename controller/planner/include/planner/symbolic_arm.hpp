@@ -11,7 +11,7 @@
 ///       tau = M(q) qdd + c(q, qd) + g(q) + B qd         (core/rigid_body/inverse_dynamics.hpp)
 ///     with G^2 Jm qdd on each joint when motor inertia is on.
 /// The tests compare both, at random states, with core's double-precision
-/// models (tests/test_symbolic_arm.cpp).
+/// models (tests/test_planner_model.cpp).
 ///
 /// Units: q rad, qd rad/s, qdd rad/s^2, tau N m, positions m (frame {0}).
 
