@@ -468,6 +468,7 @@ json command_plan(const Flags& f) {
   m.q0 = joints(f.q0, n, "--q0");
   m.qd0 = f.qd0.empty() ? rrr::JointVector(rrr::JointVector::Zero(n)) : joints(f.qd0, n, "--qd0");
   m.goal = joints(f.goal_q, n, "--goal-q");
+  if (f.obstacles.size() > 16) throw UsageError("--obstacle: at most 16 spheres (got " + std::to_string(f.obstacles.size()) + ")");
   for (const std::string& text : f.obstacles) {
     const auto v = rrr::tools::parse_list(text, 4, "--obstacle (x,y,z,r in m)");
     rrr::planner::SphereObstacle o;

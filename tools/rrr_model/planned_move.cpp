@@ -70,6 +70,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   std::vector<double> solve_ms;
   std::map<std::string, int> refused;
   int failed = 0, failed_in_row = 0, worst_failed_in_row = 0;
+  long saturated_ticks = 0;  // ticks where the law asked for more than a torque limit
   double min_clearance = std::numeric_limits<double>::infinity(), worst_dynamics = 0.0;
   planner::Plan plan;
   for (long k = 0; k <= ticks; ++k) {
@@ -109,7 +110,9 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
       desired.qd = p.qd;
       desired.qdd = p.qdd;
     }
-    const JointVector tau = saturate(law.compute(desired, x), limits).applied;
+    const TorqueSaturation sat = saturate(law.compute(desired, x), limits);
+    if (sat.saturated_joints > 0) ++saturated_ticks;
+    const JointVector& tau = sat.applied;
     t_out.push_back(t);
     q_out.push_back(row(x.q));
     qd_out.push_back(row(x.qd));
@@ -140,7 +143,8 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
           {"refused", statuses},
           {"solve_ms", {{"median", percentile(solve_ms, 0.5)}, {"p99", percentile(solve_ms, 0.99)},
                         {"max", percentile(solve_ms, 1.0)}}},
-          {"max_dynamics_violation", worst_dynamics}};
+          {"max_dynamics_violation", worst_dynamics},
+          {"saturated_ticks", saturated_ticks}};
 }
 
 }  // namespace rrr::tools
