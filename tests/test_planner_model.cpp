@@ -13,9 +13,11 @@
 #include "planner/plan.hpp"
 #include "planner/symbolic_arm.hpp"
 #include "random_chain.hpp"
+#include "sampled_clearance.hpp"
 
 using namespace rrr;
 using namespace rrr::planner;
+using rrr::test::sampled_clearance;
 using casadi::DM;
 using casadi::SX;
 
@@ -40,24 +42,6 @@ JointVector symbolic_tau(const RobotDescription& arm, const JointVector& q, cons
   return Eigen::Map<const Eigen::VectorXd>(tau.data(), n);
 }
 
-/// The smallest distance between sphere (c, r) and the arm's capsules
-/// (radius r_link around each segment between consecutive frame origins of
-/// core's model) and the tool sphere, by sampling each segment at 200
-/// points: independent of the planner's closed-form segment distance.
-double sampled_clearance(const ArmModel& model, const JointVector& q, const Eigen::Vector3d& c, double r,
-                         const std::vector<std::pair<int, int>>& segments, const std::vector<double>& r_link,
-                         double r_tool) {
-  const FrameOrigins f = model.frame_origins(q);
-  double best = (f.p[f.count - 1] - c).norm() - r_tool - r;
-  for (std::size_t s = 0; s < segments.size(); ++s) {
-    const Eigen::Vector3d a = f.p[segments[s].first], b = f.p[segments[s].second];
-    for (int i = 0; i <= 200; ++i) {
-      const Eigen::Vector3d p = a + (b - a) * (i / 200.0);
-      best = std::min(best, (p - c).norm() - r_link[s] - r);
-    }
-  }
-  return best;
-}
 
 }  // namespace
 

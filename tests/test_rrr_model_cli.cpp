@@ -13,6 +13,7 @@
 
 #include "description/load_robot.hpp"
 #include "run_command.hpp"
+#include "usage_error.hpp"
 #include "two_mass.hpp"
 #include <sstream>
 #include <string>
@@ -59,12 +60,7 @@ void check_golden(const std::string& args, const std::string& golden_file) {
 }
 
 void check_usage_error(const std::string& args, const std::string& needle) {
-  const Run r = run_model(args);
-  INFO(args << "\nstderr: " << r.err);
-  CHECK(r.exit_code == 2);
-  CHECK(r.out.empty());
-  CHECK(r.err.find(needle) != std::string::npos);
-  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  test::check_usage_error(RRR_MODEL_EXE, args, needle);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "run_command.hpp"
+#include "usage_error.hpp"
 
 using nlohmann::json;
 using rrr::test::Run;
@@ -18,12 +19,7 @@ namespace {
 Run run_model(const std::string& args) { return rrr::test::run_command(RRR_MODEL_EXE, args); }
 
 void check_usage_error(const std::string& args, const std::string& needle) {
-  const Run r = run_model(args);
-  INFO(args << "\nstderr: " << r.err);
-  CHECK(r.exit_code == 2);
-  CHECK(r.out.empty());
-  CHECK(r.err.find(needle) != std::string::npos);
-  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  rrr::test::check_usage_error(RRR_MODEL_EXE, args, needle);
 }
 
 }  // namespace
@@ -48,7 +44,7 @@ double rrr_sampled_clearance(double q1, double q2, double cx, double cy, double 
 
 }  // namespace
 
-TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop, within its torque limits", "[planner]") {
+TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop, without clipping the torque", "[planner]") {
   const std::string move = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 2";
   const Run r = run_model(move);
   INFO("stderr: " << r.err);
@@ -64,10 +60,8 @@ TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop, within 
   INFO("sampled clearance " << worst << " m, reported " << j["min_clearance"]);
   CHECK(worst > 0.0);
   CHECK(j["min_clearance"].get<double>() == Approx(worst).margin(1e-3));
-  // The torque the plant got is within the shipped limits (20, 10, 2 N m).
-  const double limit[3] = {20.0, 10.0, 2.0};
-  for (const auto& tau : j["tau"])
-    for (int i = 0; i < 3; ++i) CHECK(std::abs(tau[i].get<double>()) <= limit[i]);
+  // The plan keeps the torque limits, so the law never had to be clipped.
+  CHECK(j["saturated_ticks"] == 0);
   // Moved towards the goal: the tool roll (no obstacle in its way) is there.
   CHECK(j["q"].back()[2].get<double>() == Approx(0.5).margin(1e-3));
 }
@@ -104,4 +98,16 @@ TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", 
   check_usage_error(base + "--dt 0.0505", "whole multiple");
   check_usage_error("plan --q0 -0.3,0.2,0 --goal-q 1.2,9,0.5", "--goal-q: joint 2 (elbow) is outside its limits");
   check_usage_error("plan --robot puma560 --q0 0,0,0 --goal-q 0,0,0", "--q0 expects 6");
+}
+
+TEST_CASE("rrr_model plan is deterministic: two runs execute the same motion bit for bit", "[planner]") {
+  const std::string move = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 1";
+  const Run a = run_model(move), b = run_model(move);
+  REQUIRE(a.exit_code == 0);
+  REQUIRE(b.exit_code == 0);
+  const json ja = json::parse(a.out), jb = json::parse(b.out);
+  CHECK(ja["q"] == jb["q"]);
+  CHECK(ja["qd"] == jb["qd"]);
+  CHECK(ja["tau"] == jb["tau"]);
+  CHECK(ja["min_clearance"] == jb["min_clearance"]);
 }
