@@ -5,6 +5,7 @@ add_library(rrr_planner STATIC
   src/planner_settings.cpp
   src/symbolic_arm.cpp
   src/nmpc_planner.cpp
+  src/guide_path.cpp
 )
 target_include_directories(rrr_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rrr_planner PUBLIC rrr_core casadi::casadi)
