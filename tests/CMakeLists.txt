@@ -81,6 +81,8 @@ target_link_libraries(test_dls_ik PRIVATE rrr_loop)  # the trajectory's pose goa
 target_include_directories(test_dls_ik PRIVATE ${PROJECT_SOURCE_DIR}/controller/loop/src)
 rrr_add_test(test_planner_model planner_model)
 target_link_libraries(test_planner_model PRIVATE rrr_planner)
+rrr_add_test(test_guide_path planner_model)
+target_link_libraries(test_guide_path PRIVATE rrr_planner)
 # CasADi's solvers: dlopen(RTLD_DEEPBIND), which AddressSanitizer cannot run
 # (tests/run_sanitized.sh leaves the label out there).
 rrr_add_test(test_nmpc_planner planner)
