@@ -4,8 +4,13 @@ add_library(rrr_tools_common INTERFACE)
 target_include_directories(rrr_tools_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(rrr_tools_common INTERFACE CLI11::CLI11)
 
-add_executable(rrr_model rrr_model/main.cpp rrr_model/planned_move.cpp)
-target_link_libraries(rrr_model PRIVATE rrr_tools_common rrr_loop rrr_planner rrr_core)
+# The planner in closed loop with the plant (rrr_model plan, bench_planner_scenarios).
+add_library(rrr_planned_move STATIC rrr_model/planned_move.cpp)
+target_include_directories(rrr_planned_move PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rrr_model)
+target_link_libraries(rrr_planned_move PUBLIC rrr_loop rrr_planner rrr_core nlohmann_json::nlohmann_json)
+
+add_executable(rrr_model rrr_model/main.cpp)
+target_link_libraries(rrr_model PRIVATE rrr_tools_common rrr_planned_move rrr_loop rrr_planner rrr_core)
 
 # The sanitizer builds (RRR_NESTED) run the tests only: no benchmarks, which
 # took about a third of their compile time.

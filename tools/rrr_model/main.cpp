@@ -108,6 +108,9 @@ struct Flags {
   std::vector<std::string> obstacles;
   int horizon = 20;
   double plan_dt = 0.05, plan_duration = 5.0, goal_tol = 1e-3;
+  std::string guide = "rrt";
+  double guide_clearance = 0.05, guide_lookahead = 0.8;
+  std::uint64_t guide_seed = 1;
 };
 
 std::string known_robots() {
@@ -487,6 +490,17 @@ json command_plan(const Flags& f) {
   m.settings.max_obstacles = static_cast<int>(m.obstacles.size());
   m.duration = f.plan_duration;
   m.goal_tol = f.goal_tol;
+  if (f.guide != "rrt" && f.guide != "none") throw UsageError("--guide: unknown '" + f.guide + "' (rrt, none)");
+  m.guide = f.guide == "rrt";
+  m.guide_settings.clearance = f.guide_clearance;
+  m.guide_settings.lookahead = f.guide_lookahead;
+  m.guide_settings.seed = f.guide_seed;
+  if (auto e = rrr::planner::validate(m.guide_settings)) {
+    // "guide.lookahead must be ..." -> "--guide-lookahead must be ..."
+    std::string text = "--" + *e;
+    text[7] = '-';
+    throw UsageError(text);
+  }
   if (auto e = rrr::planner::validate(m.settings)) throw UsageError(*e);
   try {
     return rrr::tools::run_planned_move(d, m);
@@ -625,6 +639,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan->add_option("--solve-mode", f.solve_mode, "rti (one SQP step per sample) | full (converge every sample)")
       ->capture_default_str();
+  plan->add_option("--guide", f.guide,
+                   "rrt (a collision-free joint-space path, RRT-Connect, whose sub-goal the planner follows) | "
+                   "none (the goal itself: the bare NMPC, which stops at local minima)")
+      ->capture_default_str();
+  plan->add_option("--guide-clearance", f.guide_clearance, "clearance the guide's path keeps, m")
+      ->capture_default_str()
+      ->check(kFinite);
+  plan->add_option("--guide-lookahead", f.guide_lookahead, "the sub-goal's distance ahead along the guide, rad")
+      ->capture_default_str()
+      ->check(kFinite);
+  plan->add_option("--guide-seed", f.guide_seed, "the guide's random seed")->capture_default_str();
   plan->add_option("--goal-tol", f.goal_tol, "reached: max |q - goal| below this at the end, rad")
       ->capture_default_str()
       ->check(kFinite);

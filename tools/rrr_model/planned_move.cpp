@@ -29,6 +29,15 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
 }
 
+nlohmann::json guide_json(bool used, const planner::GuidePath& g) {
+  if (!used) return {{"used", false}};
+  nlohmann::json w = nlohmann::json::array();
+  for (const JointVector& q : g.waypoints) w.push_back(row(q));
+  return {{"used", true},         {"found", g.found},   {"status", g.status},
+          {"samples", g.samples}, {"clearance", g.clearance}, {"length", g.length}, {"min_clearance", g.found ? g.min_clearance : 0.0},
+          {"waypoints", w}};
+}
+
 }  // namespace
 
 nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m) {
@@ -64,6 +73,16 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   limits.tau_max.resize(n);
   for (int j = 0; j < n; ++j) limits.tau_max[j] = d.joints[j].tau_max;
 
+  // The global guide, once, around the spheres where they are at t = 0.
+  planner::GuidePath guide;
+  planner::GuideFollower follower;
+  if (m.guide) {
+    if (auto e = planner::validate(m.guide_settings)) throw std::invalid_argument(*e);
+    const planner::CollisionBodies bodies{planner.segments(), planner.segment_radii(), settings.tool_radius};
+    guide = planner::plan_guide_path(d, *arm, bodies, m.obstacles, m.q0, m.goal, m.guide_settings);
+    if (guide.found) follower = planner::GuideFollower(guide, m.guide_settings.lookahead);
+  }
+
   const long ticks = std::lround(m.duration / m.loop_dt);
   nlohmann::json t_out = nlohmann::json::array(), q_out = nlohmann::json::array(), qd_out = nlohmann::json::array(),
                  tau_out = nlohmann::json::array();
@@ -89,7 +108,8 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
       // The spheres where they are now, moving on at their velocity.
       std::vector<planner::SphereObstacle> now = m.obstacles;
       for (auto& o : now) o.center += t * o.velocity;
-      const planner::SolveReport r = planner.solve(t, x.q, x.qd, m.goal, now, plan);
+      const JointVector goal = guide.found ? follower.sub_goal(x.q) : m.goal;
+      const planner::SolveReport r = planner.solve(t, x.q, x.qd, goal, now, plan);
       solve_ms.push_back(1e3 * r.solve_time_s);
       worst_dynamics = std::max(worst_dynamics, r.dynamics_violation);
       if (r.accepted) {
@@ -144,7 +164,8 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
           {"solve_ms", {{"median", percentile(solve_ms, 0.5)}, {"p99", percentile(solve_ms, 0.99)},
                         {"max", percentile(solve_ms, 1.0)}}},
           {"max_dynamics_violation", worst_dynamics},
-          {"saturated_ticks", saturated_ticks}};
+          {"saturated_ticks", saturated_ticks},
+          {"guide", guide_json(m.guide, guide)}};
 }
 
 }  // namespace rrr::tools

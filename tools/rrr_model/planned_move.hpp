@@ -4,7 +4,9 @@
 // planner sample (every dt of the plan, in simulated time) the planner
 // solves from the measured state, synchronously; in between, the loop
 // follows the last accepted plan at its own rate (1 kHz), with the torque
-// saturated at the arm's limits. A refused solve keeps the last plan,
+// saturated at the arm's limits. With the guide (the default), a
+// collision-free joint-space path is planned once at t = 0 (the spheres where
+// they are then), and each solve is given its sub-goal. A refused solve keeps the last plan,
 // which ends at rest: the arm holds where that plan ends.
 //
 // Units: s, rad, rad/s, N m, m.
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "core/robot_description.hpp"
+#include "planner/guide_path.hpp"
 #include "planner/planner_settings.hpp"
 
 namespace rrr::tools {
@@ -24,6 +27,11 @@ struct PlannedMove {
   double loop_dt = 1e-3;      ///< the loop's tick, s
   double goal_tol = 1e-3;     ///< reached: max_j |q_j - goal_j| below this at the end, rad
   double kp = 400.0, kd = 40.0;  ///< computed torque, 1/s^2 and 1/s (the shipped configuration's)
+  /// Follow a global guide (guide_path.hpp): the planner is given the
+  /// guide's sub-goal in place of the goal. Without it, the goal itself
+  /// (the bare NMPC, which stops at local minima).
+  bool guide = true;
+  planner::GuideSettings guide_settings;
 };
 
 /// Runs the move; the JSON of `rrr_model plan` (tools/README.md). Throws
