@@ -44,7 +44,8 @@ double rrr_sampled_clearance(double q1, double q2, double cx, double cy, double 
 
 }  // namespace
 
-TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop, without clipping the torque", "[planner]") {
+TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop to its goal, without clipping the torque",
+          "[planner]") {
   const std::string move = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 2";
   const Run r = run_model(move);
   INFO("stderr: " << r.err);
@@ -62,11 +63,39 @@ TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop, without
   CHECK(j["min_clearance"].get<double>() == Approx(worst).margin(1e-3));
   // The plan keeps the torque limits, so the law never had to be clipped.
   CHECK(j["saturated_ticks"] == 0);
-  // Moved towards the goal: the tool roll (no obstacle in its way) is there.
-  CHECK(j["q"].back()[2].get<double>() == Approx(0.5).margin(1e-3));
+  // The guide (on by default) leads it around the sphere to the goal.
+  CHECK(j["guide"]["found"] == true);
+  CHECK(j["reached"] == true);
+  const auto& last = j["q"].back();
+  CHECK(std::abs(last[0].get<double>() - 1.2) < 1e-3);
+  CHECK(std::abs(last[1].get<double>() - 1.9) < 1e-3);
+  CHECK(std::abs(last[2].get<double>() - 0.5) < 1e-3);
 }
 
-TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the penalty mode goes through the sphere the constraint clears",
+TEST_CASE("rrr_model plan without the guide stops against the sphere (the NMPC's local minimum)", "[planner]") {
+  const Run r = run_model(
+      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 3 --guide none");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["guide"]["used"] == false);
+  CHECK(j["reached"] == false);
+  // Measured: 0.95 rad from the goal, clear of the sphere, making no
+  // progress: over the last second q stays within 0.01 rad of where it
+  // ends (3.0e-3 rad measured: it oscillates there at 10 Hz, one RTI
+  // sample in two).
+  CHECK(j["final_error"].get<double>() > 0.5);
+  const auto& end = j["q"].back();
+  double spread = 0.0;
+  for (std::size_t k = j["q"].size() - 1001; k < j["q"].size(); ++k)
+    for (int i = 0; i < 3; ++i) spread = std::max(spread, std::abs(j["q"][k][i].get<double>() - end[i].get<double>()));
+  INFO("spread over the last second " << spread << " rad, final speed " << j["final_speed"]);
+  CHECK(spread < 1e-2);
+  double worst = INFINITY;
+  for (const auto& q : j["q"]) worst = std::min(worst, rrr_sampled_clearance(q[0], q[1], 0.45, 0.45, 0.08));
+  CHECK(worst > 0.0);
+}
+
+TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the bare penalty mode goes through the sphere the constraint clears",
           "[planner]") {
   const Run free = run_model("plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --duration 3");
   REQUIRE(free.exit_code == 0);
@@ -78,7 +107,8 @@ TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the penalty mode goes
   CHECK(std::abs(last[2].get<double>() - 0.5) < 1e-3);
 
   const Run pen = run_model(
-      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 3 --obstacle-mode penalty");
+      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 3 --obstacle-mode penalty "
+      "--guide none");
   REQUIRE(pen.exit_code == 0);
   const json p = json::parse(pen.out);
   double worst = INFINITY;
@@ -94,6 +124,9 @@ TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", 
   check_usage_error(base + "--obstacle 0.45,0.45,0,-0.1", "radius must be");
   check_usage_error(base + "--obstacle-mode wall", "--obstacle-mode: unknown 'wall'");
   check_usage_error(base + "--solve-mode fast", "--solve-mode: unknown 'fast'");
+  check_usage_error(base + "--guide prm", "--guide: unknown 'prm'");
+  check_usage_error(base + "--guide-lookahead 0", "--guide-lookahead must be");
+  check_usage_error(base + "--guide-clearance -0.1", "--guide-clearance must be");
   check_usage_error(base + "--horizon 0", "planner.horizon");
   check_usage_error(base + "--dt 0.0505", "whole multiple");
   check_usage_error("plan --q0 -0.3,0.2,0 --goal-q 1.2,9,0.5", "--goal-q: joint 2 (elbow) is outside its limits");
