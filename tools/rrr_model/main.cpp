@@ -111,6 +111,8 @@ struct Flags {
   std::string guide = "rrt";
   double guide_clearance = 0.05, guide_lookahead = 0.8;
   std::uint64_t guide_seed = 1;
+  double mass_error = 0.0;
+  std::string law = "computed_torque";
 };
 
 std::string known_robots() {
@@ -495,6 +497,8 @@ json command_plan(const Flags& f) {
   m.guide_settings.clearance = f.guide_clearance;
   m.guide_settings.lookahead = f.guide_lookahead;
   m.guide_settings.seed = f.guide_seed;
+  m.mass_error = f.mass_error;
+  m.law = f.law;
   if (auto e = rrr::planner::validate(m.guide_settings)) {
     // "guide.lookahead must be ..." -> "--guide-lookahead must be ..."
     std::string text = "--" + *e;
@@ -650,6 +654,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(kFinite);
   plan->add_option("--guide-seed", f.guide_seed, "the guide's random seed")->capture_default_str();
+  plan->add_option("--mass-error", f.mass_error,
+                   "the plant's link masses and inertias are (1 + E) x the nominal, which the planner and the law keep")
+      ->capture_default_str()
+      ->check(kFinite);
+  plan->add_option("--law", f.law, "computed_torque | adaptive (Slotine-Li, the RRR's tested gains)")
+      ->capture_default_str();
   plan->add_option("--goal-tol", f.goal_tol, "reached: max |q - goal| below this at the end, rad")
       ->capture_default_str()
       ->check(kFinite);

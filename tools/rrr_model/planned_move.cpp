@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "controller/adaptive.hpp"
 #include "controller/computed_torque.hpp"
 #include "controller/limits.hpp"
 #include "core/plant.hpp"
@@ -38,6 +39,26 @@ nlohmann::json guide_json(bool used, const planner::GuidePath& g) {
           {"waypoints", w}};
 }
 
+/// The arm with every link's mass and inertia about its COM scaled by
+/// (1 + e): a density error, the centres of mass unchanged.
+RobotDescription with_mass_error(RobotDescription d, double e) {
+  const double k = 1.0 + e;
+  for (DhLinkInertia& b : d.bodies) {
+    b.m *= k;
+    b.I *= k;
+  }
+  if (d.rrr_closed_form) {
+    RrrParameters& p = *d.rrr_closed_form;
+    p.m1 *= k;
+    p.m2 *= k;
+    p.m3 *= k;
+    p.I1 *= k;
+    p.I2 *= k;
+    p.I3 *= k;
+  }
+  return d;
+}
+
 }  // namespace
 
 nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m) {
@@ -64,11 +85,27 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   planner::PlannerSettings settings = m.settings;
   settings.max_obstacles = std::max<int>(settings.max_obstacles, static_cast<int>(m.obstacles.size()));
   planner::NmpcPlanner planner(d, settings);
-  const auto arm = make_arm_model(d);
+  const auto arm = make_arm_model(d);  // the nominal: the planner's and the law's
+  if (!(std::isfinite(m.mass_error) && m.mass_error > -1.0)) throw std::invalid_argument("--mass-error must be > -1");
+  const auto plant_arm = make_arm_model(with_mass_error(d, m.mass_error));
   IntegratorSettings integrator;
   integrator.max_steps_per_tick = 10000000;  // offline
-  auto plant = make_plant(*arm, integrator, 0.0, PlantState(m.q0, m.qd0));
-  ComputedTorqueController law(*arm, JointGains::uniform(n, m.kp, m.kd));
+  auto plant = make_plant(*plant_arm, integrator, 0.0, PlantState(m.q0, m.qd0));
+  std::unique_ptr<Controller> law;
+  if (m.law == "computed_torque") {
+    law = std::make_unique<ComputedTorqueController>(*arm, JointGains::uniform(n, m.kp, m.kd));
+  } else if (m.law == "adaptive") {
+    if (!d.rrr_closed_form) throw std::invalid_argument("--law adaptive: tested gains exist for the RRR only");
+    AdaptiveGains g;
+    g.lambda = JointVector::Constant(n, 20.0);
+    g.damping = JointVector(n);
+    g.damping << 2.6, 0.6, 0.1;  // controller/rrr_control/config/default.json's tested values
+    const ParameterVector theta0 = arm->dynamic_parameters();
+    g.gamma = (100.0 * theta0.array().square()).matrix();
+    law = std::make_unique<AdaptiveController>(*arm, g, m.loop_dt);
+  } else {
+    throw std::invalid_argument("--law: unknown '" + m.law + "' (computed_torque, adaptive)");
+  }
   JointLimits limits;
   limits.tau_max.resize(n);
   for (int j = 0; j < n; ++j) limits.tau_max[j] = d.joints[j].tau_max;
@@ -130,7 +167,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
       desired.qd = p.qd;
       desired.qdd = p.qdd;
     }
-    const TorqueSaturation sat = saturate(law.compute(desired, x), limits);
+    const TorqueSaturation sat = saturate(law->compute(desired, x), limits);
     if (sat.saturated_joints > 0) ++saturated_ticks;
     const JointVector& tau = sat.applied;
     t_out.push_back(t);
@@ -165,7 +202,9 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
                         {"max", percentile(solve_ms, 1.0)}}},
           {"max_dynamics_violation", worst_dynamics},
           {"saturated_ticks", saturated_ticks},
-          {"guide", guide_json(m.guide, guide)}};
+          {"guide", guide_json(m.guide, guide)},
+          {"law", m.law},
+          {"mass_error", m.mass_error}};
 }
 
 }  // namespace rrr::tools

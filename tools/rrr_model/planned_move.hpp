@@ -32,6 +32,14 @@ struct PlannedMove {
   /// (the bare NMPC, which stops at local minima).
   bool guide = true;
   planner::GuideSettings guide_settings;
+  /// Model error: the plant's link masses and inertias are (1 + mass_error)
+  /// times the nominal; the planner and the law keep the nominal. > -1.
+  double mass_error = 0.0;
+  /// The loop's law: "computed_torque" (Kp, Kd above) or "adaptive"
+  /// (Slotine-Li, controller/adaptive.hpp, with the RRR's tested gains:
+  /// lambda 20 1/s, K_D 2.6, 0.6, 0.1 N m s/rad, Gamma_k = 100 theta_k(0)^2;
+  /// the RRR only: no gains are tested for another arm).
+  std::string law = "computed_torque";
 };
 
 /// Runs the move; the JSON of `rrr_model plan` (tools/README.md). Throws
