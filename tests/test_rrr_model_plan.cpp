@@ -118,6 +118,37 @@ TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the bare penalty mode
   CHECK(p["min_clearance"].get<double>() < 0.0);
 }
 
+TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, carrying 1.2 x the nominal gravity; "
+          "computed torque stops short",
+          "[planner]") {
+  const std::string move =
+      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 4 --mass-error 0.2 ";
+  const Run ct = run_model(move + "--law computed_torque");
+  const Run ad = run_model(move + "--law adaptive");
+  REQUIRE(ct.exit_code == 0);
+  REQUIRE(ad.exit_code == 0);
+  const json c = json::parse(ct.out), a = json::parse(ad.out);
+  // Measured: 1.6e-2 rad (computed torque: each plan starts at the measured
+  // state, so its feedback never sees the offset), 8e-9 rad (adaptive).
+  CHECK(c["final_error"].get<double>() > 1e-3);
+  CHECK(c["reached"] == false);
+  CHECK(a["final_error"].get<double>() < 1e-4);
+  CHECK(a["reached"] == true);
+  // At rest, the applied torque is the true arm's gravity: by the seed's
+  // potential (q2 absolute, g along -y), K1 = (m2 L2/2 + m3 L2) g cos q1 and
+  // K2 = m3 (L3/2) g cos q2 with the shipped m2 = 0.8 kg, m3 = 0.5 kg,
+  // L2 = 0.4 m, L3 = 0.35 m, and the plant's masses 1.2 x those.
+  const auto& q = a["q"].back();
+  const auto& tau = a["tau"].back();
+  const double K1 = (0.8 * 0.2 + 0.5 * 0.4) * 9.81 * std::cos(q[0].get<double>());
+  const double K2 = 0.5 * 0.175 * 9.81 * std::cos(q[1].get<double>());
+  CHECK(tau[0].get<double>() == Approx(1.2 * K1).epsilon(1e-6));
+  CHECK(tau[1].get<double>() == Approx(1.2 * K2).epsilon(1e-6));
+  CHECK(std::abs(tau[2].get<double>()) < 1e-9);
+  CHECK(a["law"] == "adaptive");
+  CHECK(a["mass_error"] == 0.2);
+}
+
 TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", "[planner]") {
   const std::string base = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 ";
   check_usage_error(base + "--obstacle 0.45,0.45,0.08", "--obstacle (x,y,z,r in m) expects 4");
@@ -125,6 +156,10 @@ TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", 
   check_usage_error(base + "--obstacle-mode wall", "--obstacle-mode: unknown 'wall'");
   check_usage_error(base + "--solve-mode fast", "--solve-mode: unknown 'fast'");
   check_usage_error(base + "--guide prm", "--guide: unknown 'prm'");
+  check_usage_error(base + "--law pid", "--law: unknown 'pid'");
+  check_usage_error(base + "--mass-error -1", "--mass-error must be > -1");
+  check_usage_error("plan --robot puma560 --q0 0,0,0,0,0,0 --goal-q 0,0,0,0,0,0.1 --law adaptive",
+                    "--law adaptive: tested gains exist for the RRR only");
   check_usage_error(base + "--guide-lookahead 0", "--guide-lookahead must be");
   check_usage_error(base + "--guide-clearance -0.1", "--guide-clearance must be");
   check_usage_error(base + "--horizon 0", "planner.horizon");
