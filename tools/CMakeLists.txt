@@ -63,3 +63,6 @@ endif()
 # The planner's time per solve (controller/planner): RTI and full convergence.
 add_executable(bench_planner bench/bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE rrr_planner rrr_tools_common nlohmann_json::nlohmann_json)
+# The planner in closed loop on random obstacle scenarios, constraint against penalty.
+add_executable(bench_planner_scenarios bench/bench_planner_scenarios.cpp)
+target_link_libraries(bench_planner_scenarios PRIVATE rrr_planned_move rrr_tools_common)
