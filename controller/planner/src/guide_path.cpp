@@ -179,14 +179,16 @@ GuidePath plan_guide_path(const RobotDescription& arm, const ArmModel& model, co
                           const JointVector& goal, const GuideSettings& g) {
   if (auto e = validate(g)) throw std::invalid_argument(*e);
   GuidePath first = search(arm, model, bodies, spheres, start, goal, g);
-  if (first.found || first.samples == 0 || g.fallback_clearance >= g.clearance) return first;
+  // The fallback only where it lowers the clearance the first search kept
+  // (a start or goal near a sphere may have lowered it already).
+  if (first.found || first.samples == 0 || g.fallback_clearance >= first.clearance) return first;
   GuideSettings narrow = g;
   narrow.clearance = g.fallback_clearance;
   GuidePath second = search(arm, model, bodies, spheres, start, goal, narrow);
   second.samples += first.samples;
   if (!second.found) {
     std::ostringstream text;
-    text << second.status << " with " << narrow.clearance << " m clearance, nor with " << g.clearance << " m";
+    text << second.status << " with " << second.clearance << " m clearance, nor with " << first.clearance << " m";
     second.status = text.str();
   }
   return second;

@@ -48,8 +48,8 @@ struct GuideSettings {
   /// sub-goal, has room.
   double clearance = 0.05;
   /// When no path keeps `clearance`, the search runs once more with this
-  /// (m, <= clearance; the NMPC's clearance_margin by default): a narrow
-  /// passage is still a passage.
+  /// (m, <= clearance; 0.02 m, the NMPC's default clearance_margin, which
+  /// rrr_model plan passes): a narrow passage is still a passage.
   double fallback_clearance = 0.02;
   double check_step = 0.02;   ///< rad, the largest joint-space step between checked configurations
   double extend_step = 0.3;   ///< rad, RRT-Connect's step towards a sample
