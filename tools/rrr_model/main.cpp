@@ -499,10 +499,14 @@ json command_plan(const Flags& f) {
   m.guide_settings.seed = f.guide_seed;
   m.mass_error = f.mass_error;
   m.law = f.law;
+  m.guide_settings.fallback_clearance = std::min(m.guide_settings.fallback_clearance, f.guide_clearance);
   if (auto e = rrr::planner::validate(m.guide_settings)) {
-    // "guide.lookahead must be ..." -> "--guide-lookahead must be ..."
-    std::string text = "--" + *e;
-    text[7] = '-';
+    // The settings' names as this command's flags ("guide.lookahead" -> "--guide-lookahead").
+    std::string text = *e;
+    for (const auto& [key, flag] : {std::pair<std::string, std::string>{"guide.clearance", "--guide-clearance"},
+                                    {"guide.lookahead", "--guide-lookahead"}})
+      for (auto at = text.find(key); at != std::string::npos; at = text.find(key, at + flag.size()))
+        text.replace(at, key.size(), flag);
     throw UsageError(text);
   }
   if (auto e = rrr::planner::validate(m.settings)) throw UsageError(*e);
@@ -653,7 +657,9 @@ int main(int argc, char** argv) {
   plan->add_option("--guide-lookahead", f.guide_lookahead, "the sub-goal's distance ahead along the guide, rad")
       ->capture_default_str()
       ->check(kFinite);
-  plan->add_option("--guide-seed", f.guide_seed, "the guide's random seed")->capture_default_str();
+  plan->add_option("--guide-seed", f.guide_seed, "the guide's random seed, >= 0")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   plan->add_option("--mass-error", f.mass_error,
                    "the plant's link masses and inertias are (1 + E) x the nominal, which the planner and the law keep")
       ->capture_default_str()

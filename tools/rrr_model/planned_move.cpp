@@ -82,11 +82,15 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
                                     std::to_string(jd.q_max) + "] rad");
   }
 
+  if (!(std::isfinite(m.mass_error) && m.mass_error > -1.0)) throw std::invalid_argument("--mass-error must be > -1");
+  if (m.law != "computed_torque" && m.law != "adaptive")
+    throw std::invalid_argument("--law: unknown '" + m.law + "' (computed_torque, adaptive)");
+  if (m.law == "adaptive" && !d.rrr_closed_form)
+    throw std::invalid_argument("--law adaptive: tested gains exist for the RRR only");
   planner::PlannerSettings settings = m.settings;
   settings.max_obstacles = std::max<int>(settings.max_obstacles, static_cast<int>(m.obstacles.size()));
   planner::NmpcPlanner planner(d, settings);
   const auto arm = make_arm_model(d);  // the nominal: the planner's and the law's
-  if (!(std::isfinite(m.mass_error) && m.mass_error > -1.0)) throw std::invalid_argument("--mass-error must be > -1");
   const auto plant_arm = make_arm_model(with_mass_error(d, m.mass_error));
   IntegratorSettings integrator;
   integrator.max_steps_per_tick = 10000000;  // offline
@@ -94,8 +98,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   std::unique_ptr<Controller> law;
   if (m.law == "computed_torque") {
     law = std::make_unique<ComputedTorqueController>(*arm, JointGains::uniform(n, m.kp, m.kd));
-  } else if (m.law == "adaptive") {
-    if (!d.rrr_closed_form) throw std::invalid_argument("--law adaptive: tested gains exist for the RRR only");
+  } else {  // "adaptive", the RRR (checked above)
     AdaptiveGains g;
     g.lambda = JointVector::Constant(n, 20.0);
     g.damping = JointVector(n);
@@ -103,8 +106,6 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
     const ParameterVector theta0 = arm->dynamic_parameters();
     g.gamma = (100.0 * theta0.array().square()).matrix();
     law = std::make_unique<AdaptiveController>(*arm, g, m.loop_dt);
-  } else {
-    throw std::invalid_argument("--law: unknown '" + m.law + "' (computed_torque, adaptive)");
   }
   JointLimits limits;
   limits.tau_max.resize(n);
@@ -116,8 +117,11 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   if (m.guide) {
     if (auto e = planner::validate(m.guide_settings)) throw std::invalid_argument(*e);
     const planner::CollisionBodies bodies{planner.segments(), planner.segment_radii(), settings.tool_radius};
-    guide = planner::plan_guide_path(d, *arm, bodies, m.obstacles, m.q0, m.goal, m.guide_settings);
-    if (guide.found) follower = planner::GuideFollower(guide, m.guide_settings.lookahead);
+    // The fallback is the NMPC's own margin (or the guide's clearance, if lower).
+    planner::GuideSettings gs = m.guide_settings;
+    gs.fallback_clearance = std::min(settings.clearance_margin, gs.clearance);
+    guide = planner::plan_guide_path(d, *arm, bodies, m.obstacles, m.q0, m.goal, gs);
+    if (guide.found) follower = planner::GuideFollower(guide, gs.lookahead);
   }
 
   const long ticks = std::lround(m.duration / m.loop_dt);
