@@ -162,10 +162,21 @@ TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", 
                     "--law adaptive: tested gains exist for the RRR only");
   check_usage_error(base + "--guide-lookahead 0", "--guide-lookahead must be");
   check_usage_error(base + "--guide-clearance -0.1", "--guide-clearance must be");
+  check_usage_error(base + "--guide-seed -3", "--guide-seed");
   check_usage_error(base + "--horizon 0", "planner.horizon");
   check_usage_error(base + "--dt 0.0505", "whole multiple");
   check_usage_error("plan --q0 -0.3,0.2,0 --goal-q 1.2,9,0.5", "--goal-q: joint 2 (elbow) is outside its limits");
   check_usage_error("plan --robot puma560 --q0 0,0,0 --goal-q 0,0,0", "--q0 expects 6");
+}
+
+TEST_CASE("rrr_model plan takes a guide clearance below the NMPC's margin (the fallback follows it down)", "[planner]") {
+  const Run r = run_model(
+      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 0.1 --guide-clearance 0.01");
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["guide"]["found"] == true);
+  CHECK(j["guide"]["clearance"] == 0.01);
 }
 
 TEST_CASE("rrr_model plan is deterministic: two runs execute the same motion bit for bit", "[planner]") {
