@@ -12,17 +12,22 @@
 //   collides;
 // - the start and the goal clear every sphere by 0.05 m or more;
 // - a collision-free path exists: a witness is found by RRT-Connect with a
-//   seed of its own and 0.03 m clearance (not the guide's seed).
+//   seed of its own (not the guide's) and 0.03 m clearance, or 0.02 m where
+//   none is found at 0.03 m (GuideSettings' fallback). The witness
+//   is the guide's own algorithm: a scenario it cannot solve in 20000
+//   samples is never drawn, so the guide's success rate here is partly the
+//   selection's.
 // A draw that fails any of these is discarded and counted.
 //
 // Each run is checked on the executed motion, at every 1 ms tick, with
 // core's forward kinematics (capsule_clearance.hpp): collided (clearance < 0),
-// reached (max |q - goal| < 1e-3 rad at the end), and, if not reached,
-// moving at the end (max |qd| > 1e-3 rad/s: it oscillates or is still on
-// its way) or at rest (stuck in a local minimum).
+// reached (max |q - goal| < 1e-3 rad at the end) without a collision, and,
+// if not reached, moving at the last tick (max |qd| > 1e-3 rad/s: it
+// oscillates, dithers or creeps; one tick does not say which) or at rest (a
+// local minimum, or a planner whose solves were refused: that column says).
 //
 //   bench_planner_scenarios [--robot rrr|puma560|both] [--scenarios 100] [--duration 8] [--seed 1]
-//                           [--json FILE] [--keep-paths K]
+//                           [--json FILE] [--keep-paths K] [--scenarios-only]
 // Prints progress on stderr, a table on stdout; --json writes every run, with
 // the executed q and the frame origins (m) at 50 Hz for the first K
 // scenarios of each arm (for plots: tools/plot_scenarios.py).
@@ -60,6 +65,8 @@ struct Generator {
   CollisionBodies bodies;
   std::mt19937_64 rng;
   int discarded = 0;
+  // Discarded draws by reason.
+  int too_close = 0, start_or_goal_near = 0, no_witness = 0;
 
   JointVector draw_configuration() {
     const int n = arm.dof();
@@ -84,6 +91,7 @@ struct Generator {
       sc.goal = draw_configuration();
       if ((sc.goal - sc.q0).norm() < 1.0) {
         ++discarded;
+        ++too_close;
         continue;
       }
       const int count = 1 + static_cast<int>(uniform(rng) * 3.0);
@@ -104,6 +112,7 @@ struct Generator {
       }
       if (clearance(sc.q0, sc.spheres) < 0.05 || clearance(sc.goal, sc.spheres) < 0.05) {
         ++discarded;
+        ++start_or_goal_near;
         continue;
       }
       GuideSettings witness;
@@ -111,6 +120,7 @@ struct Generator {
       witness.seed = 1000003ULL + static_cast<std::uint64_t>(index) * 7919ULL + static_cast<std::uint64_t>(discarded);
       if (!plan_guide_path(arm, model, bodies, sc.spheres, sc.q0, sc.goal, witness).found) {
         ++discarded;
+        ++no_witness;
         continue;
       }
       return sc;
@@ -125,16 +135,9 @@ struct Config {
 };
 
 struct Tally {
-  int runs = 0, reached = 0, collided = 0, moving = 0, at_rest = 0, with_failed_solves = 0;
-  std::vector<double> solve_median_ms, min_clearance;
-  double worst_clearance = INFINITY, total_s = 0.0;
+  int runs = 0, reached_clear = 0, collided = 0, moving = 0, at_rest = 0, mostly_refused = 0, clipped = 0;
+  double worst_clearance = INFINITY, longest_solve_ms = 0.0, total_s = 0.0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 nlohmann::json row(const JointVector& v) {
   nlohmann::json out = nlohmann::json::array();
@@ -158,6 +161,8 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "write every run here");
   app.add_option("--keep-paths", keep_paths, "scenarios per arm whose executed q goes into the JSON")
       ->check(CLI::Range(0, 100000));
+  bool scenarios_only = false;
+  app.add_flag("--scenarios-only", scenarios_only, "draw the scenarios and print what was discarded; run nothing");
   rrr::bench::parse_or_exit(app, argc, argv);
 
   const std::vector<Config> configs = {{ObstacleMode::kConstraint, true},
@@ -165,8 +170,9 @@ int main(int argc, char** argv) {
                                        {ObstacleMode::kConstraint, false},
                                        {ObstacleMode::kPenalty, false}};
   nlohmann::json out = nlohmann::json::object();
-  std::cout << "| arm | formulation | reached | collided | not reached, moving at the end | not reached, at rest |"
-               " runs with a refused solve | worst clearance (m) | solve median (ms) |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::cout << "| arm | formulation | reached, no collision | collided | not reached, moving at the last tick |"
+               " not reached, at rest | more than half the solves refused | clipped at a torque limit |"
+               " worst clearance (m) | longest solve (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string r : {"rrr", "puma560"}) {
     if (robot != "both" && robot != r) continue;
     const rrr::RobotDescription arm = r == "rrr" ? rrr::rrr_description() : rrr::puma560_description();
@@ -179,8 +185,11 @@ int main(int argc, char** argv) {
     std::vector<Tally> tally(configs.size());
     nlohmann::json runs = nlohmann::json::array();
     const auto start = std::chrono::steady_clock::now();
+    int spheres_of[4] = {0, 0, 0, 0};
     for (int i = 0; i < scenarios; ++i) {
       const Scenario sc = gen.next(i);
+      ++spheres_of[sc.spheres.size()];
+      if (scenarios_only) continue;
       nlohmann::json entry{{"q0", row(sc.q0)}, {"goal", row(sc.goal)}, {"spheres", nlohmann::json::array()}};
       for (const auto& s : sc.spheres)
         entry["spheres"].push_back({s.center.x(), s.center.y(), s.center.z(), s.radius});
@@ -203,13 +212,14 @@ int main(int argc, char** argv) {
         const double clear = res["min_clearance"].get<double>();
         const bool reached = res["reached"].get<bool>(), collided = clear < 0.0;
         const bool moving = !reached && res["final_speed"].get<double>() > 1e-3;
-        t.reached += reached;
+        t.reached_clear += reached && !collided;
         t.collided += collided;
         t.moving += moving;
         t.at_rest += !reached && !moving;
-        t.with_failed_solves += res["failed_solves"].get<int>() > 0;
+        t.mostly_refused += 2 * res["failed_solves"].get<int>() > res["solves"].get<int>();
+        t.clipped += res["saturated_ticks"].get<long>() > 0;
         t.worst_clearance = std::min(t.worst_clearance, clear);
-        t.solve_median_ms.push_back(res["solve_ms"]["median"].get<double>());
+        t.longest_solve_ms = std::max(t.longest_solve_ms, res["solve_ms"]["max"].get<double>());
         nlohmann::json run{{"config", configs[c].name()},
                            {"reached", reached},
                            {"min_clearance", clear},
@@ -245,24 +255,30 @@ int main(int argc, char** argv) {
       runs.push_back(entry);
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (std::size_t c = 0; c < configs.size(); ++c) {
+    for (std::size_t c = 0; c < configs.size() && !scenarios_only; ++c) {
       const Tally& t = tally[c];
       auto pct = [&](int v) {
         std::ostringstream s;
         s << v << " (" << std::fixed << std::setprecision(0) << 100.0 * v / t.runs << " %)";
         return s.str();
       };
-      std::cout << "| " << r << " | " << configs[c].name() << " | " << pct(t.reached) << " | " << pct(t.collided)
-                << " | " << pct(t.moving) << " | " << pct(t.at_rest) << " | " << t.with_failed_solves << " | "
-                << std::fixed << std::setprecision(3) << t.worst_clearance << " | " << std::setprecision(2)
-                << median(t.solve_median_ms) << " |\n";
+      std::cout << "| " << r << " | " << configs[c].name() << " | " << pct(t.reached_clear) << " | "
+                << pct(t.collided) << " | " << pct(t.moving) << " | " << pct(t.at_rest) << " | " << t.mostly_refused
+                << " | " << t.clipped << " | " << std::fixed << std::setprecision(3) << t.worst_clearance << " | "
+                << std::setprecision(0) << t.longest_solve_ms << " |\n";
     }
-    std::cerr << r << ": " << scenarios << " scenarios (" << gen.discarded << " draws discarded), " << std::fixed
+    std::cerr << r << ": " << scenarios << " scenarios (" << gen.discarded << " draws discarded: " << gen.too_close
+              << " start and goal less than 1 rad apart, " << gen.start_or_goal_near
+              << " start or goal within 0.05 m of a sphere, " << gen.no_witness << " no witness path), spheres "
+              << spheres_of[1] << " x 1, " << spheres_of[2] << " x 2, " << spheres_of[3] << " x 3; " << std::fixed
               << std::setprecision(0) << elapsed << " s\n";
     nlohmann::json segments = nlohmann::json::array();
     for (const auto& [a, b] : geometry.segments()) segments.push_back({a, b});
     out[r] = {{"scenarios", runs},
               {"discarded_draws", gen.discarded},
+              {"discarded", {{"start_goal_closer_than_1_rad", gen.too_close},
+                             {"start_or_goal_within_0.05_m", gen.start_or_goal_near},
+                             {"no_witness_path", gen.no_witness}}},
               {"duration_s", duration},
               {"seed", seed},
               {"segments", segments},
