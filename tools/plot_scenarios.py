@@ -6,7 +6,9 @@ executed motion kept, --keep-paths), a panel each:
   scenarios_rrr.png      the RRR in its vertical plane (x, y)
   scenarios_puma560.png  the PUMA 560 seen from above (x, y; the spheres'
                          heights are in the legend)
-Each panel draws the spheres, the arm at the start (black) and at the goal
+Each panel draws the spheres (at their own radius: the links' capsules, 0.05 m
+for the RRR and 0.08 m for the PUMA, are not added, so a tip path outside a
+circle can still be a collision of a link), the arm at the start (black) and at the goal
 (green), and the tip's executed path of each formulation: the constraint
 with the guide (blue), the seed author's penalty without the guide (red,
 dashed) and the constraint without the guide (grey, dotted). A run that
@@ -48,7 +50,7 @@ def clearance(origins, spheres, segments, radii, tool_radius):
     best = float("inf")
     for x, y, z, r in spheres:
         c = np.array([x, y, z])
-        for (i, j), rad in zip(segments, radii):
+        for (i, j), rad in zip(segments, radii, strict=True):
             a, b = np.array(origins[i]), np.array(origins[j])
             ab = b - a
             t = np.clip(np.dot(c - a, ab) / np.dot(ab, ab), 0.0, 1.0)
