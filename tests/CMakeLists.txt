@@ -83,6 +83,8 @@ rrr_add_test(test_planner_model planner_model)
 target_link_libraries(test_planner_model PRIVATE rrr_planner)
 rrr_add_test(test_guide_path planner_model)
 target_link_libraries(test_guide_path PRIVATE rrr_planner)
+rrr_add_test(test_plan_follower planner_model)
+target_link_libraries(test_plan_follower PRIVATE rrr_planner_settings)
 # CasADi's solvers: dlopen(RTLD_DEEPBIND), which AddressSanitizer cannot run
 # (tests/run_sanitized.sh leaves the label out there).
 rrr_add_test(test_nmpc_planner planner)

@@ -1,0 +1,30 @@
+#pragma once
+/// \file plan_exchange.hpp
+/// The two messages between the loop and its planner thread, both fixed
+/// size (they travel through lock-free rings, loop/spsc_ring.hpp):
+///   loop -> planner: MeasuredState, every planner period (the state the
+///                    next solve starts from);
+///   planner -> loop: PlanMessage, one answer per solve (accepted or not).
+/// Units: t s, q rad, qd rad/s.
+
+#include <cstdint>
+
+#include "planner/plan.hpp"
+
+namespace rrr::planner {
+
+struct MeasuredState {
+  std::int64_t tick = -1;  ///< the loop's tick k
+  double t = 0.0;          ///< t_k, s (simulated time since the run's start)
+  int dof = 0;
+  double q[kMaxJoints] = {};   ///< measured, rad
+  double qd[kMaxJoints] = {};  ///< measured, rad/s
+};
+
+struct PlanMessage {
+  std::int64_t answers_tick = -1;  ///< the MeasuredState::tick the solve started from
+  bool accepted = false;           ///< false: refused (the loop keeps its plan); `plan` unset
+  Plan plan;                       ///< plan.t0 = that state's t
+};
+
+}  // namespace rrr::planner
