@@ -8,6 +8,7 @@
 #include "core/arm_model.hpp"
 #include "core/robot_description.hpp"
 #include "planner/guide_path.hpp"
+#include "rrr_drawing.hpp"
 #include "sampled_clearance.hpp"
 
 using namespace rrr;
@@ -15,20 +16,9 @@ using namespace rrr::planner;
 
 namespace {
 
-/// The RRR drawn by the test itself (seed geometry, q2 absolute, the shipped
-/// L2 = 0.4 m, L3 = 0.35 m): the clearance between the circle (c, r) and
-/// the two link capsules and the tool circle, all 0.05 m, each link sampled
-/// at 200 points.
+/// The RRR drawn by the test itself (rrr_drawing.hpp), at q.
 double rrr_clearance(const JointVector& q, const Eigen::Vector3d& c, double r) {
-  const double ex = 0.4 * std::cos(q[0]), ey = 0.4 * std::sin(q[0]);
-  const double tx = ex + 0.35 * std::cos(q[1]), ty = ey + 0.35 * std::sin(q[1]);
-  double best = std::hypot(tx - c.x(), ty - c.y()) - 0.05 - r;
-  for (int i = 0; i <= 200; ++i) {
-    const double s = i / 200.0;
-    best = std::min(best, std::hypot(s * ex - c.x(), s * ey - c.y()) - 0.05 - r);
-    best = std::min(best, std::hypot(ex + s * (tx - ex) - c.x(), ey + s * (ty - ey) - c.y()) - 0.05 - r);
-  }
-  return best;
+  return rrr::test::rrr_sampled_clearance(q[0], q[1], c.x(), c.y(), r);
 }
 
 /// The smallest rrr_clearance along the polyline, every 1e-3 rad.

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "rrr_drawing.hpp"
 #include "run_command.hpp"
 #include "usage_error.hpp"
 
@@ -24,25 +25,7 @@ void check_usage_error(const std::string& args, const std::string& needle) {
 
 }  // namespace
 
-namespace {
-
-/// The RRR's links as the test draws them (seed geometry, q2 absolute, the
-/// shipped L2 = 0.4 m, L3 = 0.35 m): the smallest distance from the circle
-/// (cx, cy, r) to the two capsules (0.05 m) and the tool circle (0.05 m),
-/// sampling each link at 200 points.
-double rrr_sampled_clearance(double q1, double q2, double cx, double cy, double r) {
-  const double ex = 0.4 * std::cos(q1), ey = 0.4 * std::sin(q1);
-  const double tx = ex + 0.35 * std::cos(q2), ty = ey + 0.35 * std::sin(q2);
-  double best = std::hypot(tx - cx, ty - cy) - 0.05 - r;
-  for (int i = 0; i <= 200; ++i) {
-    const double s = i / 200.0;
-    best = std::min(best, std::hypot(s * ex - cx, s * ey - cy) - 0.05 - r);
-    best = std::min(best, std::hypot(ex + s * (tx - ex) - cx, ey + s * (ty - ey) - cy) - 0.05 - r);
-  }
-  return best;
-}
-
-}  // namespace
+using rrr::test::rrr_sampled_clearance;  // the test's own drawing of the RRR (rrr_drawing.hpp)
 
 TEST_CASE("rrr_model plan drives the RRR around a sphere in closed loop to its goal, without clipping the torque",
           "[planner]") {
