@@ -15,6 +15,7 @@
 #include "alloc_counter.hpp"
 #include "lcm_bridge/control_app.hpp"
 #include "loop_fixtures.hpp"
+#include "planner_stub.hpp"
 #include "rrr_msgs/command_t.hpp"
 
 using namespace rrr;
@@ -352,4 +353,37 @@ TEST_CASE("no heap allocation on the loop thread in real time under the adaptive
   CHECK(parameter_messages.load() + r.parameters_dropped == 101);  // every 10 ticks and the last: sent or counted
   CHECK(r.parameters_dropped == 0);  // a 1024-sample ring drained every 0.1 ms
   CHECK(during_run == 0);
+}
+
+TEST_CASE("no heap allocation on the loop thread while it hands states to a planner and follows its plans", "[alloc]") {
+  // The planner protocol (states out, plans in, hand-over blends, refusals)
+  // against the CasADi-free stand-in (planner_stub.hpp), offline so that
+  // every state is answered; only the loop's thread is counted.
+  LoopConfig c = loop_config_for(rrr_description());
+  c.offline = true;
+  c.progress = false;
+  c.duration_s = 1.0;
+  c.planner.enabled = true;
+  c.planner.goal_q = Vector3(1.0, 0.5, 0.0);
+  validate_loop_config(c);
+  SpscRing<TickSample> ring(1 << 11);
+  SpscRing<planner::MeasuredState> states(4);
+  SpscRing<planner::PlanMessage> plans(4);
+  LoopChannels channels;
+  channels.telemetry = &ring;
+  channels.planner_states = &states;
+  channels.plans = &plans;
+  ControlLoop loop(c, channels);
+  test::PlannerStub stub(states, plans, 0.2, [](int i) {
+    return i % 3 == 2 ? test::PlannerStub::Answer::kRefuse : test::PlannerStub::Answer::kPlan;
+  });
+  std::atomic<bool> stop{false};
+  test::g_allocations = 0;
+  test::arm_this_thread(true);
+  loop.run(stop);
+  test::arm_this_thread(false);
+  const long n = test::g_allocations.load();
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(loop.result().planning.plans_followed == 14);  // 20 answers, every third refused
+  CHECK(n == 0);
 }

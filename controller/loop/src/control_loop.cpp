@@ -167,6 +167,72 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
   result_.peak_torque = result_.final_torque = result_.torque_variation = JointVector::Zero(n);
   result_.observer.r_sq_sum = result_.observer.r_max = result_.observer.r_final = JointVector::Zero(n);
   parameter_every_ = parameter_sample_every(config_.rate_hz);
+  if (config_.planner.enabled) {
+    if (!channels_.plans || !channels_.planner_states) {
+      throw std::invalid_argument("planner.enabled: the loop was given no planner channels");
+    }
+    planner_on_ = true;
+    planner_every_ = std::lround(config_.rate_hz / config_.planner.rate_hz);
+    // Blend over one planner period: the next plan arrives about then.
+    follower_ = planner::PlanFollower(config_.initial.q, 1.0 / config_.planner.rate_hz);
+    result_.planning.active = true;
+  }
+}
+
+DesiredState ControlLoop::desired_at(double t) const noexcept {
+  if (!planner_on_) return trajectory_.evaluate(t);
+  const planner::PlanPoint p = follower_.sample(t);
+  DesiredState d;
+  d.q = p.q;
+  d.qd = p.qd;
+  d.qdd = p.qdd;
+  return d;
+}
+
+void ControlLoop::take_plan(const planner::PlanMessage& m, double t) noexcept {
+  LoopResult::Planning& p = result_.planning;
+  ++p.answers;
+  if (!m.accepted) return;  // refused: keep following the last plan (the planner counts why)
+  if (m.plan.end_time() <= t) {
+    ++p.stale_plans;  // over before it arrived: entering it would jump to its end
+    return;
+  }
+  follower_.hand_over(m.plan, t);
+  ++p.plans_followed;
+  if (p.first_plan_t < 0) p.first_plan_t = t;
+}
+
+void ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantState& x,
+                                        const std::atomic<bool>& stop) noexcept {
+  LoopResult::Planning& p = result_.planning;
+  bool wait_for = false;
+  if (k % planner_every_ == 0) {
+    planner::MeasuredState s;
+    s.tick = k;
+    s.t = t;
+    s.dof = config_.dof();
+    copy_joints(s.q, x.q);
+    copy_joints(s.qd, x.qd);
+    if (channels_.planner_states->try_push(s)) {
+      ++p.states_handed;
+      wait_for = config_.offline;  // offline: the answer is part of this tick (deterministic)
+    } else {
+      ++p.states_dropped;
+    }
+  }
+  // At most 4 answers per tick keep the tick's cost bounded (the planner sends one per state).
+  for (int i = 0; i < 4 && channels_.plans->try_pop(plan_scratch_); ++i) {
+    take_plan(plan_scratch_, t);
+    if (plan_scratch_.answers_tick == k) wait_for = false;
+  }
+  while (wait_for && !stop.load(std::memory_order_relaxed)) {  // offline only: not real time
+    if (channels_.plans->try_pop(plan_scratch_)) {
+      take_plan(plan_scratch_, t);
+      if (plan_scratch_.answers_tick == k) wait_for = false;
+    } else {
+      std::this_thread::yield();
+    }
+  }
 }
 
 ControlLoop::~ControlLoop() = default;
@@ -274,6 +340,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
           emit(LoopEvent::kCommandFailed, mode, k, cmd.seq, why);  // answered "not applied", with why
         } else {
           ++r.commands_applied;
+          if (cmd.kind != LoopCommand::kStop && planner_on_) {
+            planner_on_ = false;  // a trajectory or hold command takes the arm from the planner for good
+            r.planning.released_tick = k;
+          }
           if (cmd.kind == LoopCommand::kStop) {
             emit(LoopEvent::kCommandApplied, mode, k, cmd.seq);
             stop_requested = true;
@@ -292,11 +362,12 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
         break;
       }
     }
-    if (mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
+    if (planner_on_) exchange_with_planner(k, t, x, stop);
+    if (!planner_on_ && mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
       mode = LoopMode::kHolding;
       emit(LoopEvent::kModeChanged, mode, k, -1);
     }
-    const DesiredState d = trajectory_.evaluate(t);
+    const DesiredState d = desired_at(t);
     const std::int64_t law_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
     JointVector tau_cmd = controller_->compute(d, x);
     law_tick_ = k;  // theta^ now holds this tick's update (the final parameter sample's label)
@@ -492,7 +563,7 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   const JointVector zero = JointVector::Zero(config_.dof());
   const bool finite = all_finite(x);
   const std::int64_t wake = now_ns(CLOCK_MONOTONIC);
-  const DesiredState d = trajectory_.evaluate(t);
+  const DesiredState d = desired_at(t);
   StepStats stats;
   FrictionModes modes_before;
   read_modes(*plant_, config_.dof(), stick_slip_, modes_before);

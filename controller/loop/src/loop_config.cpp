@@ -13,6 +13,7 @@
 #include "description/load_robot.hpp"
 #include "json_section.hpp"
 #include "loop/parameters_json.hpp"
+#include "planner/plan.hpp"
 #include "trajectory_config.hpp"
 
 namespace rrr {
@@ -384,6 +385,37 @@ LoopConfig loop_config_for(const RobotDescription& d) {
 long LoopConfig::ticks() const noexcept { return std::lround(duration_s * rate_hz); }
 double LoopConfig::period_s() const noexcept { return 1.0 / rate_hz; }
 
+namespace {
+// "planner": the cross-field rules (the reader checked each value's type and range).
+void validate_planner(const LoopConfig& c) {
+  const PlannerRun& p = c.planner;
+  const int n = c.dof();
+  if (!c.trajectory.empty()) {
+    throw ConfigError("planner.enabled: the planner decides the motion; remove \"trajectory\" (or set planner.enabled false)");
+  }
+  if (p.goal_q.size() != n) {
+    throw ConfigError("planner.goal_q: required, one entry per joint (" + std::to_string(n) + "), rad");
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(p.goal_q[i] >= c.limits.q_min[i] && p.goal_q[i] <= c.limits.q_max[i])) {
+      throw ConfigError("planner.goal_q[" + std::to_string(i) + "]: " + fmt(p.goal_q[i]) +
+                        " rad is outside limits.q_min/q_max");
+    }
+  }
+  if (!(std::isfinite(p.rate_hz) && p.rate_hz > 0 && p.rate_hz <= c.rate_hz)) {
+    throw ConfigError("planner.rate_hz: must be in (0, loop.rate_hz] (got " + fmt(p.rate_hz) + ")");
+  }
+  const double every = c.rate_hz / p.rate_hz;
+  if (std::abs(every - std::round(every)) > 1e-9) {
+    throw ConfigError("planner.rate_hz: loop.rate_hz / planner.rate_hz must be a whole number of ticks (got " +
+                      fmt(every) + ")");
+  }
+  if (auto err = planner::validate(p.settings)) throw ConfigError(*err);
+  if (auto err = planner::validate(p.obstacles)) throw ConfigError("planner.obstacles: " + *err);
+  if (p.hold_after_refused < 1) throw ConfigError("planner.hold_after_refused: must be >= 1");
+}
+}  // namespace
+
 void validate_loop_config(const LoopConfig& c) {
   if (!(std::isfinite(c.rate_hz) && c.rate_hz >= 1.0 && c.rate_hz <= 100000.0)) {
     throw ConfigError("loop.rate_hz: must be in [1, 100000] (got " + fmt(c.rate_hz) + ")");
@@ -566,6 +598,7 @@ void validate_loop_config(const LoopConfig& c) {
       }
     }
   }
+  if (c.planner.enabled) validate_planner(c);
   if (c.realtime.spin_margin_us * 1e-6 >= c.period_s()) {
     throw ConfigError("loop.realtime.spin_margin_us: must be shorter than the period");
   }
@@ -624,6 +657,64 @@ std::vector<double> gamma_from_names(const json& g, const std::string& where, co
     s.number(it.key(), gamma[static_cast<std::size_t>(k)], 0.0, 1e12);
   }
   return gamma;
+}
+
+// "planner": {"enabled", "rate_hz", "goal_q", "obstacles": [{"center", "radius",
+// "velocity"}], "horizon", "dt", "obstacle_mode", "solve_mode", "link_radius",
+// "tool_radius", "clearance_margin", "guide", "hold_after_refused"}.
+void read_planner(const json& j, LoopConfig& c) {
+  Section s(j, "planner");
+  PlannerRun& p = c.planner;
+  const int n = c.dof();
+  s.boolean("enabled", p.enabled);
+  s.number("rate_hz", p.rate_hz, 0.0, 100000.0, true);
+  s.joints("goal_q", p.goal_q, n, -kBig, kBig);
+  s.integer("horizon", p.settings.horizon, 1, planner::kMaxHorizon);
+  s.number("dt", p.settings.dt, 0.0, 10.0, true);
+  std::string word;
+  s.string("obstacle_mode", word);
+  if (!word.empty()) {
+    const auto m = planner::obstacle_mode_from_string(word);
+    if (!m) throw ConfigError("planner.obstacle_mode: must be \"constraint\" or \"penalty\" (got \"" + word + "\")");
+    p.settings.obstacle_mode = *m;
+  }
+  word.clear();
+  s.string("solve_mode", word);
+  if (!word.empty()) {
+    const auto m = planner::solve_mode_from_string(word);
+    if (!m) throw ConfigError("planner.solve_mode: must be \"rti\" or \"full\" (got \"" + word + "\")");
+    p.settings.solve_mode = *m;
+  }
+  if (const json* r = s.take("link_radius")) {
+    if (r->is_number()) {
+      double x = 0;
+      Section::read_numbers(json::array({*r}), s.child("link_radius"), &x, 1, 0.0, 10.0, true);
+      p.settings.link_radius = {x};
+    } else {
+      if (!r->is_array() || r->empty()) throw ConfigError("planner.link_radius: a number or an array of numbers, m");
+      p.settings.link_radius.resize(r->size());
+      Section::read_numbers(*r, s.child("link_radius"), p.settings.link_radius.data(), static_cast<int>(r->size()),
+                            0.0, 10.0, true);
+    }
+  }
+  s.number("tool_radius", p.settings.tool_radius, 0.0, 10.0);
+  s.number("clearance_margin", p.settings.clearance_margin, 0.0, 10.0);
+  s.boolean("guide", p.guide);
+  s.integer("hold_after_refused", p.hold_after_refused, 1, 1000000);
+  if (const json* o = s.take("obstacles")) {
+    if (!o->is_array()) throw ConfigError("planner.obstacles: must be an array of {center, radius, velocity}");
+    for (std::size_t k = 0; k < o->size(); ++k) {
+      const std::string where = "planner.obstacles[" + std::to_string(k) + "]";
+      Section so((*o)[k], where);
+      planner::SphereObstacle sphere;
+      if (!so.has("center") || !so.has("radius")) throw ConfigError(where + ": needs \"center\" (m) and \"radius\" (m)");
+      so.vec3("center", sphere.center, -kBig, kBig);
+      so.number("radius", sphere.radius, 0.0, kBig, true);
+      so.vec3("velocity", sphere.velocity, -kBig, kBig);
+      p.obstacles.push_back(sphere);
+    }
+  }
+  p.settings.max_obstacles = std::max<int>(p.settings.max_obstacles, static_cast<int>(p.obstacles.size()));
 }
 
 }  // namespace
@@ -812,7 +903,8 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
     }
     if (!initial_q_given) start_within_limits(c);  // before the trajectory: its IK seeds at c.initial.q
     if (const json* j = top.take("trajectory")) read_trajectory(*j, c);
-    if (c.trajectory.empty()) {
+    if (const json* j = top.take("planner")) read_planner(*j, c);
+    if (c.trajectory.empty() && !c.planner.enabled) {
       c.notes.push_back("no trajectory: the arm only holds its initial pose (until a trajectory command arrives)");
     }
     if (const json* j = top.take("output")) {

@@ -318,6 +318,37 @@ std::string summary_text(const nlohmann::json& j) {
     }
     os << "  model differences  " << (diff.empty() ? "none in the rigid-body parameters (what the controller does not model is on the plant line)" : diff) << "\n";
   }
+  if (j.contains("planner")) {
+    // What the planner thread did, and where the arm ended against its goal.
+    const auto& p = j["planner"];
+    std::snprintf(buf, sizeof buf,
+                  "  planner            %s obstacles (%ld), %s, %.0f Hz: %ld solves, %ld accepted, %ld refused (max %ld "
+                  "in a row); %ld plans followed, first at %.3f s\n"
+                  "  planner solve      median %.2f  p99 %.2f  max %.2f ms\n"
+                  "  planner goal       %s: final error %.3e rad\n",
+                  p["obstacle_mode"].get<std::string>().c_str(), p["obstacles"].get<long>(),
+                  p["solve_mode"].get<std::string>().c_str(), p["rate_hz"].get<double>(), p["solves"].get<long>(),
+                  p["accepted"].get<long>(), p["refused"].get<long>(), p["max_refused_in_row"].get<long>(),
+                  p["plans_followed"].get<long>(), p["first_plan_s"].get<double>(),
+                  p["solve_ms"]["median"].get<double>(), p["solve_ms"]["p99"].get<double>(),
+                  p["solve_ms"]["max"].get<double>(), p["reached"].get<bool>() ? "reached" : "NOT reached",
+                  p["goal_error_rad"].get<double>());
+    os << buf;
+    for (const auto& [status, count] : p["refused_by_status"].items()) {
+      os << "    refused " << count.get<long>() << "x: " << status << "\n";
+    }
+    if (!p["held"].get<std::string>().empty()) os << "  planner held       " << p["held"].get<std::string>() << "\n";
+    if (p["guide"]["used"].get<bool>()) {
+      os << "  planner guide      " << (p["guide"]["found"].get<bool>() ? "found" : "NOT found") << ": "
+         << p["guide"]["status"].get<std::string>() << "\n";
+    }
+    const long lost = p["states_dropped"].get<long>() + p["answers_dropped"].get<long>() + p["stale_plans"].get<long>();
+    if (lost > 0 || p["states_skipped"].get<long>() > 0) {
+      os << "  planner behind     " << p["states_skipped"].get<long>() << " states skipped, "
+         << p["states_dropped"].get<long>() << " states and " << p["answers_dropped"].get<long>()
+         << " answers dropped, " << p["stale_plans"].get<long>() << " plans arrived too late\n";
+    }
+  }
   for (const auto& note : j.value("notes", nlohmann::json::array())) os << "  note               " << note.get<std::string>() << "\n";
   if (j.contains("plant_realism")) {
     // One line of what is not ideal about the plant, if anything.

@@ -2,7 +2,10 @@
 /// \file control_loop.hpp
 /// The fixed-step control loop: each tick k at t_k = k / rate
 ///   1. (real time) sleep until the absolute deadline start + k period
-///   2. q_d, qd_d, qdd_d = trajectory(t_k); the sensors read the plant
+///   2. q_d, qd_d, qdd_d = trajectory(t_k), or with the planner on the
+///      plan it follows (every planner period the measured state goes to the
+///      planner thread, and each accepted plan is entered through a blend:
+///      planner/plan_follower.hpp); the sensors read the plant
 ///      (quantized, noisy, estimated rates: JointSensors)
 ///   3. tau = saturate(controller(desired, measured))
 ///   4. plant integrates [t_k, t_{k+1}] with tau held (zero-order hold), or
@@ -30,6 +33,7 @@
 #include "loop/loop_channels.hpp"
 #include "loop/loop_config.hpp"
 #include "loop/loop_result.hpp"
+#include "planner/plan_follower.hpp"
 
 namespace rrr {
 
@@ -60,6 +64,11 @@ class ControlLoop {
   const char* apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
   TickSample* claim_sample(bool wait) noexcept;
   void safe_stop(std::int64_t k, double period, std::int64_t epoch_offset_us) noexcept;
+  // The planner's part of tick k: hand over the measured state every
+  // planner period (offline: and wait for its answer), follow what arrived.
+  void exchange_with_planner(std::int64_t k, double t, const PlantState& x, const std::atomic<bool>& stop) noexcept;
+  void take_plan(const planner::PlanMessage& m, double t) noexcept;
+  DesiredState desired_at(double t) const noexcept;
   // theta^ after tick k into the parameter ring (adaptive law only).
   void hand_parameters(std::int64_t k, double t, std::int64_t utime, bool run_ended) noexcept;
 
@@ -89,6 +98,12 @@ class ControlLoop {
   std::int64_t fault_tick_ = -1;
   bool stick_slip_ = false;  // the plant has friction modes for the samples to carry
   bool ideal_sensors_ = false;  // the sensors read the true state exactly (JointSensors::measure copies it)
+  // The planner (config.planner.enabled, with both planner channels): the
+  // plan followed, and the scratch an answer is popped into (14 kB: a member).
+  bool planner_on_ = false;
+  long planner_every_ = 0;  // ticks between two states handed to the planner
+  planner::PlanFollower follower_;
+  planner::PlanMessage plan_scratch_;
   PlantState truth_, measured_;  // this tick's true and measured state (members: assigned, not built, per tick)
 };
 

@@ -10,6 +10,7 @@
 #include "loop/parameter_sample.hpp"
 #include "loop/spsc_ring.hpp"
 #include "loop/tick_sample.hpp"
+#include "planner/plan_exchange.hpp"
 
 namespace rrr {
 
@@ -25,6 +26,13 @@ struct LoopChannels {
   /// loop -> publisher: theta^ of the adaptive law, every
   /// parameter_sample_every(rate) ticks and after the last; unused by the other laws.
   SpscRing<ParameterSample>* parameters = nullptr;
+  /// The planner thread (config.planner.enabled; both or neither): every
+  /// planner period the loop hands over the measured state and follows the
+  /// plans that come back. In real time it never waits for one (a late plan
+  /// is applied when it arrives); offline it waits for the answer to the
+  /// state just handed over, so two offline runs are bit-identical.
+  SpscRing<planner::MeasuredState>* planner_states = nullptr;  ///< loop -> planner
+  SpscRing<planner::PlanMessage>* plans = nullptr;             ///< planner -> loop
 };
 
 }  // namespace rrr

@@ -20,6 +20,7 @@
 #include "core/robot_description.hpp"
 #include "loop/config_error.hpp"
 #include "loop/realtime_settings.hpp"
+#include "planner/planner_settings.hpp"
 
 namespace rrr {
 
@@ -84,6 +85,27 @@ struct LcmSettings {
   double effective_max_messages_per_s(bool offline) const noexcept {
     return max_messages_per_s > 0 ? max_messages_per_s : (offline ? 1000.0 : 0.0);
   }
+};
+
+/// The planner thread ("planner", controller/planner/nmpc_planner.hpp):
+/// when enabled it decides the motion. Every 1 / rate_hz s it solves from
+/// the measured state towards goal_q around the spheres; the loop follows
+/// each accepted plan (planner/plan_follower.hpp) and keeps the last one
+/// through refused, late or failed solves. Off by default.
+struct PlannerRun {
+  bool enabled = false;
+  double rate_hz = 20.0;  ///< solves per second, Hz; loop.rate_hz / rate_hz must be a whole number
+  JointVector goal_q;     ///< rad, one per joint, within the limits (required when enabled)
+  /// Spheres (circles in the RRR's plane, z = 0): centre at t = 0 (m),
+  /// radius (m), velocity (m/s): centre(t) = center + velocity t.
+  std::vector<planner::SphereObstacle> obstacles;
+  planner::PlannerSettings settings;  ///< horizon, dt, obstacle_mode, radii, weights, solver
+  /// Follow a global guide (planner/guide_path.hpp) planned once at the
+  /// first solve, around the spheres where they are then; false: the goal itself.
+  bool guide = true;
+  /// Refused solves in a row after which the run reports that it holds (the
+  /// last plan, which ends at rest) and why.
+  int hold_after_refused = 3;
 };
 
 struct LoopConfig {
@@ -176,6 +198,7 @@ struct LoopConfig {
   int torque_delay_ticks = 0;
   JointLimits limits;
   std::vector<Waypoint> trajectory;  ///< joint goals (task-space goals already converted)
+  PlannerRun planner;                ///< "planner": off by default; when on, no "trajectory"
 
   /// Settings that are read but change nothing as written, and other facts a
   /// reader of the summary must not miss (e.g. "the arm only holds"): one

@@ -28,6 +28,17 @@ struct LoopResult {
   std::int64_t events_dropped = 0;    ///< loop events lost to a full event ring
   std::int64_t parameters_dropped = 0;  ///< theta^ samples lost to a full parameter ring (real time only)
   std::int64_t emergency_stop_seq = -1;
+  /// The planner thread, seen from the loop (config.planner.enabled).
+  struct Planning {
+    bool active = false;
+    std::int64_t states_handed = 0;   ///< measured states given to the planner
+    std::int64_t states_dropped = 0;  ///< not given: its ring was full (real time)
+    std::int64_t answers = 0;         ///< plan messages received (accepted or not)
+    std::int64_t plans_followed = 0;  ///< accepted plans handed over to (PlanFollower)
+    std::int64_t stale_plans = 0;     ///< accepted plans that ended before they arrived: not followed
+    double first_plan_t = -1.0;       ///< time the first plan was followed, s (-1: none)
+    std::int64_t released_tick = -1;  ///< a trajectory or hold command took the arm from the planner here (-1: never)
+  } planning;
   DurationHistogram wake_latency, compute;  ///< ns
   DurationHistogram plant;  ///< time in the plant's step_to() alone, ns (loop.profile_plant)
   DurationHistogram law;    ///< time in the law's compute() alone, ns (loop.profile_plant)

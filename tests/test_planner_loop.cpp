@@ -1,0 +1,211 @@
+// The loop's side of the planner protocol (ControlLoop with the planner
+// channels, loop/loop_channels.hpp), against a stand-in planner whose plans
+// are in closed form (planner_stub.hpp): what the loop follows, when it
+// waits (offline only), what it keeps on a refusal, what it never enters,
+// and that a command takes the arm from the planner.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <string>
+#include <cmath>
+#include <vector>
+
+#include "loop/control_loop.hpp"
+#include "planner_stub.hpp"
+
+using namespace rrr;
+using Answer = rrr::test::PlannerStub::Answer;
+
+namespace {
+
+constexpr double kV = 0.2;  // rad/s, the stub's joint-1 velocity
+
+LoopConfig planner_config(bool offline, double duration) {
+  LoopConfig c = loop_config_for(rrr_description());
+  c.offline = offline;
+  c.progress = false;
+  c.duration_s = duration;
+  c.initial.q << 0.1, -0.2, 0.3;
+  c.planner.enabled = true;
+  c.planner.rate_hz = 20;  // a state every 50 ticks at 1 kHz
+  c.planner.goal_q = Vector3(1.0, 0.5, 0.0);
+  validate_loop_config(c);
+  return c;
+}
+
+struct Rings {
+  SpscRing<TickSample> telemetry{1 << 12};  // larger than the runs: offline never waits for a consumer
+  SpscRing<planner::MeasuredState> states{4};
+  SpscRing<planner::PlanMessage> plans{4};
+  SpscRing<LoopCommand> commands{8};
+  LoopChannels channels() {
+    LoopChannels c;
+    c.telemetry = &telemetry;
+    c.planner_states = &states;
+    c.plans = &plans;
+    c.commands = &commands;
+    return c;
+  }
+  std::vector<TickSample> samples() {
+    std::vector<TickSample> out;
+    TickSample s;
+    while (telemetry.try_pop(s)) out.push_back(s);
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("offline, the loop hands over a state every planner period and follows each plan from the tick it answers",
+          "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.5);
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(p.active);
+  CHECK(p.states_handed == 10);  // ticks 0, 50, ..., 450
+  CHECK(p.states_dropped == 0);
+  CHECK(p.answers == 10);
+  CHECK(p.plans_followed == 10);
+  CHECK(p.first_plan_t == 0.0);  // offline: the answer is part of the tick it answers
+  const std::vector<TickSample> s = r.samples();
+  REQUIRE(s.size() == 500);
+  // Tick 0: the first plan starts at the initial state, at rest: a blend from
+  // holding (qd 0) into v over 50 ms, so qd_d starts at 0 and ends at v.
+  CHECK(s[0].q_d[0] == Approx(0.1).margin(1e-15));
+  CHECK(s[0].qd_d[0] == Approx(0.0).margin(1e-12));
+  CHECK(s[49].qd_d[0] == Approx(kV).margin(0.01));
+  // Every later plan starts at the measured state, which tracks the
+  // followed one: qd_d stays v (within the tracking error's share).
+  for (int k = 60; k < 500; k += 10) CHECK(s[k].qd_d[0] == Approx(kV).margin(0.02));
+  // Joints 2 and 3 are held at their start.
+  for (const TickSample& t : s) {
+    CHECK(t.q_d[1] == Approx(-0.2).margin(1e-4));
+    CHECK(t.q_d[2] == Approx(0.3).margin(1e-4));
+  }
+}
+
+TEST_CASE("a refused solve keeps the plan being followed: the loop follows the first plan's closed form", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.5);
+  ControlLoop loop(c, r.channels());
+  // The first solve gives a plan; every later one is refused.
+  test::PlannerStub stub(r.states, r.plans, kV, [](int i) { return i == 0 ? Answer::kPlan : Answer::kRefuse; });
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(p.answers == 10);
+  CHECK(p.plans_followed == 1);
+  const std::vector<TickSample> s = r.samples();
+  // After the 50 ms blend: the first plan exactly, q_1 = 0.1 + v t.
+  for (int k = 50; k < 500; k += 25) {
+    CHECK(s[k].q_d[0] == Approx(0.1 + kV * k * 1e-3).margin(1e-12));
+    CHECK(s[k].qd_d[0] == Approx(kV).margin(1e-12));
+  }
+}
+
+TEST_CASE("a plan that ended before it arrived is counted and not entered", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.2);
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kStalePlan; });
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.answers == 4);
+  CHECK(p.stale_plans == 4);
+  CHECK(p.plans_followed == 0);
+  for (const TickSample& t : r.samples()) CHECK(t.q_d[0] == 0.1);  // still holding the start
+}
+
+TEST_CASE("in real time the loop never waits for the planner: a silent planner leaves it on time, holding", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(false, 0.3);
+  ControlLoop loop(c, r.channels());
+  // No planner at all: nothing takes the states, so the ring (4 slots) fills.
+  std::atomic<bool> stop{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  loop.run(stop);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const LoopResult& res = loop.result();
+  REQUIRE(res.reason == StopReason::kCompleted);
+  CHECK(res.ticks == 300);
+  CHECK(res.planning.states_handed == 4);   // ticks 0, 50, 100, 150: the ring's 4 slots
+  CHECK(res.planning.states_dropped == 2);  // ticks 200, 250
+  CHECK(res.planning.answers == 0);
+  // 0.3 s of ticks plus start-up; an offline-style wait would never end.
+  // Bound: 3x the run (the 2-core machine under the suite's load).
+  CHECK(wall < 0.9);
+  CHECK((res.final_state.q - c.initial.q).cwiseAbs().maxCoeff() < 1e-6);  // held its start
+}
+
+TEST_CASE("a hold command takes the arm from the planner for the rest of the run", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.3);
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
+  LoopCommand hold;
+  hold.kind = LoopCommand::kHold;
+  hold.seq = 7;
+  REQUIRE(r.commands.try_push(hold));  // applied at tick 0, before the first state is handed over
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.released_tick == 0);
+  CHECK(p.states_handed == 0);
+  CHECK(p.plans_followed == 0);
+  CHECK(loop.result().commands_applied == 1);
+}
+
+TEST_CASE("planner.enabled without the planner channels is refused at construction", "[loop]") {
+  const LoopConfig c = planner_config(true, 0.1);
+  CHECK_THROWS_WITH(ControlLoop(c, LoopChannels{}), Catch::Contains("no planner channels"));
+}
+
+TEST_CASE("the planner's configuration is read strictly, and each bad value is named", "[loop]") {
+  const std::string ok = R"({"robot": "rrr", "planner": {"enabled": true, "goal_q": [1.2, 1.9, 0.5],
+      "obstacles": [{"center": [0.45, 0.45, 0], "radius": 0.08, "velocity": [0.1, 0, 0]}],
+      "obstacle_mode": "penalty", "solve_mode": "full", "link_radius": [0.04, 0.06], "rate_hz": 10}})";
+  const LoopConfig c = parse_loop_config(ok, "ok");
+  CHECK(c.planner.enabled);
+  CHECK(c.planner.rate_hz == 10.0);
+  REQUIRE(c.planner.obstacles.size() == 1);
+  CHECK(c.planner.obstacles[0].velocity.x() == 0.1);
+  CHECK(c.planner.settings.obstacle_mode == planner::ObstacleMode::kPenalty);
+  CHECK(c.planner.settings.solve_mode == planner::SolveMode::kFullConvergence);
+  CHECK(c.planner.settings.link_radius == std::vector<double>{0.04, 0.06});
+  for (const std::string& n : c.notes) CHECK(n.find("no trajectory") == std::string::npos);  // the planner moves it
+  auto planner_error = [](const std::string& planner_json, const std::string& extra = "") {
+    const std::string text = R"({"robot": "rrr", )" + extra + R"("planner": )" + planner_json + "}";
+    try {
+      (void)parse_loop_config(text, "bad");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  using Catch::Contains;
+  CHECK_THAT(planner_error(R"({"enabled": true})"), Contains("planner.goal_q: required"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 9, 0]})"), Contains("planner.goal_q[1]"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "rate_hz": 300})"),
+             Contains("planner.rate_hz: loop.rate_hz / planner.rate_hz must be a whole number"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "rate_hz": 2000})"),
+             Contains("planner.rate_hz: must be in (0, loop.rate_hz]"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "obstacle_mode": "soft"})"),
+             Contains("planner.obstacle_mode: must be \"constraint\" or \"penalty\""));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "obstacles": [{"center": [0, 0, 0], "radius": 0}]})"),
+             Contains("planner.obstacles[0].radius"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "obstacles": [{"radius": 0.1}]})"),
+             Contains("planner.obstacles[0]: needs \"center\""));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "horizon": 0})"), Contains("planner.horizon"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "colour": 1})"), Contains("planner.colour: unknown key"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0]})", R"("trajectory": [{"q": [0.1, 0, 0], "duration": 1}], )"),
+             Contains("remove \"trajectory\""));
+  // Off (the default), the section's values are still checked but nothing is required.
+  CHECK(planner_error(R"({"enabled": false})") == "(accepted)");
+}
