@@ -89,6 +89,10 @@ target_link_libraries(test_plan_follower PRIVATE rrr_planner_settings)
 # (tests/run_sanitized.sh leaves the label out there).
 rrr_add_test(test_nmpc_planner planner)
 target_link_libraries(test_nmpc_planner PRIVATE rrr_planner)
+rrr_add_test(test_planner_thread planner)  # rrr_control's planner thread, through ControlApp
+target_link_libraries(test_planner_thread PRIVATE rrr_lcm_bridge)
+target_compile_definitions(test_planner_thread PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}" RRR_CONTROL_EXE="$<TARGET_FILE:rrr_control>")
+add_dependencies(test_planner_thread rrr_control)
 
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop test_adaptive_loop

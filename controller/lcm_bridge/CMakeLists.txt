@@ -8,7 +8,8 @@ add_library(rrr_lcm_bridge STATIC
   src/trace_writer.cpp
   src/telemetry_publisher.cpp
   src/command_server.cpp
+  src/planner_worker.cpp
   src/control_app.cpp
 )
 target_include_directories(rrr_lcm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rrr_lcm_bridge PUBLIC rrr_loop rrr_lcm_types)
+target_link_libraries(rrr_lcm_bridge PUBLIC rrr_loop rrr_planner rrr_lcm_types)

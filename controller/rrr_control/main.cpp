@@ -181,6 +181,9 @@ int main(int argc, char** argv) {
                       {"rows", trace ? trace->rows() : 0},
                       {"write_errors", trace ? trace->write_errors() : 0},
                       {"missing_rows", trace ? trace->missing_rows() : 0}};
+  if (const rrr::PlannerReport* planner = app->planner_report()) {
+    summary["planner"] = rrr::planner_summary_json(config, result, *planner);
+  }
   const rrr::RealtimeGrant& g = app->realtime_grant();
   summary["realtime_granted"] = {{"sched_fifo", g.fifo},
                                  {"fifo_priority", g.fifo_priority},

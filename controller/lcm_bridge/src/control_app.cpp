@@ -5,8 +5,13 @@ namespace {
 
 LoopChannels channels_for(bool telemetry, bool commands, SpscRing<TickSample>& samples, SpscRing<LoopEvent>& events,
                           SpscRing<LoopCommand>& cmds, std::atomic<std::int64_t>& estop, std::atomic<bool>& closed,
-                          SpscRing<ParameterSample>* parameters) {
+                          SpscRing<ParameterSample>* parameters, bool planner,
+                          SpscRing<planner::MeasuredState>& states, SpscRing<planner::PlanMessage>& plans) {
   LoopChannels c;
+  if (planner) {
+    c.planner_states = &states;
+    c.plans = &plans;
+  }
   if (telemetry) c.telemetry = &samples;
   c.parameters = parameters;
   c.events = &events;
@@ -26,10 +31,15 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
       events_(1 << 12),
       parameters_(1 << 10),
       commands_(64),
+      planner_states_(4),
+      plans_(4),
+      // Built before the loop: a setting the planner refuses stops start-up here.
+      planner_(config_.planner.enabled ? std::make_unique<PlannerWorker>(config_, planner_states_, plans_) : nullptr),
       trace_(trace),
-      loop_(std::make_unique<ControlLoop>(config_, channels_for(trace || lcm, lcm != nullptr, samples_, events_,
-                                                                commands_, emergency_stop_, commands_closed_,
-                                                                lcm ? &parameters_ : nullptr))),
+      loop_(std::make_unique<ControlLoop>(
+          config_, channels_for(trace || lcm, lcm != nullptr, samples_, events_, commands_, emergency_stop_,
+                                commands_closed_, lcm ? &parameters_ : nullptr, config_.planner.enabled,
+                                planner_states_, plans_))),
       publisher_(lcm, config_, samples_, events_, counters_, trace) {
   // theta^'s telemetry, with what does not change in a run: the names, theta^(0), Gamma and the plant's truth.
   if (lcm && loop_->result().adaptation.active) publisher_.publish_parameters_from(parameters_, loop_->result().adaptation);
@@ -47,6 +57,7 @@ void ControlApp::start(const std::atomic<bool>& stop, std::function<void(const s
                        std::function<void(bool)> around_run) {
   publisher_.start();
   if (server_) server_->start();
+  if (planner_) planner_->start();
   rt_ = std::thread([this, &stop, warn = std::move(warn), around_run = std::move(around_run)] {
     if (!config_.offline) grant_ = apply_realtime_settings(config_.realtime, warn);
     if (around_run) around_run(true);
@@ -60,6 +71,7 @@ const LoopResult& ControlApp::wait() {
   if (!waited_) {
     waited_ = true;
     if (rt_.joinable()) rt_.join();
+    if (planner_) planner_->stop();
     if (server_) server_->stop();
     // Commands queued before the loop closed its inbox but never applied.
     LoopCommand cmd;

@@ -2,7 +2,8 @@
 /// \file control_app.hpp
 /// The whole of rrr_control as one object: the control loop on its own
 /// (real-time) thread, the telemetry publisher and the command server on
-/// theirs, and the preallocated rings between them. main() and the tests use
+/// theirs, the planner thread when config.planner.enabled, and the
+/// preallocated rings between them. main() and the tests use
 /// it the same way:
 ///
 ///   ControlApp app(config, lcm_or_null, trace_or_null);
@@ -20,6 +21,7 @@
 
 #include "lcm_bridge/bridge_counters.hpp"
 #include "lcm_bridge/command_server.hpp"
+#include "lcm_bridge/planner_worker.hpp"
 #include "lcm_bridge/telemetry_publisher.hpp"
 #include "lcm_bridge/trace_writer.hpp"
 #include "loop/control_loop.hpp"
@@ -53,6 +55,8 @@ class ControlApp {
   const BridgeCounters& counters() const noexcept { return counters_; }
   /// The real-time settings granted to the loop thread (valid after wait()).
   const RealtimeGrant& realtime_grant() const noexcept { return grant_; }
+  /// The planner thread's report (valid after wait()); null when the planner is off.
+  const PlannerReport* planner_report() const noexcept { return planner_ ? &planner_->report() : nullptr; }
 
  private:
   LoopConfig config_;
@@ -60,6 +64,9 @@ class ControlApp {
   SpscRing<LoopEvent> events_;
   SpscRing<ParameterSample> parameters_;  // theta^ (adaptive law), 10 s of samples at one per 10 ms
   SpscRing<LoopCommand> commands_;
+  SpscRing<planner::MeasuredState> planner_states_;  // loop -> planner thread
+  SpscRing<planner::PlanMessage> plans_;             // planner thread -> loop
+  std::unique_ptr<PlannerWorker> planner_;           // config.planner.enabled
   std::atomic<std::int64_t> emergency_stop_{-1};
   std::atomic<bool> commands_closed_{false};
   BridgeCounters counters_;
