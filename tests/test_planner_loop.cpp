@@ -209,3 +209,36 @@ TEST_CASE("the planner's configuration is read strictly, and each bad value is n
   // Off (the default), the section's values are still checked but nothing is required.
   CHECK(planner_error(R"({"enabled": false})") == "(accepted)");
 }
+
+TEST_CASE("in shadow mode (planner.follow false) the planner is answered and counted, and the arm moves exactly as "
+          "without it",
+          "[loop]") {
+  LoopConfig c = planner_config(true, 0.5);
+  c.trajectory = {Waypoint{Vector3(0.4, 0.1, 0.2), 0.4}};
+  c.planner.follow = false;
+  validate_loop_config(c);
+  Rings shadow;
+  ControlLoop loop(c, shadow.channels());
+  {
+    test::PlannerStub stub(shadow.states, shadow.plans, kV, [](int) { return Answer::kPlan; });
+    std::atomic<bool> stop{false};
+    loop.run(stop);
+  }
+  LoopConfig plain = c;
+  plain.planner.enabled = false;
+  SpscRing<TickSample> ring(1 << 12);
+  ControlLoop without(plain, &ring);
+  std::atomic<bool> stop{false};
+  without.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.answers == 10);
+  CHECK(p.plans_shadowed == 10);
+  CHECK(p.plans_followed == 0);
+  CHECK(loop.result().final_state.q == without.result().final_state.q);  // bit for bit
+  const std::vector<TickSample> s = shadow.samples();
+  TickSample t;
+  for (const TickSample& a : s) {
+    REQUIRE(ring.try_pop(t));
+    CHECK(a.q_d[0] == t.q_d[0]);
+  }
+}

@@ -172,6 +172,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
       throw std::invalid_argument("planner.enabled: the loop was given no planner channels");
     }
     planner_on_ = true;
+    follow_plans_ = config_.planner.follow;
     planner_every_ = std::lround(config_.rate_hz / config_.planner.rate_hz);
     // Blend over one planner period: the next plan arrives about then.
     follower_ = planner::PlanFollower(config_.initial.q, 1.0 / config_.planner.rate_hz);
@@ -180,7 +181,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
 }
 
 DesiredState ControlLoop::desired_at(double t) const noexcept {
-  if (!planner_on_) return trajectory_.evaluate(t);
+  if (!follow_plans_) return trajectory_.evaluate(t);
   const planner::PlanPoint p = follower_.sample(t);
   DesiredState d;
   d.q = p.q;
@@ -195,6 +196,10 @@ void ControlLoop::take_plan(const planner::PlanMessage& m, double t) noexcept {
   if (!m.accepted) return;  // refused: keep following the last plan (the planner counts why)
   if (m.plan.end_time() <= t) {
     ++p.stale_plans;  // over before it arrived: entering it would jump to its end
+    return;
+  }
+  if (!follow_plans_) {
+    ++p.plans_shadowed;  // shadow mode: the trajectory keeps the arm
     return;
   }
   follower_.hand_over(m.plan, t);
@@ -340,8 +345,8 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
           emit(LoopEvent::kCommandFailed, mode, k, cmd.seq, why);  // answered "not applied", with why
         } else {
           ++r.commands_applied;
-          if (cmd.kind != LoopCommand::kStop && planner_on_) {
-            planner_on_ = false;  // a trajectory or hold command takes the arm from the planner for good
+          if (cmd.kind != LoopCommand::kStop && follow_plans_) {
+            planner_on_ = follow_plans_ = false;  // a trajectory or hold command takes the arm from the planner for good
             r.planning.released_tick = k;
           }
           if (cmd.kind == LoopCommand::kStop) {
@@ -363,7 +368,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       }
     }
     if (planner_on_) exchange_with_planner(k, t, x, stop);
-    if (!planner_on_ && mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
+    if (!follow_plans_ && mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
       mode = LoopMode::kHolding;
       emit(LoopEvent::kModeChanged, mode, k, -1);
     }

@@ -390,8 +390,9 @@ namespace {
 void validate_planner(const LoopConfig& c) {
   const PlannerRun& p = c.planner;
   const int n = c.dof();
-  if (!c.trajectory.empty()) {
-    throw ConfigError("planner.enabled: the planner decides the motion; remove \"trajectory\" (or set planner.enabled false)");
+  if (p.follow && !c.trajectory.empty()) {
+    throw ConfigError("planner.enabled: the planner decides the motion; remove \"trajectory\" (or set planner.enabled "
+                      "false, or planner.follow false to run it in the shadow of the trajectory)");
   }
   if (p.goal_q.size() != n) {
     throw ConfigError("planner.goal_q: required, one entry per joint (" + std::to_string(n) + "), rad");
@@ -701,6 +702,7 @@ void read_planner(const json& j, LoopConfig& c) {
   s.number("clearance_margin", p.settings.clearance_margin, 0.0, 10.0);
   s.boolean("guide", p.guide);
   s.integer("hold_after_refused", p.hold_after_refused, 1, 1000000);
+  s.boolean("follow", p.follow);
   if (const json* o = s.take("obstacles")) {
     if (!o->is_array()) throw ConfigError("planner.obstacles: must be an array of {center, radius, velocity}");
     for (std::size_t k = 0; k < o->size(); ++k) {
@@ -904,7 +906,7 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
     if (!initial_q_given) start_within_limits(c);  // before the trajectory: its IK seeds at c.initial.q
     if (const json* j = top.take("trajectory")) read_trajectory(*j, c);
     if (const json* j = top.take("planner")) read_planner(*j, c);
-    if (c.trajectory.empty() && !c.planner.enabled) {
+    if (c.trajectory.empty() && !(c.planner.enabled && c.planner.follow)) {
       c.notes.push_back("no trajectory: the arm only holds its initial pose (until a trajectory command arrives)");
     }
     if (const json* j = top.take("output")) {

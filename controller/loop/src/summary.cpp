@@ -323,13 +323,14 @@ std::string summary_text(const nlohmann::json& j) {
     const auto& p = j["planner"];
     std::snprintf(buf, sizeof buf,
                   "  planner            %s obstacles (%ld), %s, %.0f Hz: %ld solves, %ld accepted, %ld refused (max %ld "
-                  "in a row); %ld plans followed, first at %.3f s\n"
+                  "in a row); %ld plans followed, first at %.3f s%s\n"
                   "  planner solve      median %.2f  p99 %.2f  max %.2f ms\n"
                   "  planner goal       %s: final error %.3e rad\n",
                   p["obstacle_mode"].get<std::string>().c_str(), p["obstacles"].get<long>(),
                   p["solve_mode"].get<std::string>().c_str(), p["rate_hz"].get<double>(), p["solves"].get<long>(),
                   p["accepted"].get<long>(), p["refused"].get<long>(), p["max_refused_in_row"].get<long>(),
                   p["plans_followed"].get<long>(), p["first_plan_s"].get<double>(),
+                  p["follow"].get<bool>() ? "" : " (shadow mode: the trajectory moves the arm)",
                   p["solve_ms"]["median"].get<double>(), p["solve_ms"]["p99"].get<double>(),
                   p["solve_ms"]["max"].get<double>(), p["reached"].get<bool>() ? "reached" : "NOT reached",
                   p["goal_error_rad"].get<double>());

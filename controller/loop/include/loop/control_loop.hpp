@@ -100,7 +100,8 @@ class ControlLoop {
   bool ideal_sensors_ = false;  // the sensors read the true state exactly (JointSensors::measure copies it)
   // The planner (config.planner.enabled, with both planner channels): the
   // plan followed, and the scratch an answer is popped into (14 kB: a member).
-  bool planner_on_ = false;
+  bool planner_on_ = false;     // states handed over, answers taken
+  bool follow_plans_ = false;   // and followed (planner.follow; false: shadow mode)
   long planner_every_ = 0;  // ticks between two states handed to the planner
   planner::PlanFollower follower_;
   planner::PlanMessage plan_scratch_;

@@ -106,6 +106,10 @@ struct PlannerRun {
   /// Refused solves in a row after which the run reports that it holds (the
   /// last plan, which ends at rest) and why.
   int hold_after_refused = 3;
+  /// false: shadow mode. The planner runs and is reported on, but the loop
+  /// follows its "trajectory" as without it (what the planner costs the
+  /// loop, with the motion unchanged: tools/bench/bench_planner_loop.sh).
+  bool follow = true;
 };
 
 struct LoopConfig {
@@ -198,7 +202,7 @@ struct LoopConfig {
   int torque_delay_ticks = 0;
   JointLimits limits;
   std::vector<Waypoint> trajectory;  ///< joint goals (task-space goals already converted)
-  PlannerRun planner;                ///< "planner": off by default; when on, no "trajectory"
+  PlannerRun planner;                ///< "planner": off by default; when on (and followed), no "trajectory"
 
   /// Settings that are read but change nothing as written, and other facts a
   /// reader of the summary must not miss (e.g. "the arm only holds"): one

@@ -36,6 +36,7 @@ struct LoopResult {
     std::int64_t answers = 0;         ///< plan messages received (accepted or not)
     std::int64_t plans_followed = 0;  ///< accepted plans handed over to (PlanFollower)
     std::int64_t stale_plans = 0;     ///< accepted plans that ended before they arrived: not followed
+    std::int64_t plans_shadowed = 0;  ///< accepted plans not followed: shadow mode (planner.follow false)
     double first_plan_t = -1.0;       ///< time the first plan was followed, s (-1: none)
     std::int64_t released_tick = -1;  ///< a trajectory or hold command took the arm from the planner here (-1: never)
   } planning;
