@@ -203,6 +203,8 @@ TEST_CASE("the planner's configuration is read strictly, and each bad value is n
   CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "obstacles": [{"radius": 0.1}]})"),
              Contains("planner.obstacles[0]: needs \"center\""));
   CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "horizon": 0})"), Contains("planner.horizon"));
+  CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "torque_share": 1.5})"),
+             Contains("planner.torque_share: must be in (0, 1]"));
   CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0], "colour": 1})"), Contains("planner.colour: unknown key"));
   CHECK_THAT(planner_error(R"({"enabled": true, "goal_q": [1, 1, 0]})", R"("trajectory": [{"q": [0.1, 0, 0], "duration": 1}], )"),
              Contains("remove \"trajectory\""));

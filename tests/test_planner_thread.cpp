@@ -58,11 +58,29 @@ AppRun run_offline(const std::string& config_file, const std::string& trace_path
   return out;
 }
 
+/// The checks every shipped demo passes (test_rrr_control_cli's "every
+/// shipped configuration"): completed, no saturation, and the traced q and
+/// qd within the file's own limits at every tick.
+void check_within_the_files_limits(const AppRun& r, const std::string& config_file) {
+  const LoopConfig c = load_loop_config(config_file);
+  CHECK(r.result.reason == StopReason::kCompleted);
+  CHECK(r.result.saturated_ticks == 0);
+  const int n = c.dof();
+  for (const auto& row : r.rows) {
+    for (int j = 0; j < n; ++j) {
+      REQUIRE(row[2 + j] >= c.limits.q_min[j]);
+      REQUIRE(row[2 + j] <= c.limits.q_max[j]);
+      REQUIRE(std::abs(row[2 + n + j]) <= c.limits.qd_max[j]);
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("the planner thread moves the RRR around its sphere to the goal, every 1 ms tick clear of it", "[planner]") {
   const AppRun r = run_offline(RRR_CONFIG_DIR "/rrr_planner.json", "rrr_planner.csv");
   REQUIRE(r.result.reason == StopReason::kCompleted);
+  check_within_the_files_limits(r, RRR_CONFIG_DIR "/rrr_planner.json");
   CHECK(r.report.solves == 60);  // 3 s at 20 Hz
   CHECK(r.report.refused == 0);
   CHECK(r.result.planning.plans_followed == 60);
@@ -86,6 +104,7 @@ TEST_CASE("the planner thread moves the PUMA 560 around its sphere to the goal, 
           "[planner]") {
   const AppRun r = run_offline(RRR_CONFIG_DIR "/puma560_planner.json", "puma_planner.csv");
   REQUIRE(r.result.reason == StopReason::kCompleted);
+  check_within_the_files_limits(r, RRR_CONFIG_DIR "/puma560_planner.json");
   CHECK(r.report.solves == 80);
   CHECK(r.report.refused == 0);
   const double goal[6] = {1.2, 1.0, -0.8, 0.0, 1.0, 0.0};

@@ -557,6 +557,12 @@ TEST_CASE("every shipped configuration runs offline to completion, without a fau
     std::stringstream text;
     text << in.rdbuf();
     const json config = json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+    if (config.contains("planner") && config["planner"].value("enabled", false)) {
+      // The planner's demos (rrr_planner, puma560_planner) need CasADi's
+      // solvers, which AddressSanitizer cannot run (this test is under it);
+      // test_planner_thread checks them the same way, and against their spheres.
+      continue;
+    }
     REQUIRE(config.contains("limits"));
     const json& lim = config["limits"];
     REQUIRE(config.contains("trajectory"));  // a shipped demo moves the arm

@@ -15,10 +15,11 @@ PlannerWorker::PlannerWorker(const LoopConfig& config, SpscRing<planner::Measure
                              SpscRing<planner::PlanMessage>& plans)
     : config_(config), states_(states), plans_(plans), answer_(std::make_unique<planner::PlanMessage>()) {
   // The controller's model of the arm, with the run's limits (config "limits"),
-  // which are the ones the loop saturates and faults on.
+  // which are the ones the loop saturates and faults on; the plan's torque
+  // within planner.torque_share of them (the feedback's headroom).
   RobotDescription arm = config_.controller_robot;
   for (int j = 0; j < arm.dof(); ++j) {
-    arm.joints[j].tau_max = config_.limits.tau_max[j];
+    arm.joints[j].tau_max = config_.planner.torque_share * config_.limits.tau_max[j];
     arm.joints[j].q_min = config_.limits.q_min[j];
     arm.joints[j].q_max = config_.limits.q_max[j];
     arm.joints[j].qd_max = config_.limits.qd_max[j];

@@ -703,6 +703,7 @@ void read_planner(const json& j, LoopConfig& c) {
   s.boolean("guide", p.guide);
   s.integer("hold_after_refused", p.hold_after_refused, 1, 1000000);
   s.boolean("follow", p.follow);
+  s.number("torque_share", p.torque_share, 0.0, 1.0, true);
   if (const json* o = s.take("obstacles")) {
     if (!o->is_array()) throw ConfigError("planner.obstacles: must be an array of {center, radius, velocity}");
     for (std::size_t k = 0; k < o->size(); ++k) {

@@ -106,6 +106,10 @@ struct PlannerRun {
   /// Refused solves in a row after which the run reports that it holds (the
   /// last plan, which ends at rest) and why.
   int hold_after_refused = 3;
+  /// The share of each torque limit (limits.torque) a plan may use, in
+  /// (0, 1]: the rest is the feedback's headroom against tracking error and
+  /// model error, so that the loop need not saturate.
+  double torque_share = 0.9;
   /// false: shadow mode. The planner runs and is reported on, but the loop
   /// follows its "trajectory" as without it (what the planner costs the
   /// loop, with the motion unchanged: tools/bench/bench_planner_loop.sh).
