@@ -3,8 +3,10 @@
 #   description/   an arm from a URDF, a DH table or a shipped name      (core)
 #   (this folder)  control laws, limits, trajectories, task-space goals  (core)
 #   planner/       nonlinear MPC around obstacles (CasADi)               (+ core)
-#   loop/          configuration, the fixed-step loop, summary           (+ controller)
-#   lcm_bridge/    telemetry publisher, command server, trace, app       (+ loop, LCM)
+#                  (rrr_planner_settings: the plan and its messages, no CasADi)
+#   loop/          configuration, the fixed-step loop, summary           (+ controller, rrr_planner_settings)
+#   lcm_bridge/    telemetry publisher, command server, trace, planner
+#                  thread, app                                           (+ loop, planner, LCM)
 #   rrr_control/   the executable and its shipped configurations         (+ lcm_bridge)
 add_library(rrr_controller STATIC
   src/trajectory.cpp
