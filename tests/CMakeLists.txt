@@ -89,6 +89,8 @@ target_link_libraries(test_plan_follower PRIVATE rrr_planner_settings)
 # (tests/run_sanitized.sh leaves the label out there).
 rrr_add_test(test_nmpc_planner planner)
 target_link_libraries(test_nmpc_planner PRIVATE rrr_planner)
+rrr_add_test(test_guided_planner planner)
+target_link_libraries(test_guided_planner PRIVATE rrr_planner)
 rrr_add_test(test_planner_thread planner)  # rrr_control's planner thread, through ControlApp
 target_link_libraries(test_planner_thread PRIVATE rrr_lcm_bridge)
 target_compile_definitions(test_planner_thread PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}" RRR_CONTROL_EXE="$<TARGET_FILE:rrr_control>")

@@ -15,6 +15,7 @@ add_library(rrr_planner STATIC
   src/symbolic_arm.cpp
   src/nmpc_planner.cpp
   src/guide_path.cpp
+  src/guided_planner.cpp
 )
 target_include_directories(rrr_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rrr_planner PUBLIC rrr_planner_settings rrr_core casadi::casadi)

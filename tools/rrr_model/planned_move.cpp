@@ -11,7 +11,7 @@
 #include "controller/limits.hpp"
 #include "core/plant.hpp"
 #include "planner/capsule_clearance.hpp"
-#include "planner/nmpc_planner.hpp"
+#include "planner/guided_planner.hpp"
 
 namespace rrr::tools {
 
@@ -89,7 +89,8 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
     throw std::invalid_argument("--law adaptive: tested gains exist for the RRR only");
   planner::PlannerSettings settings = m.settings;
   settings.max_obstacles = std::max<int>(settings.max_obstacles, static_cast<int>(m.obstacles.size()));
-  planner::NmpcPlanner planner(d, settings);
+  planner::GuidedPlanner guided(d, settings, m.guide, m.guide_settings);
+  const planner::NmpcPlanner& planner = guided.nmpc();
   const auto arm = make_arm_model(d);  // the nominal: the planner's and the law's
   const auto plant_arm = make_arm_model(with_mass_error(d, m.mass_error));
   IntegratorSettings integrator;
@@ -110,19 +111,6 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   JointLimits limits;
   limits.tau_max.resize(n);
   for (int j = 0; j < n; ++j) limits.tau_max[j] = d.joints[j].tau_max;
-
-  // The global guide, once, around the spheres where they are at t = 0.
-  planner::GuidePath guide;
-  planner::GuideFollower follower;
-  if (m.guide) {
-    if (auto e = planner::validate(m.guide_settings)) throw std::invalid_argument(*e);
-    const planner::CollisionBodies bodies{planner.segments(), planner.segment_radii(), settings.tool_radius};
-    // The fallback is the NMPC's own margin (or the guide's clearance, if lower).
-    planner::GuideSettings gs = m.guide_settings;
-    gs.fallback_clearance = std::min(settings.clearance_margin, gs.clearance);
-    guide = planner::plan_guide_path(d, *arm, bodies, m.obstacles, m.q0, m.goal, gs);
-    if (guide.found) follower = planner::GuideFollower(guide, gs.lookahead);
-  }
 
   const long ticks = std::lround(m.duration / m.loop_dt);
   nlohmann::json t_out = nlohmann::json::array(), q_out = nlohmann::json::array(), qd_out = nlohmann::json::array(),
@@ -146,11 +134,8 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
       break;
     }
     if (k % every == 0) {
-      // The spheres where they are now, moving on at their velocity.
-      std::vector<planner::SphereObstacle> now = m.obstacles;
-      for (auto& o : now) o.center += t * o.velocity;
-      const JointVector goal = guide.found ? follower.sub_goal(x.q) : m.goal;
-      const planner::SolveReport r = planner.solve(t, x.q, x.qd, goal, now, plan);
+      // The guide's sub-goal (the guide planned at the first sample), the spheres where they are now.
+      const planner::SolveReport r = guided.solve(t, x.q, x.qd, m.goal, m.obstacles, plan);
       solve_ms.push_back(1e3 * r.solve_time_s);
       worst_dynamics = std::max(worst_dynamics, r.dynamics_violation);
       if (r.accepted) {
@@ -206,7 +191,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
                         {"max", percentile(solve_ms, 1.0)}}},
           {"max_dynamics_violation", worst_dynamics},
           {"saturated_ticks", saturated_ticks},
-          {"guide", guide_json(m.guide, guide)},
+          {"guide", guide_json(m.guide, guided.guide())},
           {"law", m.law},
           {"mass_error", m.mass_error}};
 }

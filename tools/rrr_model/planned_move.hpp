@@ -6,7 +6,7 @@
 // follows the last accepted plan at its own rate (1 kHz), with the torque
 // saturated at the arm's limits. With the guide (the default), a
 // collision-free joint-space path is planned once at t = 0 (the spheres where
-// they are then), and each solve is given its sub-goal. A refused solve keeps the last plan,
+// they are then), and each solve is given its sub-goal (planner/guided_planner.hpp). A refused solve keeps the last plan,
 // which ends at rest: the arm holds where that plan ends.
 //
 // Units: s, rad, rad/s, N m, m.

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "planner/nmpc_planner.hpp"
+#include "planner/guided_planner.hpp"
 
 namespace rrr {
 
@@ -24,9 +24,7 @@ PlannerWorker::PlannerWorker(const LoopConfig& config, SpscRing<planner::Measure
     arm.joints[j].q_max = config_.limits.q_max[j];
     arm.joints[j].qd_max = config_.limits.qd_max[j];
   }
-  config_.controller_robot = arm;
-  nmpc_ = std::make_unique<planner::NmpcPlanner>(config_.controller_robot, config_.planner.settings);
-  model_ = make_arm_model(config_.controller_robot);
+  planner_ = std::make_unique<planner::GuidedPlanner>(arm, config_.planner.settings, config_.planner.guide);
   report_.min_planned_clearance_m = std::numeric_limits<double>::infinity();
 }
 
@@ -39,6 +37,8 @@ void PlannerWorker::start() {
 void PlannerWorker::stop() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
+  report_.guide_used = planner_->uses_guide();
+  if (planner_->guide_planned()) report_.guide = planner_->guide();
 }
 
 void PlannerWorker::run() {
@@ -65,28 +65,12 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
   const int n = s.dof;
   const JointVector q = Eigen::Map<const Eigen::VectorXd>(s.q, n);
   const JointVector qd = Eigen::Map<const Eigen::VectorXd>(s.qd, n);
-  // The spheres where they are now, moving on at their velocity.
-  std::vector<planner::SphereObstacle> now = config_.planner.obstacles;
-  for (auto& o : now) o.center += s.t * o.velocity;
   planner::PlanMessage& m = *answer_;
   m.answers_tick = s.tick;
   m.accepted = false;
   planner::SolveReport r;
   try {
-    if (config_.planner.guide && !guide_planned_) {
-      // Once, at the first solve, around the spheres where they are then.
-      guide_planned_ = true;
-      report_.guide_used = true;
-      planner::GuideSettings gs;
-      gs.fallback_clearance = std::min(config_.planner.settings.clearance_margin, gs.clearance);
-      const planner::CollisionBodies bodies{nmpc_->segments(), nmpc_->segment_radii(),
-                                            config_.planner.settings.tool_radius};
-      report_.guide = planner::plan_guide_path(config_.controller_robot, *model_, bodies, now, q,
-                                               config_.planner.goal_q, gs);
-      if (report_.guide.found) follower_ = planner::GuideFollower(report_.guide, gs.lookahead);
-    }
-    const JointVector goal = report_.guide.found ? follower_.sub_goal(q) : config_.planner.goal_q;
-    r = nmpc_->solve(s.t, q, qd, goal, now, m.plan);
+    r = planner_->solve(s.t, q, qd, config_.planner.goal_q, config_.planner.obstacles, m.plan);
   } catch (const std::exception& e) {
     r.accepted = false;
     r.status = std::string("exception: ") + e.what();

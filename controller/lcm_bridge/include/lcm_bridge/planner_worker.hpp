@@ -35,7 +35,7 @@
 namespace rrr {
 
 namespace planner {
-class NmpcPlanner;
+class GuidedPlanner;
 }
 
 /// What the planner thread did, read after stop().
@@ -79,10 +79,7 @@ class PlannerWorker {
   LoopConfig config_;
   SpscRing<planner::MeasuredState>& states_;
   SpscRing<planner::PlanMessage>& plans_;
-  std::unique_ptr<planner::NmpcPlanner> nmpc_;
-  std::unique_ptr<ArmModel> model_;
-  planner::GuideFollower follower_;
-  bool guide_planned_ = false;
+  std::unique_ptr<planner::GuidedPlanner> planner_;
   long refused_in_row_ = 0;
   PlannerReport report_;
   std::unique_ptr<planner::PlanMessage> answer_;  // 14 kB: not on the thread's stack

@@ -1,0 +1,33 @@
+#include "planner/guided_planner.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rrr::planner {
+
+GuidedPlanner::GuidedPlanner(const RobotDescription& arm, const PlannerSettings& settings, bool use_guide,
+                             const GuideSettings& guide_settings)
+    : arm_(arm), nmpc_(arm, settings), model_(make_arm_model(arm)), use_guide_(use_guide),
+      guide_settings_(guide_settings) {
+  if (use_guide_) {
+    if (auto e = validate(guide_settings_)) throw std::invalid_argument(*e);
+    // The fallback for narrow passages is the NMPC's own margin (or the guide's clearance, if lower).
+    guide_settings_.fallback_clearance = std::min(settings.clearance_margin, guide_settings_.clearance);
+  }
+}
+
+SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVector& qd, const JointVector& goal,
+                                 const std::vector<SphereObstacle>& spheres, Plan& out) {
+  std::vector<SphereObstacle> now = spheres;  // where they are at t, moving on at their velocity
+  for (SphereObstacle& o : now) o.center += t * o.velocity;
+  if (use_guide_ && !guide_planned_) {
+    guide_planned_ = true;
+    const CollisionBodies bodies{nmpc_.segments(), nmpc_.segment_radii(), nmpc_.settings().tool_radius};
+    guide_ = plan_guide_path(arm_, *model_, bodies, now, q, goal, guide_settings_);
+    if (guide_.found) follower_ = GuideFollower(guide_, guide_settings_.lookahead);
+  }
+  const JointVector target = guide_.found ? follower_.sub_goal(q) : goal;
+  return nmpc_.solve(t, q, qd, target, now, out);
+}
+
+}  // namespace rrr::planner
