@@ -17,11 +17,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "run_command.hpp"
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "read_csv.hpp"
+#include "run_command.hpp"
 
 using nlohmann::json;
 using namespace rrr;
@@ -35,20 +37,7 @@ Run run_control(const std::string& args) { return test::run_command(RRR_CONTROL_
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-std::vector<std::vector<double>> read_csv(const std::string& path) {
-  std::vector<std::vector<double>> rows;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
-    rows.push_back(row);
-  }
-  return rows;
-}
+using rrr::test::read_csv;
 
 // Starts a 30 s real-time run in the background (stdout and stderr to
 // NAME.out / NAME.err, summary to NAME_summary.json); returns its pid.

@@ -18,6 +18,7 @@
 #include "bench_common.hpp"
 #include "core/robot_description.hpp"
 #include "planner/nmpc_planner.hpp"
+#include "planner/solve_times.hpp"
 
 namespace {
 
@@ -56,13 +57,6 @@ Scenario scenario(const std::string& robot) {
   return s;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p * v.size())) - 1);
-  return v[i];
-}
-
 nlohmann::json run(const std::string& robot, const PlannerSettings& settings, int steps, int repeats) {
   const Scenario sc = scenario(robot);
   const auto t_build = std::chrono::steady_clock::now();
@@ -99,11 +93,11 @@ nlohmann::json run(const std::string& robot, const PlannerSettings& settings, in
   const double error = (q - sc.goal).cwiseAbs().maxCoeff();
   std::cout << std::fixed << std::setprecision(3) << robot << " (" << planner.decision_variables() << " variables, "
             << planner.constraints() << " constraints, " << settings.qp_solver << "): build " << build_s << " s\n"
-            << "  RTI per solve: median " << percentile(rti_ms, 0.5) << " ms, p99 " << percentile(rti_ms, 0.99)
-            << " ms, max " << percentile(rti_ms, 1.0) << " ms over " << rti_ms.size() << " (" << refused
-            << " refused), of which QP median " << percentile(qp_ms, 0.5) << " ms\n"
-            << "  full convergence (cold): median " << percentile(full_ms, 0.5) << " ms, max "
-            << percentile(full_ms, 1.0) << " ms, " << full_iterations << " SQP iterations\n"
+            << "  RTI per solve: median " << nearest_rank_percentile(rti_ms, 0.5) << " ms, p99 " << nearest_rank_percentile(rti_ms, 0.99)
+            << " ms, max " << nearest_rank_percentile(rti_ms, 1.0) << " ms over " << rti_ms.size() << " (" << refused
+            << " refused), of which QP median " << nearest_rank_percentile(qp_ms, 0.5) << " ms\n"
+            << "  full convergence (cold): median " << nearest_rank_percentile(full_ms, 0.5) << " ms, max "
+            << nearest_rank_percentile(full_ms, 1.0) << " ms, " << full_iterations << " SQP iterations\n"
             << std::setprecision(5) << "  after " << steps << " samples: |q - goal|_max " << error
             << " rad, min planned clearance " << min_clearance << " m\n";
   return {{"robot", robot},
@@ -113,9 +107,9 @@ nlohmann::json run(const std::string& robot, const PlannerSettings& settings, in
           {"variables", planner.decision_variables()},
           {"constraints", planner.constraints()},
           {"build_s", build_s},
-          {"rti_ms", {{"median", percentile(rti_ms, 0.5)}, {"p99", percentile(rti_ms, 0.99)}, {"max", percentile(rti_ms, 1.0)}}},
+          {"rti_ms", {{"median", nearest_rank_percentile(rti_ms, 0.5)}, {"p99", nearest_rank_percentile(rti_ms, 0.99)}, {"max", nearest_rank_percentile(rti_ms, 1.0)}}},
           {"rti_refused", refused},
-          {"full_ms", {{"median", percentile(full_ms, 0.5)}, {"max", percentile(full_ms, 1.0)}}},
+          {"full_ms", {{"median", nearest_rank_percentile(full_ms, 0.5)}, {"max", nearest_rank_percentile(full_ms, 1.0)}}},
           {"full_iterations", full_iterations},
           {"final_error_rad", error},
           {"min_planned_clearance_m", min_clearance}};

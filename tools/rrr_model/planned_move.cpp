@@ -12,6 +12,7 @@
 #include "core/plant.hpp"
 #include "planner/capsule_clearance.hpp"
 #include "planner/guided_planner.hpp"
+#include "planner/solve_times.hpp"
 
 namespace rrr::tools {
 
@@ -21,13 +22,6 @@ nlohmann::json row(const JointVector& v) {
   nlohmann::json out = nlohmann::json::array();
   for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
   return out;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
 }
 
 nlohmann::json guide_json(bool used, const planner::GuidePath& g) {
@@ -187,8 +181,8 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
           {"failed_solves", failed},
           {"failed_in_a_row", worst_failed_in_row},
           {"refused", statuses},
-          {"solve_ms", {{"median", percentile(solve_ms, 0.5)}, {"p99", percentile(solve_ms, 0.99)},
-                        {"max", percentile(solve_ms, 1.0)}}},
+          {"solve_ms", {{"median", planner::nearest_rank_percentile(solve_ms, 0.5)}, {"p99", planner::nearest_rank_percentile(solve_ms, 0.99)},
+                        {"max", planner::nearest_rank_percentile(solve_ms, 1.0)}}},
           {"max_dynamics_violation", worst_dynamics},
           {"saturated_ticks", saturated_ticks},
           {"guide", guide_json(m.guide, guided.guide())},
