@@ -42,8 +42,8 @@ TEST_CASE("a sphere moving towards the arm is kept clear of where it will be, no
   }
   WARN("worst clearance along the plan, against the moving sphere: " << worst << " m");
   // The constraint keeps 0.02 m at its checked points (2 per interval); between
-  // them the arm and the sphere move. Bound: clear (> 0).
-  CHECK(worst > 0.0);
+  // them the arm and the sphere move. Measured 0.0200 m; bound: half the margin.
+  CHECK(worst > 0.01);
 }
 
 TEST_CASE("the guide is planned once, from the first solve's state, around the spheres where they are then",

@@ -244,3 +244,20 @@ TEST_CASE("in shadow mode (planner.follow false) the planner is answered and cou
     CHECK(a.q_d[0] == t.q_d[0]);
   }
 }
+
+TEST_CASE("offline, a planner that stops answering ends the run in a fault that says so, not a hang", "[loop]") {
+  Rings r;
+  LoopConfig c = planner_config(true, 1.0);
+  c.faults.planner_answer_timeout_s = 0.2;
+  ControlLoop loop(c, r.channels());
+  // Answers the first two states, then falls silent.
+  test::PlannerStub stub(r.states, r.plans, kV, [](int i) { return i < 2 ? Answer::kPlan : Answer::kSilent; });
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult& res = loop.result();
+  CHECK(res.reason == StopReason::kFault);
+  CHECK(res.ticks == 100);  // the third state, tick 100, was never answered
+  CHECK_THAT(res.fault, Catch::Contains("the planner did not answer the state of tick 100 within 0.2 s"));
+  CHECK(res.safe_stop);
+  CHECK(res.planning.plans_followed == 2);
+}

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lcm_bridge/control_app.hpp"
+#include "read_csv.hpp"
 #include "rrr_drawing.hpp"
 #include "run_command.hpp"
 #include "sampled_clearance.hpp"
@@ -46,15 +47,7 @@ AppRun run_offline(const std::string& config_file, const std::string& trace_path
   all << in.rdbuf();
   out.text = all.str();
   std::istringstream lines(out.text);
-  std::string line;
-  std::getline(lines, line);  // header
-  while (std::getline(lines, line)) {
-    std::vector<double> row;
-    std::stringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
-    out.rows.push_back(row);
-  }
+  out.rows = test::read_csv_rows(lines);
   return out;
 }
 
@@ -95,9 +88,11 @@ TEST_CASE("the planner thread moves the RRR around its sphere to the goal, every
   WARN("RRR: smallest clearance over " << r.rows.size() << " ticks " << worst << " m");
   // The straight move passes through the sphere (at t = 1.5 s of a quintic, by this drawing)...
   CHECK(test::rrr_sampled_clearance(0.45, 1.05, 0.45, 0.45, 0.08) < 0);
-  // ... the planned one keeps clear. Measured 0.047 m; the constraint keeps 0.02 m at its
-  // checked points, and the motion between them and the tracking error may take some of it.
-  CHECK(worst > 0.0);
+  // ... the planned one keeps clear. Measured 0.047 m. The constraint keeps 0.02 m at
+  // its checked points; the motion between them and the tracking error may take some
+  // of it. Bound: half that margin kept, 0.01 m. (The trace's q is the true q: the
+  // sensors are ideal in this file.)
+  CHECK(worst > 0.01);
 }
 
 TEST_CASE("the planner thread moves the PUMA 560 around its sphere to the goal, every 1 ms tick clear of it",
@@ -121,13 +116,13 @@ TEST_CASE("the planner thread moves the PUMA 560 around its sphere to the goal, 
   REQUIRE(segments.size() == 3);  // shoulder offset, upper arm, forearm
   const std::vector<double> radii(segments.size(), 0.08);
   double worst = 1e9;
-  for (std::size_t k = 0; k < r.rows.size(); k += 5) {
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
     JointVector q(6);
     for (int j = 0; j < 6; ++j) q[j] = r.rows[k][2 + j];
     worst = std::min(worst, test::sampled_clearance(*model, q, Eigen::Vector3d(0.25, 0.35, 0.23), 0.1, segments, radii, 0.05));
   }
-  WARN("PUMA: smallest clearance (every 5 ms) " << worst << " m");
-  CHECK(worst > 0.0);
+  WARN("PUMA: smallest clearance over " << r.rows.size() << " ticks " << worst << " m");
+  CHECK(worst > 0.01);  // measured 0.051 m; bound as the RRR's
 }
 
 TEST_CASE("two offline runs with the planner thread are bit-identical", "[planner]") {

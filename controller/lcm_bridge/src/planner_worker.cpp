@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "planner/guided_planner.hpp"
+#include "planner/solve_times.hpp"
 
 namespace rrr {
 
@@ -69,6 +70,7 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
   m.answers_tick = s.tick;
   m.accepted = false;
   planner::SolveReport r;
+  const auto started = std::chrono::steady_clock::now();
   try {
     r = planner_->solve(s.t, q, qd, config_.planner.goal_q, config_.planner.obstacles, m.plan);
   } catch (const std::exception& e) {
@@ -76,7 +78,7 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
     r.status = std::string("exception: ") + e.what();
   }
   ++report_.solves;
-  report_.solve_ms.push_back(1e3 * r.solve_time_s);
+  report_.solve_ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   if (r.accepted) {
     m.accepted = true;
     ++report_.accepted;
@@ -87,11 +89,12 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
     ++report_.refused_by_status[r.status];
     ++refused_in_row_;
     report_.max_refused_in_row = std::max(report_.max_refused_in_row, refused_in_row_);
+    if (refused_in_row_ == config_.planner.hold_after_refused) ++report_.holds;
     if (refused_in_row_ == config_.planner.hold_after_refused && report_.held.empty()) {
       char t[32];
       std::snprintf(t, sizeof t, "%.3f", s.t);
       report_.held = std::to_string(refused_in_row_) + " refused solves in a row by t = " + t +
-                     " s (last: " + r.status + "): holding where the last plan ends, at rest";
+                     " s (last: " + r.status + "): following the last plan, which ends at rest";
     }
   }
   // Offline the loop waits for this answer: it must arrive.
@@ -105,17 +108,10 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
   }
 }
 
-namespace {
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
-}
-}  // namespace
-
 nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, const PlannerReport& p) {
   const LoopResult::Planning& l = r.planning;
+  // The goal is the run's only when the planner moved the arm to the end.
+  const bool drove = c.planner.follow && l.released_tick < 0;
   const double goal_error = (r.final_state.q - c.planner.goal_q).cwiseAbs().maxCoeff();
   nlohmann::json refused = nlohmann::json::object();
   for (const auto& [status, count] : p.refused_by_status) refused[status] = count;
@@ -137,6 +133,7 @@ nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, co
           {"states_skipped", p.states_skipped},
           {"answers", l.answers},
           {"answers_dropped", p.answers_dropped},
+          {"late_answers", l.late_answers},
           {"follow", c.planner.follow},
           {"plans_followed", l.plans_followed},
           {"plans_shadowed", l.plans_shadowed},
@@ -149,13 +146,14 @@ nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, co
           {"refused_by_status", refused},
           {"max_refused_in_row", p.max_refused_in_row},
           {"held", p.held},
-          {"solve_ms", {{"median", percentile(p.solve_ms, 0.5)}, {"p99", percentile(p.solve_ms, 0.99)},
-                        {"max", percentile(p.solve_ms, 1.0)}}},
+          {"holds", p.holds},
+          {"solve_ms", {{"median", planner::nearest_rank_percentile(p.solve_ms, 0.5)}, {"p99", planner::nearest_rank_percentile(p.solve_ms, 0.99)},
+                        {"max", planner::nearest_rank_percentile(p.solve_ms, 1.0)}}},
           {"min_planned_clearance_m", std::isfinite(p.min_planned_clearance_m) ? nlohmann::json(p.min_planned_clearance_m)
                                                                               : nlohmann::json(nullptr)},
           {"guide", guide},
-          {"goal_error_rad", goal_error},
-          {"reached", goal_error < 1e-3}};
+          {"goal_error_rad", drove ? nlohmann::json(goal_error) : nlohmann::json(nullptr)},
+          {"reached", drove ? nlohmann::json(goal_error < 1e-3) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace rrr

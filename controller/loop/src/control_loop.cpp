@@ -16,7 +16,7 @@
 namespace rrr {
 namespace {
 
-enum FaultKind { kNoFault, kIntegrator, kNanState, kNanTorque, kLimit };
+enum FaultKind { kNoFault, kIntegrator, kNanState, kNanTorque, kLimit, kPlannerSilent };
 
 constexpr std::int64_t kNsPerS = 1000000000;
 
@@ -174,8 +174,9 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     planner_on_ = true;
     follow_plans_ = config_.planner.follow;
     planner_every_ = std::lround(config_.rate_hz / config_.planner.rate_hz);
-    // Blend over one planner period: the next plan arrives about then.
-    follower_ = planner::PlanFollower(config_.initial.q, 1.0 / config_.planner.rate_hz);
+    // Blend over one planner period (the next plan arrives about then), at
+    // least 10 ticks, so that a fast planner's blend stays smooth.
+    follower_ = planner::PlanFollower(config_.initial.q, std::max(1.0 / config_.planner.rate_hz, 10.0 * config_.period_s()));
     result_.planning.active = true;
   }
 }
@@ -190,9 +191,10 @@ DesiredState ControlLoop::desired_at(double t) const noexcept {
   return d;
 }
 
-void ControlLoop::take_plan(const planner::PlanMessage& m, double t) noexcept {
+void ControlLoop::take_plan(const planner::PlanMessage& m, std::int64_t k, double t) noexcept {
   LoopResult::Planning& p = result_.planning;
   ++p.answers;
+  if (k - m.answers_tick >= planner_every_) ++p.late_answers;  // after the next state was due
   if (!m.accepted) return;  // refused: keep following the last plan (the planner counts why)
   if (m.plan.end_time() <= t) {
     ++p.stale_plans;  // over before it arrived: entering it would jump to its end
@@ -207,7 +209,7 @@ void ControlLoop::take_plan(const planner::PlanMessage& m, double t) noexcept {
   if (p.first_plan_t < 0) p.first_plan_t = t;
 }
 
-void ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantState& x,
+bool ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantState& x,
                                         const std::atomic<bool>& stop) noexcept {
   LoopResult::Planning& p = result_.planning;
   bool wait_for = false;
@@ -227,17 +229,22 @@ void ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantSta
   }
   // At most 4 answers per tick keep the tick's cost bounded (the planner sends one per state).
   for (int i = 0; i < 4 && channels_.plans->try_pop(plan_scratch_); ++i) {
-    take_plan(plan_scratch_, t);
+    take_plan(plan_scratch_, k, t);
     if (plan_scratch_.answers_tick == k) wait_for = false;
   }
+  const std::int64_t give_up =
+      wait_for ? now_ns(CLOCK_MONOTONIC) + std::llround(config_.faults.planner_answer_timeout_s * 1e9) : 0;
   while (wait_for && !stop.load(std::memory_order_relaxed)) {  // offline only: not real time
     if (channels_.plans->try_pop(plan_scratch_)) {
-      take_plan(plan_scratch_, t);
+      take_plan(plan_scratch_, k, t);
       if (plan_scratch_.answers_tick == k) wait_for = false;
+    } else if (now_ns(CLOCK_MONOTONIC) > give_up) {
+      return false;  // the planner is gone or stuck: a fault, not a hang
     } else {
       std::this_thread::yield();
     }
   }
+  return true;
 }
 
 ControlLoop::~ControlLoop() = default;
@@ -367,7 +374,12 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
         break;
       }
     }
-    if (planner_on_) exchange_with_planner(k, t, x, stop);
+    if (planner_on_ && !exchange_with_planner(k, t, x, stop)) {
+      fault_kind_ = kPlannerSilent;
+      fault_tick_ = k;
+      r.reason = StopReason::kFault;
+      break;
+    }
     if (!follow_plans_ && mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
       mode = LoopMode::kHolding;
       emit(LoopEvent::kModeChanged, mode, k, -1);
@@ -620,6 +632,10 @@ void ControlLoop::finish_fault_text() {
       break;
     case kNanState: os << "non-finite plant state at tick " << fault_tick_; break;
     case kNanTorque: os << "non-finite commanded torque at tick " << fault_tick_; break;
+    case kPlannerSilent:
+      os << "the planner did not answer the state of tick " << fault_tick_ << " within "
+         << config_.faults.planner_answer_timeout_s << " s (offline)";
+      break;
     case kLimit: {
       const int joint = fault_limit_.joint + 1;
       const LimitViolation v = fault_limit_.violation;

@@ -321,20 +321,34 @@ std::string summary_text(const nlohmann::json& j) {
   if (j.contains("planner")) {
     // What the planner thread did, and where the arm ended against its goal.
     const auto& p = j["planner"];
+    char first_plan[48] = "";
+    if (p["first_plan_s"].get<double>() >= 0) {
+      std::snprintf(first_plan, sizeof first_plan, ", the first at %.3f s", p["first_plan_s"].get<double>());
+    }
     std::snprintf(buf, sizeof buf,
                   "  planner            %s obstacles (%ld), %s, %.0f Hz: %ld solves, %ld accepted, %ld refused (max %ld "
-                  "in a row); %ld plans followed, first at %.3f s%s\n"
+                  "in a row); %ld plans followed%s%s\n"
                   "  planner solve      median %.2f  p99 %.2f  max %.2f ms\n"
-                  "  planner goal       %s: final error %.3e rad\n",
+                  "%s",
                   p["obstacle_mode"].get<std::string>().c_str(), p["obstacles"].get<long>(),
                   p["solve_mode"].get<std::string>().c_str(), p["rate_hz"].get<double>(), p["solves"].get<long>(),
                   p["accepted"].get<long>(), p["refused"].get<long>(), p["max_refused_in_row"].get<long>(),
-                  p["plans_followed"].get<long>(), p["first_plan_s"].get<double>(),
+                  p["plans_followed"].get<long>(), first_plan,
                   p["follow"].get<bool>() ? "" : " (shadow mode: the trajectory moves the arm)",
                   p["solve_ms"]["median"].get<double>(), p["solve_ms"]["p99"].get<double>(),
-                  p["solve_ms"]["max"].get<double>(), p["reached"].get<bool>() ? "reached" : "NOT reached",
-                  p["goal_error_rad"].get<double>());
+                  p["solve_ms"]["max"].get<double>(), "");
     os << buf;
+    if (p["reached"].is_null()) {
+      os << "  planner goal       not the run's: "
+         << (p["follow"].get<bool>() ? "a command took the arm from the planner at tick " +
+                                           std::to_string(p["released_tick"].get<long long>())
+                                     : std::string("shadow mode, the trajectory moved the arm"))
+         << "\n";
+    } else {
+      std::snprintf(buf, sizeof buf, "  planner goal       %s: final error %.3e rad\n",
+                    p["reached"].get<bool>() ? "reached" : "NOT reached", p["goal_error_rad"].get<double>());
+      os << buf;
+    }
     for (const auto& [status, count] : p["refused_by_status"].items()) {
       os << "    refused " << count.get<long>() << "x: " << status << "\n";
     }
@@ -344,10 +358,11 @@ std::string summary_text(const nlohmann::json& j) {
          << p["guide"]["status"].get<std::string>() << "\n";
     }
     const long lost = p["states_dropped"].get<long>() + p["answers_dropped"].get<long>() + p["stale_plans"].get<long>();
-    if (lost > 0 || p["states_skipped"].get<long>() > 0) {
-      os << "  planner behind     " << p["states_skipped"].get<long>() << " states skipped, "
-         << p["states_dropped"].get<long>() << " states and " << p["answers_dropped"].get<long>()
-         << " answers dropped, " << p["stale_plans"].get<long>() << " plans arrived too late\n";
+    if (lost > 0 || p["states_skipped"].get<long>() > 0 || p["late_answers"].get<long>() > 0) {
+      os << "  planner behind     " << p["late_answers"].get<long>() << " answers a planner period late, "
+         << p["states_skipped"].get<long>() << " states skipped, " << p["states_dropped"].get<long>()
+         << " states and " << p["answers_dropped"].get<long>() << " answers dropped, "
+         << p["stale_plans"].get<long>() << " plans over before they arrived\n";
     }
   }
   for (const auto& note : j.value("notes", nlohmann::json::array())) os << "  note               " << note.get<std::string>() << "\n";

@@ -21,9 +21,9 @@ SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVect
   std::vector<SphereObstacle> now = spheres;  // where they are at t, moving on at their velocity
   for (SphereObstacle& o : now) o.center += t * o.velocity;
   if (use_guide_ && !guide_planned_) {
-    guide_planned_ = true;
     const CollisionBodies bodies{nmpc_.segments(), nmpc_.segment_radii(), nmpc_.settings().tool_radius};
     guide_ = plan_guide_path(arm_, *model_, bodies, now, q, goal, guide_settings_);
+    guide_planned_ = true;  // after the search: one that threw is tried again at the next solve
     if (guide_.found) follower_ = GuideFollower(guide_, guide_settings_.lookahead);
   }
   const JointVector target = guide_.found ? follower_.sub_goal(q) : goal;

@@ -2,9 +2,10 @@
 /// \file planner_worker.hpp
 /// The planner thread of rrr_control (config.planner.enabled): it takes the
 /// measured states the loop hands over (one every planner period), solves
-/// the NMPC from each (controller/planner/nmpc_planner.hpp) towards the
-/// goal, or the global guide's sub-goal, and answers every state with a
-/// PlanMessage: the plan, or "refused" (the loop keeps its last plan).
+/// the NMPC from each (controller/planner/guided_planner.hpp) towards the
+/// goal, or the global guide's sub-goal, and answers each state it solves
+/// from with a PlanMessage: the plan, or "refused" (the loop keeps its last
+/// plan).
 ///
 ///   input:  SpscRing<MeasuredState>  loop -> worker (t s, q rad, qd rad/s)
 ///   output: SpscRing<PlanMessage>    worker -> loop
@@ -12,10 +13,10 @@
 ///           times (ms), the guide, and why the run held (if it did)
 ///
 /// Real time: when it falls behind, it solves from the newest state only
-/// (the older ones are counted as skipped). Offline: every state, in order,
-/// so a run is deterministic. Never on the loop's thread: building the
-/// problem and each solve allocate. A solve that throws is a refusal with
-/// the exception's text; every state is answered.
+/// (the older ones are counted as skipped and get no answer). Offline:
+/// every state, in order, each answered, so a run is deterministic. Never
+/// on the loop's thread: building the problem and each solve allocate. A
+/// solve that throws is a refusal with the exception's text.
 
 #include <atomic>
 #include <map>
@@ -47,10 +48,14 @@ struct PlannerReport {
   long max_refused_in_row = 0;
   long states_skipped = 0;    ///< real time: older states passed over for a newer one
   long answers_dropped = 0;   ///< answers lost to a full ring (real time)
-  std::vector<double> solve_ms;  ///< wall time of each solve, ms
-  /// Set once `hold_after_refused` solves in a row were refused: the loop then
-  /// holds the last plan's end (at rest), and this says when and why.
+  /// Wall time of each sample, ms: the NMPC's solve, its checks, and at the
+  /// first sample the guide's search.
+  std::vector<double> solve_ms;
+  /// The first time `hold_after_refused` solves in a row were refused, when
+  /// and why; `holds` counts such runs of refusals. The loop keeps
+  /// following the last plan, which ends at rest within its horizon.
   std::string held;
+  long holds = 0;
   double min_planned_clearance_m = 0.0;  ///< over the accepted plans' checked points, m (+inf: no obstacles)
   bool guide_used = false;
   planner::GuidePath guide;
@@ -82,7 +87,7 @@ class PlannerWorker {
   std::unique_ptr<planner::GuidedPlanner> planner_;
   long refused_in_row_ = 0;
   PlannerReport report_;
-  std::unique_ptr<planner::PlanMessage> answer_;  // 14 kB: not on the thread's stack
+  std::unique_ptr<planner::PlanMessage> answer_;  // 17 kB: not on the thread's stack
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

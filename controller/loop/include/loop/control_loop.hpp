@@ -66,8 +66,9 @@ class ControlLoop {
   void safe_stop(std::int64_t k, double period, std::int64_t epoch_offset_us) noexcept;
   // The planner's part of tick k: hand over the measured state every
   // planner period (offline: and wait for its answer), follow what arrived.
-  void exchange_with_planner(std::int64_t k, double t, const PlantState& x, const std::atomic<bool>& stop) noexcept;
-  void take_plan(const planner::PlanMessage& m, double t) noexcept;
+  // False: offline, the planner did not answer within its timeout (a fault).
+  bool exchange_with_planner(std::int64_t k, double t, const PlantState& x, const std::atomic<bool>& stop) noexcept;
+  void take_plan(const planner::PlanMessage& m, std::int64_t k, double t) noexcept;
   DesiredState desired_at(double t) const noexcept;
   // theta^ after tick k into the parameter ring (adaptive law only).
   void hand_parameters(std::int64_t k, double t, std::int64_t utime, bool run_ended) noexcept;
@@ -99,7 +100,7 @@ class ControlLoop {
   bool stick_slip_ = false;  // the plant has friction modes for the samples to carry
   bool ideal_sensors_ = false;  // the sensors read the true state exactly (JointSensors::measure copies it)
   // The planner (config.planner.enabled, with both planner channels): the
-  // plan followed, and the scratch an answer is popped into (14 kB: a member).
+  // plan followed, and the scratch an answer is popped into (17 kB: a member).
   bool planner_on_ = false;     // states handed over, answers taken
   bool follow_plans_ = false;   // and followed (planner.follow; false: shadow mode)
   long planner_every_ = 0;  // ticks between two states handed to the planner

@@ -57,6 +57,9 @@ struct FaultInjection {
   std::array<DelayWindow, 2> delays;
   long nan_state_tick = -1;    ///< tick at which q1 becomes NaN
   long nan_torque_tick = -1;   ///< tick at which the commanded tau1 becomes NaN
+  /// Offline, how long the loop waits for the planner's answer before it
+  /// stops with a fault, s (a solve takes milliseconds; a cold PUMA solve 0.1 s).
+  double planner_answer_timeout_s = 30.0;
 };
 
 /// LCM telemetry and commands ("lcm" key). The URL comes from --lcm-url, then

@@ -34,6 +34,7 @@ struct LoopResult {
     std::int64_t states_handed = 0;   ///< measured states given to the planner
     std::int64_t states_dropped = 0;  ///< not given: its ring was full (real time)
     std::int64_t answers = 0;         ///< plan messages received (accepted or not)
+    std::int64_t late_answers = 0;    ///< of which arrived a planner period or more after their state (real time)
     std::int64_t plans_followed = 0;  ///< accepted plans handed over to (PlanFollower)
     std::int64_t stale_plans = 0;     ///< accepted plans that ended before they arrived: not followed
     std::int64_t plans_shadowed = 0;  ///< accepted plans not followed: shadow mode (planner.follow false)
