@@ -5,6 +5,7 @@ add_library(rrr_loop STATIC
   src/parameters_json.cpp
   src/loop_config.cpp
   src/trajectory_config.cpp
+  src/task_goal.cpp
   src/control_law.cpp
   src/control_loop.cpp
   src/tick_sample.cpp

@@ -7,6 +7,7 @@
 #include "controller/puma560_ik.hpp"
 #include "controller/task_space_goal.hpp"
 #include "json_section.hpp"
+#include "loop/task_goal.hpp"
 
 namespace rrr::config {
 namespace {
@@ -65,10 +66,6 @@ JointVector puma_pose_goal(const Transform& T, const std::string& where, const L
 // The task-space goal a robot's waypoints take: "tip" for the RRR's closed
 // form (planar IK with its own parameters), "pose" for every chain.
 const char* task_goal_key(const RobotDescription& d) { return d.rrr_closed_form ? "tip" : "pose"; }
-
-// Whether the arm has a closed-form pose IK of its own: the shipped PUMA
-// (Pieper's). Every other chain's pose goal is solved by damped least squares.
-bool has_closed_form_pose_ik(const RobotDescription& d) { return d.name == "puma560" && d.source == "built-in"; }
 
 }  // namespace
 
