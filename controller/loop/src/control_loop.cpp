@@ -178,6 +178,7 @@ ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
     // least 10 ticks, so that a fast planner's blend stays smooth.
     follower_ = planner::PlanFollower(config_.initial.q, std::max(1.0 / config_.planner.rate_hz, 10.0 * config_.period_s()));
     result_.planning.active = true;
+    result_.planning.goal_q = config_.planner.goal_q;
   }
 }
 
@@ -196,6 +197,10 @@ void ControlLoop::take_plan(const planner::PlanMessage& m, std::int64_t k, doubl
   ++p.answers;
   if (k - m.answers_tick >= planner_every_) ++p.late_answers;  // after the next state was due
   if (!m.accepted) return;  // refused: keep following the last plan (the planner counts why)
+  if (m.goal_generation != goal_generation_) {
+    ++p.old_goal_plans;  // solved for a goal since replaced
+    return;
+  }
   if (m.plan.end_time() <= t) {
     ++p.stale_plans;  // over before it arrived: entering it would jump to its end
     return;
@@ -220,6 +225,8 @@ bool ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantSta
     s.dof = config_.dof();
     copy_joints(s.q, x.q);
     copy_joints(s.qd, x.qd);
+    s.goal_generation = goal_generation_;
+    copy_joints(s.goal, p.goal_q);
     if (channels_.planner_states->try_push(s)) {
       ++p.states_handed;
       wait_for = config_.offline;  // offline: the answer is part of this tick (deterministic)
@@ -250,7 +257,7 @@ bool ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantSta
 ControlLoop::~ControlLoop() = default;
 
 void ControlLoop::emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, std::int64_t seq,
-                       const char* reason) noexcept {
+                       const char* reason, bool planner_goal) noexcept {
   if (!channels_.events) return;
   LoopEvent e;
   e.kind = kind;
@@ -258,6 +265,7 @@ void ControlLoop::emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, s
   e.tick = tick;
   e.seq = seq;
   e.reason = reason;
+  e.planner_goal = planner_goal;
   if (!channels_.events->try_push(e)) ++result_.events_dropped;
 }
 
@@ -271,6 +279,21 @@ const char* ControlLoop::apply_command(const LoopCommand& cmd, double t, const P
       return nullptr;
     case LoopCommand::kStop:
       return nullptr;
+    case LoopCommand::kPlannerGoal: {
+      if (!config_.planner.enabled) return "the planner is off (planner.enabled false)";
+      LoopResult::Planning& p = result_.planning;
+      p.goal_q = cmd.waypoints[0].q;
+      ++p.goals_applied;
+      ++goal_generation_;
+      if (config_.planner.follow && !follow_plans_) {
+        // Back from a trajectory or hold: hold where that left q_d until the
+        // first plan for this goal is handed over (qd_d steps to 0 here).
+        follower_.hold(trajectory_.evaluate(t).q);
+        follow_plans_ = true;
+      }
+      planner_on_ = true;
+      return nullptr;
+    }
   }
   return "unknown command kind";
 }
@@ -348,12 +371,13 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       LoopCommand& cmd = command_scratch_;
       bool stop_requested = false;
       for (int n = 0; n < 8 && channels_.commands->try_pop(cmd); ++n) {
+        const bool goal = cmd.kind == LoopCommand::kPlannerGoal;
         if (const char* why = apply_command(cmd, t, x)) {
-          emit(LoopEvent::kCommandFailed, mode, k, cmd.seq, why);  // answered "not applied", with why
+          emit(LoopEvent::kCommandFailed, mode, k, cmd.seq, why, goal);  // answered "not applied", with why
         } else {
           ++r.commands_applied;
-          if (cmd.kind != LoopCommand::kStop && follow_plans_) {
-            planner_on_ = follow_plans_ = false;  // a trajectory or hold command takes the arm from the planner for good
+          if (!goal && cmd.kind != LoopCommand::kStop && follow_plans_) {
+            planner_on_ = follow_plans_ = false;  // a trajectory or hold command takes the arm (a planner goal gives it back)
             r.planning.released_tick = k;
           }
           if (cmd.kind == LoopCommand::kStop) {
@@ -366,7 +390,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
             mode = m;
             emit(LoopEvent::kModeChanged, mode, k, -1);
           }
-          emit(LoopEvent::kCommandApplied, mode, k, cmd.seq);  // in the mode it brought
+          emit(LoopEvent::kCommandApplied, mode, k, cmd.seq, nullptr, goal);  // in the mode it brought
         }
       }
       if (stop_requested) {
@@ -523,6 +547,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
   }
   emit(LoopEvent::kRunEnded, final_mode, k, r.emergency_stop_seq);
   r.final_state = plant_->state();
+  r.planning.following_at_end = planner_on_ && follow_plans_;
   r.sim_s = static_cast<double>(k) * period;
   r.wall_s = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wall_start) * 1e-9;
   if (adaptive_) {  // fixed-capacity copies: no allocation

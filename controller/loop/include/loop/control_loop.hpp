@@ -59,7 +59,7 @@ class ControlLoop {
  private:
   void finish_fault_text();
   void emit(LoopEvent::Kind kind, LoopMode mode, std::int64_t tick, std::int64_t seq,
-            const char* reason = nullptr) noexcept;
+            const char* reason = nullptr, bool planner_goal = false) noexcept;
   // nullptr: applied; else why not (static storage), the trajectory unchanged.
   const char* apply_command(const LoopCommand& cmd, double t, const PlantState& x) noexcept;
   TickSample* claim_sample(bool wait) noexcept;
@@ -104,6 +104,7 @@ class ControlLoop {
   bool planner_on_ = false;     // states handed over, answers taken
   bool follow_plans_ = false;   // and followed (planner.follow; false: shadow mode)
   long planner_every_ = 0;  // ticks between two states handed to the planner
+  std::int64_t goal_generation_ = 0;  // 0: planner.goal_q; +1 per planner goal applied
   planner::PlanFollower follower_;
   planner::PlanMessage plan_scratch_;
   PlantState truth_, measured_;  // this tick's true and measured state (members: assigned, not built, per tick)

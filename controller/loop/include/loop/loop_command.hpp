@@ -10,7 +10,9 @@
 namespace rrr {
 
 struct LoopCommand {
-  enum Kind : std::int8_t { kTrajectory = 1, kHold = 2, kStop = 3 };
+  /// kPlannerGoal (planner_goal_t): waypoints[0].q is the planner's new
+  /// goal (rad); applied, it gives the arm to the planner.
+  enum Kind : std::int8_t { kTrajectory = 1, kHold = 2, kStop = 3, kPlannerGoal = 4 };
   Kind kind = kHold;
   std::int64_t seq = -1;  ///< the sender's sequence number
   std::int32_t num_waypoints = 0;

@@ -19,6 +19,7 @@ struct LoopEvent {
   std::int64_t tick = 0;
   std::int64_t seq = -1;           ///< the command applied or failed (kCommandApplied, kCommandFailed)
   const char* reason = nullptr;    ///< kCommandFailed: why (a string of static storage)
+  bool planner_goal = false;       ///< the command was a planner goal (planner_goal_t), not a command_t
 };
 
 }  // namespace rrr

@@ -39,7 +39,11 @@ struct LoopResult {
     std::int64_t stale_plans = 0;     ///< accepted plans that ended before they arrived: not followed
     std::int64_t plans_shadowed = 0;  ///< accepted plans not followed: shadow mode (planner.follow false)
     double first_plan_t = -1.0;       ///< time the first plan was followed, s (-1: none)
-    std::int64_t released_tick = -1;  ///< a trajectory or hold command took the arm from the planner here (-1: never)
+    std::int64_t released_tick = -1;  ///< a trajectory or hold command took the arm from the planner here (-1: never; the last time)
+    std::int64_t goals_applied = 0;   ///< planner goals (planner_goal_t) applied
+    std::int64_t old_goal_plans = 0;  ///< accepted plans for a goal already replaced: not followed
+    bool following_at_end = false;    ///< the planner's plans moved the arm at the last tick
+    JointVector goal_q;               ///< the last goal the planner was given, rad (planner.goal_q, then each applied)
   } planning;
   DurationHistogram wake_latency, compute;  ///< ns
   DurationHistogram plant;  ///< time in the plant's step_to() alone, ns (loop.profile_plant)
