@@ -294,7 +294,8 @@ std::string settings_text(const LoopConfig& c) {
   v("limits.qd_max", c.limits.qd_max);
   const LcmSettings& l = c.lcm;
   os << "lcm " << l.url << " " << l.state_channel << " " << l.batch_channel << " " << l.timing_channel << " "
-     << l.command_channel << " " << l.status_channel << " " << l.parameter_channel << " " << l.publish_every << " " << l.batch_size << " "
+     << l.command_channel << " " << l.status_channel << " " << l.parameter_channel << " " << l.planner_goal_channel << " " << l.obstacles_channel << " "
+     << l.plan_channel << " " << l.publish_every << " " << l.batch_size << " "
      << l.max_messages_per_s << "\noutput '" << c.summary_path << "' '" << c.trace_path << "' " << c.trace_every << " "
      << c.progress << "\n";
   return os.str();

@@ -925,7 +925,10 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
                                 {"timing_channel", &c.lcm.timing_channel},
                                 {"command_channel", &c.lcm.command_channel},
                                 {"status_channel", &c.lcm.status_channel},
-                                {"parameter_channel", &c.lcm.parameter_channel}}) {
+                                {"parameter_channel", &c.lcm.parameter_channel},
+                                {"planner_goal_channel", &c.lcm.planner_goal_channel},
+                                {"obstacles_channel", &c.lcm.obstacles_channel},
+                                {"plan_channel", &c.lcm.plan_channel}}) {
         s.string(key, *field);
         if (field->empty() || field->size() > 200) throw ConfigError(s.child(key) + ": must be 1..200 characters");
       }

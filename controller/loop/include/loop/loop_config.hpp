@@ -73,6 +73,9 @@ struct LcmSettings {
   std::string command_channel = "RRR_COMMAND";      ///< command_t, received
   std::string status_channel = "RRR_STATUS";        ///< status_t
   std::string parameter_channel = "RRR_PARAMETERS";  ///< parameter_estimate_t (adaptive law), every 10 ms
+  std::string planner_goal_channel = "RRR_PLANNER_GOAL";  ///< planner_goal_t, received (planner.enabled)
+  std::string obstacles_channel = "RRR_OBSTACLES";        ///< obstacles_t, received (planner.enabled)
+  std::string plan_channel = "RRR_PLAN";                  ///< plan_t, one per planner solve
   long publish_every = 1;                           ///< publish every Nth tick
   /// Ticks per message (1: arm_state_t per tick). 0 = automatic: 1 up to
   /// 2 kHz, rate / 1000 above (one message per ms), 100 in offline mode.
