@@ -24,10 +24,11 @@ SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVect
     const CollisionBodies bodies{nmpc_.segments(), nmpc_.segment_radii(), nmpc_.settings().tool_radius};
     guide_ = plan_guide_path(arm_, *model_, bodies, now, q, goal, guide_settings_);
     guide_planned_ = true;  // after the search: one that threw is tried again at the next solve
+    ++guide_plans_;
     if (guide_.found) follower_ = GuideFollower(guide_, guide_settings_.lookahead);
   }
-  const JointVector target = guide_.found ? follower_.sub_goal(q) : goal;
-  return nmpc_.solve(t, q, qd, target, now, out);
+  target_ = use_guide_ && guide_.found ? follower_.sub_goal(q) : goal;
+  return nmpc_.solve(t, q, qd, target_, now, out);
 }
 
 }  // namespace rrr::planner

@@ -31,7 +31,16 @@ class GuidedPlanner {
   SolveReport solve(double t, const JointVector& q, const JointVector& qd, const JointVector& goal,
                     const std::vector<SphereObstacle>& spheres, Plan& out);
 
+  /// Plans the guide again at the next solve, from the state and around the
+  /// spheres then (a new goal, or new spheres). Without the guide: nothing.
+  void replan_guide() noexcept { guide_planned_ = false; }
+  /// Forgets the NMPC's warm start: the next solve converges fully from rest
+  /// at the state then (NmpcPlanner::reset).
+  void restart_cold() noexcept { nmpc_.reset(); }
+
   bool uses_guide() const noexcept { return use_guide_; }
+  long guide_plans() const noexcept { return guide_plans_; }           ///< guide searches run so far
+  const JointVector& last_target() const noexcept { return target_; }  ///< the last solve's sub-goal (or goal), rad
   bool guide_planned() const noexcept { return guide_planned_; }
   const GuidePath& guide() const noexcept { return guide_; }  ///< after the first solve
   const NmpcPlanner& nmpc() const noexcept { return nmpc_; }
@@ -43,6 +52,8 @@ class GuidedPlanner {
   bool use_guide_;
   GuideSettings guide_settings_;
   bool guide_planned_ = false;
+  long guide_plans_ = 0;
+  JointVector target_;
   GuidePath guide_;
   GuideFollower follower_;
 };

@@ -19,10 +19,15 @@ struct MeasuredState {
   int dof = 0;
   double q[kMaxJoints] = {};   ///< measured, rad
   double qd[kMaxJoints] = {};  ///< measured, rad/s
+  /// The goal to plan to, rad, and its generation: 0 is the configuration's
+  /// planner.goal_q, and each planner goal the loop applies adds 1.
+  std::int64_t goal_generation = 0;
+  double goal[kMaxJoints] = {};
 };
 
 struct PlanMessage {
   std::int64_t answers_tick = -1;  ///< the MeasuredState::tick the solve started from
+  std::int64_t goal_generation = 0;  ///< that state's goal_generation (an older one is not followed)
   bool accepted = false;           ///< false: refused (the loop keeps its plan); `plan` unset
   Plan plan;                       ///< plan.t0 = that state's t
 };

@@ -41,6 +41,17 @@ class PlanFollower {
     plan_.q.col(0).head(q_hold.size()) = q_hold;
   }
 
+  /// Holds q (at rest) from now until the next hand-over, forgetting the
+  /// plan: how the loop takes the arm back from a trajectory for a new
+  /// planner goal. qd_d steps to 0 here, as when a command takes the arm.
+  void hold(const JointVector& q_hold) noexcept {
+    plan_.dof = static_cast<int>(q_hold.size());
+    plan_.horizon = 0;
+    plan_.q.col(0).head(q_hold.size()) = q_hold;
+    plan_.qd.col(0).setZero();
+    blending_ = false;
+  }
+
   /// Switches to `next` at time t (s), blending from what was followed at t.
   void hand_over(const Plan& next, double t) noexcept {
     const PlanPoint before = sample(t);
