@@ -5,6 +5,7 @@
 add_library(rrr_lcm_bridge STATIC
   src/message_mapping.cpp
   src/command_decoder.cpp
+  src/planner_input_decoder.cpp
   src/trace_writer.cpp
   src/telemetry_publisher.cpp
   src/command_server.cpp
