@@ -34,7 +34,7 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
       planner_states_(4),
       plans_(4),
       // Built before the loop: a setting the planner refuses stops start-up here.
-      planner_(config_.planner.enabled ? std::make_unique<PlannerWorker>(config_, planner_states_, plans_) : nullptr),
+      planner_(config_.planner.enabled ? std::make_unique<PlannerWorker>(config_, planner_states_, plans_, lcm) : nullptr),
       trace_(trace),
       loop_(std::make_unique<ControlLoop>(
           config_, channels_for(trace || lcm, lcm != nullptr, samples_, events_, commands_, emergency_stop_,
@@ -45,7 +45,7 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
   if (lcm && loop_->result().adaptation.active) publisher_.publish_parameters_from(parameters_, loop_->result().adaptation);
   if (lcm) {
     server_ = std::make_unique<CommandServer>(*lcm, config_, commands_, emergency_stop_, commands_closed_, counters_,
-                                              publisher_, *loop_);
+                                              publisher_, *loop_, planner_.get());
   }
 }
 
@@ -79,7 +79,10 @@ const LoopResult& ControlApp::wait() {
       counters_.not_applied.fetch_add(1);
       publisher_.publish_status(cmd.seq, false,
                                 std::string("not applied: the loop stopped (") + stop_reason_name(loop_->result().reason) +
-                                    ") before applying it");
+                                    ") before applying it",
+                                std::nullopt, false,
+                                cmd.kind == LoopCommand::kPlannerGoal ? config_.lcm.planner_goal_channel
+                                                                      : config_.lcm.command_channel);
     }
     publisher_.finish();
     publisher_.publish_final(loop_->result());

@@ -109,7 +109,8 @@ void TelemetryPublisher::publish_final(const LoopResult& result) {
 }
 
 void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted, const std::string& reason,
-                                        std::optional<std::int64_t> tick, bool applied) {
+                                        std::optional<std::int64_t> tick, bool applied,
+                                        const std::string& answered_channel) {
   if (!lcm_) return;
   rrr_msgs::status_t st;
   st.utime = wall_us();
@@ -124,6 +125,7 @@ void TelemetryPublisher::publish_status(std::int64_t command_seq, bool accepted,
     st.parameters_dropped = parameters_dropped_;
   }
   st.command_seq = command_seq;
+  st.answered_channel = answered_channel;
   st.command_accepted = accepted;
   st.reason = reason;
   st.commands_accepted = counters_.accepted.load();
@@ -203,11 +205,12 @@ void TelemetryPublisher::run() {
         drain_parameters();
       }
       mode_.store(static_cast<int>(e.mode));
+      const std::string& from = e.planner_goal ? config_.lcm.planner_goal_channel : config_.lcm.command_channel;
       if (e.kind == LoopEvent::kCommandApplied) {  // a command's second answer: the tick that applied it
-        publish_status(e.seq, true, "", e.tick, true);
+        publish_status(e.seq, true, "", e.tick, true, from);
       } else if (e.kind == LoopEvent::kCommandFailed) {
         counters_.not_applied.fetch_add(1);
-        publish_status(e.seq, false, std::string("not applied: ") + e.reason, e.tick);
+        publish_status(e.seq, false, std::string("not applied: ") + e.reason, e.tick, false, from);
       } else {
         publish_status(-1, true, "");
       }

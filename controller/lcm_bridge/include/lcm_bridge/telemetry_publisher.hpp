@@ -47,9 +47,11 @@ class TelemetryPublisher {
   void publish_final(const LoopResult& result);
   /// Publishes a status message now (command answers; any thread). `tick`:
   /// the status's tick (none: the last tick this thread has seen);
-  /// `applied`: the answer that a command was applied (at `tick`).
+  /// `applied`: the answer that a command was applied (at `tick`);
+  /// `answered_channel`: the channel the answered message came on ("": none).
   void publish_status(std::int64_t command_seq, bool accepted, const std::string& reason,
-                      std::optional<std::int64_t> tick = std::nullopt, bool applied = false);
+                      std::optional<std::int64_t> tick = std::nullopt, bool applied = false,
+                      const std::string& answered_channel = {});
 
  private:
   void run();
