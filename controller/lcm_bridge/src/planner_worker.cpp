@@ -9,12 +9,19 @@
 
 #include "planner/guided_planner.hpp"
 #include "planner/solve_times.hpp"
+#include "rrr_msgs/plan_t.hpp"
 
 namespace rrr {
 
 PlannerWorker::PlannerWorker(const LoopConfig& config, SpscRing<planner::MeasuredState>& states,
-                             SpscRing<planner::PlanMessage>& plans)
-    : config_(config), states_(states), plans_(plans), answer_(std::make_unique<planner::PlanMessage>()) {
+                             SpscRing<planner::PlanMessage>& plans, lcm::LCM* lcm)
+    : config_(config),
+      states_(states),
+      plans_(plans),
+      lcm_(lcm),
+      goal_(config.planner.goal_q),
+      obstacles_(config.planner.obstacles),
+      answer_(std::make_unique<planner::PlanMessage>()) {
   // The controller's model of the arm, with the run's limits (config "limits"),
   // which are the ones the loop saturates and faults on; the plan's torque
   // within planner.torque_share of them (the feedback's headroom).
@@ -26,6 +33,7 @@ PlannerWorker::PlannerWorker(const LoopConfig& config, SpscRing<planner::Measure
     arm.joints[j].qd_max = config_.limits.qd_max[j];
   }
   planner_ = std::make_unique<planner::GuidedPlanner>(arm, config_.planner.settings, config_.planner.guide);
+  model_ = make_arm_model(config_.controller_robot);
   report_.min_planned_clearance_m = std::numeric_limits<double>::infinity();
 }
 
@@ -39,7 +47,47 @@ void PlannerWorker::stop() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   report_.guide_used = planner_->uses_guide();
-  if (planner_->guide_planned()) report_.guide = planner_->guide();
+  report_.guide_plans = planner_->guide_plans();
+  if (planner_->guide_plans() > 0) report_.guide = planner_->guide();
+}
+
+std::optional<std::string> PlannerWorker::offer_obstacles(const std::vector<planner::SphereObstacle>& spheres) {
+  const int slots = config_.planner.settings.max_obstacles;
+  if (static_cast<int>(spheres.size()) > slots) {
+    return std::to_string(spheres.size()) + " obstacles, but the problem has " + std::to_string(slots) +
+           " slots (planner.max_obstacles)";
+  }
+  if (auto e = planner::validate(spheres)) return e;
+  std::lock_guard<std::mutex> lock(offered_mutex_);
+  offered_ = spheres;  // a newer set replaces one not yet taken
+  return std::nullopt;
+}
+
+void PlannerWorker::take_news(const planner::MeasuredState& s) {
+  const double ticks_per_solve = config_.rate_hz / config_.planner.rate_hz;
+  if (last_tick_ >= 0 && static_cast<double>(s.tick - last_tick_) > 2.0 * ticks_per_solve + 0.5) {
+    planner_->restart_cold();  // the planner was idle: the last plan is no warm start from here
+    ++report_.cold_starts;
+  }
+  last_tick_ = s.tick;
+  if (s.goal_generation != goal_generation_) {
+    goal_generation_ = s.goal_generation;
+    goal_ = Eigen::Map<const Eigen::VectorXd>(s.goal, s.dof);
+    ++report_.goals_taken;
+    planner_->replan_guide();
+  }
+  std::optional<std::vector<planner::SphereObstacle>> news;
+  {
+    std::lock_guard<std::mutex> lock(offered_mutex_);
+    news.swap(offered_);
+  }
+  if (news) {
+    // Given where they are now (at s.t); GuidedPlanner moves centres given at t = 0.
+    for (planner::SphereObstacle& o : *news) o.center -= s.t * o.velocity;
+    obstacles_ = std::move(*news);
+    ++report_.obstacle_sets_taken;
+    planner_->replan_guide();
+  }
 }
 
 void PlannerWorker::run() {
@@ -68,17 +116,20 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
   const JointVector qd = Eigen::Map<const Eigen::VectorXd>(s.qd, n);
   planner::PlanMessage& m = *answer_;
   m.answers_tick = s.tick;
+  m.goal_generation = s.goal_generation;
   m.accepted = false;
   planner::SolveReport r;
   const auto started = std::chrono::steady_clock::now();
   try {
-    r = planner_->solve(s.t, q, qd, config_.planner.goal_q, config_.planner.obstacles, m.plan);
+    take_news(s);
+    r = planner_->solve(s.t, q, qd, goal_, obstacles_, m.plan);
   } catch (const std::exception& e) {
     r.accepted = false;
     r.status = std::string("exception: ") + e.what();
   }
   ++report_.solves;
-  report_.solve_ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  const double solve_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  report_.solve_ms.push_back(solve_ms);
   if (r.accepted) {
     m.accepted = true;
     ++report_.accepted;
@@ -96,26 +147,76 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
       report_.held = std::to_string(refused_in_row_) + " refused solves in a row by t = " + t +
                      " s (last: " + r.status + "): following the last plan, which ends at rest";
     }
+    if (refused_in_row_ % config_.planner.hold_after_refused == 0) {
+      planner_->restart_cold();  // a real-time iteration does not recover by itself: the next solve starts cold
+      ++report_.cold_starts;
+    }
   }
   // Offline the loop waits for this answer: it must arrive.
   while (!plans_.try_push(m)) {
     if (!config_.offline) {
       ++report_.answers_dropped;
-      return;
+      break;
     }
     if (stop_.load(std::memory_order_acquire)) return;
     std::this_thread::yield();
   }
+  // After the answer, so the loop never waits for the telemetry.
+  publish_plan(s, r, m.accepted ? &m.plan : nullptr, solve_ms);
+}
+
+void PlannerWorker::publish_plan(const planner::MeasuredState& s, const planner::SolveReport& r,
+                                 const planner::Plan* plan, double solve_ms) {
+  if (!lcm_) return;
+  rrr_msgs::plan_t msg;
+  msg.utime = std::chrono::duration_cast<std::chrono::microseconds>(
+                  std::chrono::system_clock::now().time_since_epoch()).count();
+  msg.answers_tick = s.tick;
+  msg.t0 = s.t;
+  msg.solve_index = report_.solves - 1;
+  msg.accepted = r.accepted;
+  msg.status = r.status;
+  msg.iterations = r.iterations;
+  msg.solve_ms = solve_ms;
+  msg.min_clearance_m = r.min_clearance_m;
+  msg.dynamics_violation = r.dynamics_violation;
+  msg.torque_violation_Nm = r.torque_violation_Nm;
+  msg.bound_violation = r.bound_violation;
+  const int n = s.dof;
+  msg.num_joints = n;
+  msg.goal.assign(goal_.data(), goal_.data() + n);
+  const JointVector& target = planner_->last_target();
+  if (target.size() == n) msg.sub_goal.assign(target.data(), target.data() + n);
+  else msg.sub_goal = msg.goal;  // the solve threw before it chose one
+  msg.num_nodes = plan ? plan->horizon + 1 : 0;
+  msg.dt = plan ? plan->dt : config_.planner.settings.dt;
+  for (int k = 0; k < msg.num_nodes; ++k) {
+    const JointVector qk = plan->q.col(k).head(n);
+    msg.q.emplace_back(qk.data(), qk.data() + n);
+    msg.qd.emplace_back(plan->qd.col(k).data(), plan->qd.col(k).data() + n);
+    const Eigen::Vector3d p = model_->tip_pose(qk).position;
+    msg.tool_path.push_back({p.x(), p.y(), p.z()});
+  }
+  msg.num_obstacles = static_cast<int>(obstacles_.size());
+  for (const planner::SphereObstacle& o : obstacles_) {
+    const Eigen::Vector3d c = o.center + s.t * o.velocity;
+    msg.obstacle_center.push_back({c.x(), c.y(), c.z()});
+    msg.obstacle_radius.push_back(o.radius);
+  }
+  if (lcm_->publish(config_.lcm.plan_channel, &msg) == 0) ++report_.plans_published;
+  else ++report_.plan_publish_failures;
 }
 
 nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, const PlannerReport& p) {
   const LoopResult::Planning& l = r.planning;
-  // The goal is the run's only when the planner moved the arm to the end.
-  const bool drove = c.planner.follow && l.released_tick < 0;
-  const double goal_error = (r.final_state.q - c.planner.goal_q).cwiseAbs().maxCoeff();
+  // The goal (the last one given) is the run's only when the planner moved
+  // the arm at the end.
+  const bool drove = c.planner.follow && l.following_at_end;
+  const JointVector goal = l.goal_q.size() == r.final_state.q.size() ? l.goal_q : c.planner.goal_q;
+  const double goal_error = (r.final_state.q - goal).cwiseAbs().maxCoeff();
   nlohmann::json refused = nlohmann::json::object();
   for (const auto& [status, count] : p.refused_by_status) refused[status] = count;
-  nlohmann::json guide = {{"used", p.guide_used}};
+  nlohmann::json guide = {{"used", p.guide_used}, {"plans", p.guide_plans}};
   if (p.guide_used) {
     guide["found"] = p.guide.found;
     guide["status"] = p.guide.status;
@@ -140,6 +241,14 @@ nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, co
           {"stale_plans", l.stale_plans},
           {"first_plan_s", l.first_plan_t},
           {"released_tick", l.released_tick},
+          {"goals_applied", l.goals_applied},
+          {"goals_taken", p.goals_taken},
+          {"old_goal_plans", l.old_goal_plans},
+          {"obstacle_sets_taken", p.obstacle_sets_taken},
+          {"goal_q", std::vector<double>(goal.data(), goal.data() + goal.size())},
+          {"following_at_end", l.following_at_end},
+          {"plans_published", p.plans_published},
+          {"plan_publish_failures", p.plan_publish_failures},
           {"solves", p.solves},
           {"accepted", p.accepted},
           {"refused", p.refused},
@@ -147,6 +256,7 @@ nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, co
           {"max_refused_in_row", p.max_refused_in_row},
           {"held", p.held},
           {"holds", p.holds},
+          {"cold_starts", p.cold_starts},
           {"solve_ms", {{"median", planner::nearest_rank_percentile(p.solve_ms, 0.5)}, {"p99", planner::nearest_rank_percentile(p.solve_ms, 0.99)},
                         {"max", planner::nearest_rank_percentile(p.solve_ms, 1.0)}}},
           {"min_planned_clearance_m", std::isfinite(p.min_planned_clearance_m) ? nlohmann::json(p.min_planned_clearance_m)

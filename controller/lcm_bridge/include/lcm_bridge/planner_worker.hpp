@@ -9,6 +9,8 @@
 ///
 ///   input:  SpscRing<MeasuredState>  loop -> worker (t s, q rad, qd rad/s)
 ///   output: SpscRing<PlanMessage>    worker -> loop
+///   input:  offer_obstacles()        new spheres (obstacles_t), from the command thread
+///   output: plan_t on lcm.plan_channel after each solve (when given an LCM)
 ///   report: solves, accepted, refused by reason, refused in a row, solve
 ///           times (ms), the guide, and why the run held (if it did)
 ///
@@ -17,10 +19,25 @@
 /// every state, in order, each answered, so a run is deterministic. Never
 /// on the loop's thread: building the problem and each solve allocate. A
 /// solve that throws is a refusal with the exception's text.
+///
+/// A new goal comes with the measured state (MeasuredState::goal_generation,
+/// set by the loop when it applies a planner goal); new spheres through
+/// offer_obstacles(). Either is taken at the next solve, and the global
+/// guide is planned again there, from that state.
+///
+/// Cold starts: a real-time iteration warm-starts from the last plan shifted,
+/// which only helps when the state is near it. The next solve converges
+/// fully from rest (NmpcPlanner::reset) when the state comes more than two
+/// planner periods after the last one solved (the planner was idle: a
+/// command had the arm), and after `hold_after_refused` refusals in a row.
+
+#include <lcm/lcm-cpp.hpp>
 
 #include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -37,6 +54,7 @@ namespace rrr {
 
 namespace planner {
 class GuidedPlanner;
+struct SolveReport;
 }
 
 /// What the planner thread did, read after stop().
@@ -58,7 +76,13 @@ struct PlannerReport {
   long holds = 0;
   double min_planned_clearance_m = 0.0;  ///< over the accepted plans' checked points, m (+inf: no obstacles)
   bool guide_used = false;
-  planner::GuidePath guide;
+  planner::GuidePath guide;  ///< the last guide planned
+  long guide_plans = 0;      ///< guide searches: the first solve's, then one per new goal or sphere set
+  long goals_taken = 0;      ///< new goals (planner_goal_t, applied by the loop) taken at a solve
+  long obstacle_sets_taken = 0;  ///< sphere sets (obstacles_t) taken at a solve
+  long cold_starts = 0;          ///< solves restarted cold after a gap or refusals in a row (not the first)
+  long plans_published = 0;      ///< plan_t messages published
+  long plan_publish_failures = 0;
 };
 
 class PlannerWorker {
@@ -66,8 +90,9 @@ class PlannerWorker {
   /// Builds the NMPC for the controller's model (config.controller_robot;
   /// the plant's truth is not the planner's). Throws std::invalid_argument
   /// on a setting the planner refuses.
+  /// `lcm` (may be null): where each solve is published as plan_t.
   PlannerWorker(const LoopConfig& config, SpscRing<planner::MeasuredState>& states,
-                SpscRing<planner::PlanMessage>& plans);
+                SpscRing<planner::PlanMessage>& plans, lcm::LCM* lcm = nullptr);
   ~PlannerWorker();
   PlannerWorker(const PlannerWorker&) = delete;
   PlannerWorker& operator=(const PlannerWorker&) = delete;
@@ -77,14 +102,31 @@ class PlannerWorker {
   void stop();
   const PlannerReport& report() const noexcept { return report_; }  ///< after stop()
 
+  /// New spheres (centres m at the next solve, radius m, velocity m/s),
+  /// replacing the set; from any thread. Returns why they are refused (too
+  /// many for the problem's slots, a radius <= 0, a value not finite), or
+  /// nothing: taken at the next solve.
+  std::optional<std::string> offer_obstacles(const std::vector<planner::SphereObstacle>& spheres);
+
  private:
   void run();
   void solve_from(const planner::MeasuredState& s);
+  void take_news(const planner::MeasuredState& s);
+  void publish_plan(const planner::MeasuredState& s, const planner::SolveReport& r, const planner::Plan* plan,
+                    double solve_ms);
 
   LoopConfig config_;
   SpscRing<planner::MeasuredState>& states_;
   SpscRing<planner::PlanMessage>& plans_;
+  lcm::LCM* lcm_;
   std::unique_ptr<planner::GuidedPlanner> planner_;
+  std::unique_ptr<ArmModel> model_;  // for plan_t's tool path
+  JointVector goal_;                 // rad
+  std::int64_t goal_generation_ = 0;
+  std::int64_t last_tick_ = -1;  // the last state's tick solved from
+  std::vector<planner::SphereObstacle> obstacles_;  // centres at t = 0 (GuidedPlanner's convention)
+  std::mutex offered_mutex_;
+  std::optional<std::vector<planner::SphereObstacle>> offered_;  // guarded by offered_mutex_
   long refused_in_row_ = 0;
   PlannerReport report_;
   std::unique_ptr<planner::PlanMessage> answer_;  // 17 kB: not on the thread's stack
