@@ -95,6 +95,12 @@ rrr_add_test(test_planner_thread planner)  # rrr_control's planner thread, throu
 target_link_libraries(test_planner_thread PRIVATE rrr_lcm_bridge)
 target_compile_definitions(test_planner_thread PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}" RRR_CONTROL_EXE="$<TARGET_FILE:rrr_control>")
 add_dependencies(test_planner_thread rrr_control)
+rrr_add_test(test_planner_input_decoder lcm)  # planner_goal_t and obstacles_t decoded and validated (no solver)
+target_link_libraries(test_planner_input_decoder PRIVATE rrr_lcm_bridge)
+target_compile_definitions(test_planner_input_decoder PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}")
+rrr_add_test(test_planner_lcm planner)  # planner_goal_t, obstacles_t and plan_t over memq, through ControlApp
+target_link_libraries(test_planner_lcm PRIVATE rrr_lcm_bridge)
+target_compile_definitions(test_planner_lcm PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}")
 
 # Loop-level tests use the shipped default configuration.
 foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop test_adaptive_loop

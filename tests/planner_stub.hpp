@@ -15,7 +15,8 @@ namespace rrr::test {
 
 class PlannerStub {
  public:
-  enum class Answer { kPlan, kRefuse, kStalePlan, kSilent };
+  /// kOldGoal: a plan labelled with the goal before the state's (a solve for a replaced goal).
+  enum class Answer { kPlan, kRefuse, kStalePlan, kSilent, kOldGoal };
   /// policy(i): how to answer the i-th state (i = 0, 1, ...).
   PlannerStub(SpscRing<planner::MeasuredState>& states, SpscRing<planner::PlanMessage>& plans, double v,
               std::function<Answer(int)> policy)
@@ -27,6 +28,9 @@ class PlannerStub {
     thread_.join();
   }
   int answered() const { return answered_.load(); }
+  /// The goal the last state carried (read after the run), rad, and its generation.
+  std::int64_t last_goal_generation() const { return last_goal_generation_.load(); }
+  double last_goal(int j) const { return last_goal_[j]; }
 
   /// The stub's plan from state (t0, q0): q_1(t) = q0_1 + v (t - t0), the other joints held; 20 intervals of 50 ms.
   static planner::Plan constant_velocity(const planner::MeasuredState& s, double v) {
@@ -57,6 +61,9 @@ class PlannerStub {
       const Answer a = policy_(i++);
       if (a == Answer::kSilent) continue;
       m_.answers_tick = s.tick;
+      m_.goal_generation = a == Answer::kOldGoal ? s.goal_generation - 1 : s.goal_generation;
+      last_goal_generation_.store(s.goal_generation);
+      for (int j = 0; j < s.dof; ++j) last_goal_[j] = s.goal[j];
       m_.accepted = a != Answer::kRefuse;
       if (m_.accepted) {
         m_.plan = constant_velocity(s, v_);
@@ -73,6 +80,8 @@ class PlannerStub {
   planner::PlanMessage m_;
   std::atomic<bool> stop_{false};
   std::atomic<int> answered_{0};
+  std::atomic<std::int64_t> last_goal_generation_{-1};
+  double last_goal_[kMaxJoints] = {};
   std::thread thread_;
 };
 

@@ -369,14 +369,25 @@ TEST_CASE("no heap allocation on the loop thread while it hands states to a plan
   SpscRing<TickSample> ring(1 << 11);
   SpscRing<planner::MeasuredState> states(4);
   SpscRing<planner::PlanMessage> plans(4);
+  SpscRing<LoopCommand> commands(8);
   LoopChannels channels;
   channels.telemetry = &ring;
   channels.planner_states = &states;
   channels.plans = &plans;
+  channels.commands = &commands;
   ControlLoop loop(c, channels);
   test::PlannerStub stub(states, plans, 0.2, [](int i) {
     return i % 3 == 2 ? test::PlannerStub::Answer::kRefuse : test::PlannerStub::Answer::kPlan;
   });
+  // A hold takes the arm and a planner goal gives it back, at tick 0 (the
+  // loop's side of planner_goal_t: the follower reset, the goal handed on).
+  LoopCommand hold, goal;
+  hold.kind = LoopCommand::kHold;
+  goal.kind = LoopCommand::kPlannerGoal;
+  goal.num_waypoints = 1;
+  goal.waypoints[0].q = Vector3(0.8, 0.4, 0.1);
+  REQUIRE(commands.try_push(hold));
+  REQUIRE(commands.try_push(goal));
   std::atomic<bool> stop{false};
   test::g_allocations = 0;
   test::arm_this_thread(true);
@@ -385,5 +396,7 @@ TEST_CASE("no heap allocation on the loop thread while it hands states to a plan
   const long n = test::g_allocations.load();
   REQUIRE(loop.result().reason == StopReason::kCompleted);
   CHECK(loop.result().planning.plans_followed == 14);  // 20 answers, every third refused
+  CHECK(loop.result().planning.goals_applied == 1);
+  CHECK(loop.result().planning.released_tick == 0);
   CHECK(n == 0);
 }

@@ -162,6 +162,69 @@ TEST_CASE("a hold command takes the arm from the planner for the rest of the run
   CHECK(loop.result().commands_applied == 1);
 }
 
+TEST_CASE("a planner goal gives the arm back after a trajectory command, and the planner is told the new goal",
+          "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.3);
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
+  LoopCommand traj;
+  traj.kind = LoopCommand::kTrajectory;
+  traj.seq = 1;
+  traj.num_waypoints = 1;
+  traj.waypoints[0].q = Vector3(0.5, 0.0, 0.0);
+  traj.waypoints[0].duration = 1.0;
+  LoopCommand goal;
+  goal.kind = LoopCommand::kPlannerGoal;
+  goal.seq = 2;
+  goal.num_waypoints = 1;
+  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  REQUIRE(r.commands.try_push(traj));  // both applied at tick 0, in order
+  REQUIRE(r.commands.try_push(goal));
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.released_tick == 0);
+  CHECK(p.goals_applied == 1);
+  CHECK(p.following_at_end);
+  CHECK(p.goal_q == Vector3(0.7, 0.6, -0.2));
+  CHECK(p.states_handed == 6);  // ticks 0, 50, ..., 250
+  CHECK(p.plans_followed == 6);
+  CHECK(stub.last_goal_generation() == 1);
+  CHECK(stub.last_goal(0) == 0.7);
+  CHECK(stub.last_goal(2) == -0.2);
+  CHECK(loop.result().commands_applied == 2);
+  // The arm follows the stub's plans (joint 1 at kV from each state), not the trajectory's quintic.
+  const std::vector<TickSample> s = r.samples();
+  REQUIRE(s.size() == 300);
+  INFO("qd_d at the last tick " << s[299].qd_d[0] << " rad/s");
+  CHECK(std::abs(s[299].qd_d[0] - kV) < 0.05);
+}
+
+TEST_CASE("plans solved for a goal already replaced are counted and not followed", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.3);
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kOldGoal; });
+  LoopCommand goal;
+  goal.kind = LoopCommand::kPlannerGoal;
+  goal.seq = 2;
+  goal.num_waypoints = 1;
+  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  REQUIRE(r.commands.try_push(goal));
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.answers == 6);
+  CHECK(p.old_goal_plans == 6);
+  CHECK(p.plans_followed == 0);
+  // Holding the initial q throughout: no plan entered.
+  const std::vector<TickSample> s = r.samples();
+  REQUIRE(s.size() == 300);
+  CHECK(s[299].q_d[0] == 0.1);
+  CHECK(s[299].qd_d[0] == 0.0);
+}
+
 TEST_CASE("planner.enabled without the planner channels is refused at construction", "[loop]") {
   const LoopConfig c = planner_config(true, 0.1);
   CHECK_THROWS_WITH(ControlLoop(c, LoopChannels{}), Catch::Contains("no planner channels"));

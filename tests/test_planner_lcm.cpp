@@ -1,0 +1,242 @@
+// The planner's LCM inputs and telemetry (lcm_types planner_goal_t,
+// obstacles_t, plan_t), through ControlApp on memq:// in real time, with the
+// real NMPC: bad input is answered with the reason on RRR_STATUS (naming its
+// channel); a new joint goal and a new sphere are taken at the next solve
+// and the arm ends at the new goal; a trajectory command takes the arm and a
+// tip goal (the RRR's IK) gives it back, the tip ending where it was asked,
+// by the test's own drawing; each solve is published as plan_t, its tool
+// path the drawing's tip at its predicted q. Label planner (CasADi: not
+// under AddressSanitizer).
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "lcm_bridge/control_app.hpp"
+#include "rrr_msgs/command_t.hpp"
+#include "rrr_msgs/obstacles_t.hpp"
+#include "rrr_msgs/plan_t.hpp"
+#include "rrr_msgs/planner_goal_t.hpp"
+#include "rrr_msgs/status_t.hpp"
+
+using namespace rrr;
+
+namespace {
+
+struct Collector {
+  std::mutex m;
+  std::vector<rrr_msgs::status_t> statuses;
+  std::vector<rrr_msgs::plan_t> plans;
+  void on_status(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::status_t* s) {
+    std::lock_guard<std::mutex> g(m);
+    statuses.push_back(*s);
+  }
+  void on_plan(const lcm::ReceiveBuffer*, const std::string&, const rrr_msgs::plan_t* p) {
+    std::lock_guard<std::mutex> g(m);
+    plans.push_back(*p);
+  }
+  // The answers to (channel, seq), in arrival order.
+  std::vector<rrr_msgs::status_t> answers(const std::string& channel, std::int64_t seq) {
+    std::lock_guard<std::mutex> g(m);
+    std::vector<rrr_msgs::status_t> out;
+    for (const auto& s : statuses) {
+      if (s.answered_channel == channel && s.command_seq == seq) out.push_back(s);
+    }
+    return out;
+  }
+};
+
+rrr_msgs::planner_goal_t joint_goal(std::int64_t seq, std::vector<double> q) {
+  rrr_msgs::planner_goal_t g{};
+  g.seq = seq;
+  g.kind = rrr_msgs::planner_goal_t::JOINT;
+  g.num_joints = static_cast<int>(q.size());
+  g.q = q;
+  return g;
+}
+
+rrr_msgs::obstacles_t spheres(std::int64_t seq, const std::vector<std::array<double, 4>>& s) {
+  rrr_msgs::obstacles_t o{};
+  o.seq = seq;
+  o.num_obstacles = static_cast<int>(s.size());
+  for (const auto& x : s) {
+    o.center.push_back({x[0], x[1], x[2]});
+    o.radius.push_back(x[3]);
+    o.velocity.push_back({0.0, 0.0, 0.0});
+  }
+  return o;
+}
+
+// The RRR's tip by the tests' drawing (seed geometry, q2 absolute): m.
+std::array<double, 2> drawn_tip(double q1, double q2) {
+  return {0.4 * std::cos(q1) + 0.35 * std::cos(q2), 0.4 * std::sin(q1) + 0.35 * std::sin(q2)};
+}
+
+LoopConfig planner_config(double duration_s) {
+  LoopConfig c = load_loop_config(RRR_CONFIG_DIR "/rrr_planner.json");
+  c.duration_s = duration_s;
+  c.progress = false;
+  c.offline = false;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("planner goals and obstacles over LCM: bad input refused with the reason, a new goal and sphere taken, "
+          "each solve published as plan_t",
+          "[planner][lcm]") {
+  lcm::LCM lcm("memq://");
+  Collector col;
+  lcm.subscribe("RRR_STATUS", &Collector::on_status, &col);
+  lcm.subscribe("RRR_PLAN", &Collector::on_plan, &col);
+  const LoopConfig c = planner_config(5.0);
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  auto wait_ticks = [&](std::int64_t n) {
+    while (app.ticks_done() < n && !app.done()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  wait_ticks(300);
+  // Bad input, each answered with its reason.
+  auto four = spheres(1, {{0.5, 0, 0, 0.1}, {0.6, 0, 0, 0.1}, {0.7, 0, 0, 0.1}, {0.8, 0, 0, 0.1}});
+  lcm.publish("RRR_OBSTACLES", &four);
+  auto nan_radius = spheres(2, {{0.5, 0.0, 0.0, std::nan("")}});
+  lcm.publish("RRR_OBSTACLES", &nan_radius);
+  auto outside = joint_goal(3, {0.0, 9.0, 0.0});
+  lcm.publish("RRR_PLANNER_GOAL", &outside);
+  auto wrong_size = joint_goal(4, {0.0, 1.0});
+  lcm.publish("RRR_PLANNER_GOAL", &wrong_size);
+  const std::uint8_t garbage[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  lcm.publish("RRR_PLANNER_GOAL", garbage, sizeof garbage);
+  rrr_msgs::planner_goal_t far_tip{};
+  far_tip.seq = 5;
+  far_tip.kind = rrr_msgs::planner_goal_t::TIP;
+  far_tip.position[0] = 2.0;  // beyond the 0.75 m reach
+  lcm.publish("RRR_PLANNER_GOAL", &far_tip);
+  wait_ticks(1000);
+  // A new sphere and a new goal, at t = 1 s: the guide is planned again.
+  auto moved = spheres(6, {{-0.1, 0.55, 0.0, 0.08}});
+  lcm.publish("RRR_OBSTACLES", &moved);
+  auto goal = joint_goal(7, {0.3, 0.4, -0.5});
+  lcm.publish("RRR_PLANNER_GOAL", &goal);
+  const LoopResult& r = app.wait();
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  const PlannerReport& p = *app.planner_report();
+
+  auto refused_with = [&](const std::string& channel, std::int64_t seq, const std::string& words) {
+    const auto a = col.answers(channel, seq);
+    REQUIRE(a.size() == 1);
+    CHECK_FALSE(a[0].command_accepted);
+    INFO(a[0].reason);
+    CHECK(a[0].reason.find(words) != std::string::npos);
+  };
+  refused_with("RRR_OBSTACLES", 1, "num_obstacles 4 outside 0..3");
+  refused_with("RRR_OBSTACLES", 2, "radius must be finite");
+  refused_with("RRR_PLANNER_GOAL", 3, "q[1] = 9.000000 rad outside the joint limits");
+  refused_with("RRR_PLANNER_GOAL", 4, "num_joints 2, but the arm has 3 joints");
+  refused_with("RRR_PLANNER_GOAL", 5, "TIP: ");
+  CHECK(app.counters().malformed == 1);
+  // Accepted: the sphere once, the goal on arrival and when applied.
+  const auto sphere_answers = col.answers("RRR_OBSTACLES", 6);
+  REQUIRE(sphere_answers.size() == 1);
+  CHECK(sphere_answers[0].command_accepted);
+  const auto goal_answers = col.answers("RRR_PLANNER_GOAL", 7);
+  REQUIRE(goal_answers.size() == 2);
+  CHECK(goal_answers[0].command_accepted);
+  CHECK(goal_answers[1].command_applied);
+
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.planning.goals_applied == 1);
+  CHECK(p.goals_taken == 1);
+  CHECK(p.obstacle_sets_taken == 1);
+  CHECK(p.guide_plans >= 2);  // the first solve's, then the new goal's and sphere's (one solve or two)
+  CHECK(r.planning.following_at_end);
+  const double err = (r.final_state.q - Eigen::Vector3d(0.3, 0.4, -0.5)).cwiseAbs().maxCoeff();
+  INFO("final error " << err << " rad");
+  CHECK(err < 1e-3);
+
+  // plan_t: one per solve, the horizon and the drawing's tip along it.
+  std::lock_guard<std::mutex> g(col.m);
+  CHECK(static_cast<long>(col.plans.size()) == p.plans_published);
+  CHECK(p.plans_published == p.solves);
+  REQUIRE(col.plans.size() >= 60);
+  bool saw_new_goal = false, saw_new_sphere = false;
+  for (const auto& m : col.plans) {
+    REQUIRE(m.num_joints == 3);
+    if (!m.accepted) {
+      CHECK(m.num_nodes == 0);
+      continue;
+    }
+    REQUIRE(m.num_nodes == 21);
+    for (int k = 0; k < m.num_nodes; ++k) {
+      const auto tip = drawn_tip(m.q[k][0], m.q[k][1]);
+      REQUIRE(std::abs(m.tool_path[k][0] - tip[0]) < 1e-9);
+      REQUIRE(std::abs(m.tool_path[k][1] - tip[1]) < 1e-9);
+      REQUIRE(std::abs(m.tool_path[k][2]) < 1e-12);
+    }
+    if (m.goal[0] == 0.3 && m.goal[1] == 0.4 && m.goal[2] == -0.5) saw_new_goal = true;
+    if (m.num_obstacles == 1 && m.obstacle_center[0][0] == -0.1 && m.obstacle_center[0][1] == 0.55) {
+      saw_new_sphere = true;
+    }
+    CHECK(m.solve_ms > 0);
+    CHECK(m.min_clearance_m > 0.0);
+  }
+  CHECK(saw_new_goal);
+  CHECK(saw_new_sphere);
+  // The first plan answered the first state: node 0 at t0 = 0 is the initial q.
+  CHECK(col.plans.front().t0 == 0.0);
+  CHECK(std::abs(col.plans.front().q[0][0] - (-0.3)) < 1e-9);
+}
+
+TEST_CASE("a trajectory command takes the arm from the planner and a tip goal gives it back; the tip ends where asked",
+          "[planner][lcm]") {
+  lcm::LCM lcm("memq://");
+  Collector col;
+  lcm.subscribe("RRR_STATUS", &Collector::on_status, &col);
+  const LoopConfig c = planner_config(6.0);
+  std::atomic<bool> stop{false};
+  ControlApp app(c, &lcm, nullptr);
+  app.start(stop);
+  auto wait_ticks = [&](std::int64_t n) {
+    while (app.ticks_done() < n && !app.done()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  wait_ticks(500);
+  rrr_msgs::command_t traj{};
+  traj.seq = 1;
+  traj.kind = rrr_msgs::command_t::TRAJECTORY;
+  traj.num_waypoints = 1;
+  traj.num_joints = 3;
+  traj.q = {{0.0, 1.0, 0.0}};
+  traj.duration = {1.0};
+  lcm.publish("RRR_COMMAND", &traj);
+  wait_ticks(2000);
+  // The tip at (0.1, 0.6) m, elbow up, q3 = 0.2 rad; clear of the sphere at (0.45, 0.45).
+  rrr_msgs::planner_goal_t tip{};
+  tip.seq = 2;
+  tip.kind = rrr_msgs::planner_goal_t::TIP;
+  tip.position[0] = 0.1;
+  tip.position[1] = 0.6;
+  tip.tool_roll = 0.2;
+  tip.elbow_up = true;
+  lcm.publish("RRR_PLANNER_GOAL", &tip);
+  const LoopResult& r = app.wait();
+  while (lcm.handleTimeout(50) > 0) {
+  }
+  INFO(planner_summary_json(c, r, *app.planner_report()).dump());
+  REQUIRE(r.reason == StopReason::kCompleted);
+  CHECK(r.planning.released_tick >= 500);
+  CHECK(r.planning.goals_applied == 1);
+  CHECK(r.planning.following_at_end);
+  const auto answers = col.answers("RRR_PLANNER_GOAL", 2);
+  REQUIRE(answers.size() == 2);
+  CHECK(answers[1].command_applied);
+  const auto drawn = drawn_tip(r.final_state.q[0], r.final_state.q[1]);
+  INFO("tip " << drawn[0] << ", " << drawn[1] << " m; q3 " << r.final_state.q[2]);
+  CHECK(std::hypot(drawn[0] - 0.1, drawn[1] - 0.6) < 1e-3);
+  CHECK(std::abs(r.final_state.q[2] - 0.2) < 1e-3);
+}
