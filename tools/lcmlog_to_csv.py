@@ -3,7 +3,9 @@
 a header naming every column and its unit (the state's frame origins, at
 q_true and at the measured q, as frame{k}_{x,y,z}_m and
 frame{k}_measured_{x,y,z}_m). State batches (RRR_STATE_BATCH) are
-expanded into one row per tick; commands (RRR_COMMAND) get a row each. The
+expanded into one row per tick; commands (RRR_COMMAND) get a row each, and
+so do the planner's solves (RRR_PLAN: status, times, clearance, the goal,
+the last predicted node and the spheres). The
 adaptive law's estimates (RRR_PARAMETERS) get a row per message, theta^ and
 the plant's truth per parameter ({symbol}_hat_{unit}, {symbol}_true_{unit};
 an empty cell where there is no truth), and a second file,
@@ -89,6 +91,8 @@ def convert(log_path, out_dir, rrr_msgs):
                 writer(event.channel, common.STATUS_COLUMNS).writerow(common.status_row(msg))
             elif kind == "command":
                 writer(event.channel, common.COMMAND_COLUMNS).writerow(common.command_row(msg))
+            elif kind == "plan":
+                writer(event.channel, common.PLAN_COLUMNS).writerow(common.plan_row(msg))
             elif kind == "parameters":
                 if parameter_names.setdefault(event.channel, list(msg.names)) != list(msg.names):
                     malformed[event.channel] = malformed.get(event.channel, 0) + 1  # another run's parameter set

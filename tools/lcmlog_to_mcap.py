@@ -53,7 +53,9 @@ def convert(log_path, out_path, rrr_msgs, every=1, channels=None, state_topic="R
     classes = {kind: cls for cls, kind in ((rrr_msgs.arm_state_t, "state"), (rrr_msgs.arm_state_batch_t, "state_batch"),
                                             (rrr_msgs.loop_timing_t, "timing"), (rrr_msgs.status_t, "status"),
                                             (rrr_msgs.command_t, "command"),
-                                            (rrr_msgs.parameter_estimate_t, "parameters"))}
+                                            (rrr_msgs.parameter_estimate_t, "parameters"), (rrr_msgs.plan_t, "plan"),
+                                            (rrr_msgs.planner_goal_t, "planner_goal"),
+                                            (rrr_msgs.obstacles_t, "obstacles"))}
     comments = field_comments()
     counts, seen, skipped = {}, {}, {}
     try:

@@ -156,8 +156,8 @@ STATUS_COUNTERS = ["commands_accepted", "commands_rejected", "malformed_messages
                    "telemetry_dropped", "events_dropped", "parameters_dropped", "telemetry_published",
                    "telemetry_publish_failures", "status_publish_failures",
                    "receive_errors", "trace_write_errors", "trace_missing_rows"]
-STATUS_COLUMNS = ["utime_us", "tick", "mode", "mode_name", "fault", "command_seq", "command_accepted", "reason",
-                  *STATUS_COUNTERS]
+STATUS_COLUMNS = ["utime_us", "tick", "mode", "mode_name", "fault", "command_seq", "answered_channel",
+                  "command_accepted", "reason", *STATUS_COUNTERS]
 
 
 def mode_name(m):
@@ -171,8 +171,8 @@ def mode_name(m):
 
 
 def status_row(m):
-    return [m.utime, m.tick, m.mode, mode_name(m), m.fault, m.command_seq, int(m.command_accepted), m.reason] + \
-        [getattr(m, k) for k in STATUS_COUNTERS]
+    return [m.utime, m.tick, m.mode, mode_name(m), m.fault, m.command_seq, m.answered_channel,
+            int(m.command_accepted), m.reason] + [getattr(m, k) for k in STATUS_COUNTERS]
 
 
 COMMAND_COLUMNS = ["utime_us", "seq", "kind", "num_waypoints", "num_joints", "waypoints_rad", "durations_s"]
@@ -182,6 +182,23 @@ def command_row(m):
     """One row per command; the waypoints as 'q1 q2 q3;q1 q2 q3;...' (rad)."""
     wps = ";".join(" ".join(repr(x) for x in q) for q in m.q)
     return [m.utime, m.seq, m.kind, m.num_waypoints, m.num_joints, wps, " ".join(repr(d) for d in m.duration)]
+
+
+PLAN_COLUMNS = ["utime_us", "solve_index", "answers_tick", "t0_s", "accepted", "status", "iterations", "solve_ms",
+                "min_clearance_m", "dynamics_violation", "torque_violation_Nm", "bound_violation", "goal_rad",
+                "sub_goal_rad", "num_nodes", "dt_s", "final_q_rad", "obstacles_m"]
+
+
+def plan_row(m):
+    """One row per planner solve (plan_t); vectors as space-separated values,
+    the predicted horizon by its last node (final_q_rad), the spheres as
+    'x y z r;...' (m). The whole horizon is in the MCAP (lcmlog_to_mcap)."""
+    def vec(v):
+        return " ".join(repr(x) for x in v)
+    spheres = ";".join(vec([*c, r]) for c, r in zip(m.obstacle_center, m.obstacle_radius, strict=True))
+    return [m.utime, m.solve_index, m.answers_tick, m.t0, int(m.accepted), m.status, m.iterations, m.solve_ms,
+            m.min_clearance_m, m.dynamics_violation, m.torque_violation_Nm, m.bound_violation, vec(m.goal),
+            vec(m.sub_goal), m.num_nodes, m.dt, vec(m.q[-1]) if m.num_nodes else "", spheres]
 
 
 def parameter_symbol_unit(name):
@@ -231,6 +248,8 @@ def decoders(rrr_msgs):
     out = {}
     for kind, cls in [("state", rrr_msgs.arm_state_t), ("state_batch", rrr_msgs.arm_state_batch_t),
                       ("timing", rrr_msgs.loop_timing_t), ("status", rrr_msgs.status_t),
-                      ("command", rrr_msgs.command_t), ("parameters", rrr_msgs.parameter_estimate_t)]:
+                      ("command", rrr_msgs.command_t), ("parameters", rrr_msgs.parameter_estimate_t),
+                      ("plan", rrr_msgs.plan_t), ("planner_goal", rrr_msgs.planner_goal_t),
+                      ("obstacles", rrr_msgs.obstacles_t)]:
         out[cls._get_packed_fingerprint()] = (kind, cls.decode)
     return out
