@@ -10,7 +10,10 @@ of joints (the messages' num_joints):
   tip_path.png        the tip's path, desired over actual, each waypoint reached
                       marked, the arm drawn at six instants from the
                       messages' frame origins: in its plane (2-D) when every
-                      origin lies in z = 0 (the RRR arm), else in 3-D
+                      origin lies in z = 0 (the RRR arm), else in 3-D; with
+                      the planner (plan_t on the log), the obstacles where
+                      they were at those instants and the tool path each
+                      instant's plan predicted
   timing.png          histograms of wake latency and compute time, deadline marked,
                       p99 as the summary defines it (its 2 % bin)
   sliding.png         (sliding_mode, adaptive: num_sliding > 0) the sliding
@@ -25,7 +28,9 @@ of joints (the messages' num_joints):
                       start, and the ticks on which the projection acted
   arm.gif             (with --gif) an animation of the arm at its true angles
                       (the messages' frame origins): 25 frames/s, 500 px in
-                      2-D; 12.5 frames/s, 320 px in 3-D
+                      2-D; 12.5 frames/s, 320 px in 3-D; with the planner,
+                      the obstacles and the latest plan's predicted tool path
+                      in each frame
 
   plot_run.py LOG [--out DIR] [--summary rrr_control_summary.json] [--format png|svg] [--gif]
   plot_run.py --live [--window 5] [--duration S] [--until-stop] [--out DIR]   (LCM_DEFAULT_URL or --lcm-url)
@@ -64,6 +69,7 @@ def read_log(path, rrr_msgs):
     rows = {k: [] for k in [*STATE_FIELDS, *OPTIONAL_FIELDS, "t", "tick", "tip", "tip_des", "frames"]}
     lat, comp, period = [], [], None
     params = []  # parameter_estimate_t messages (the adaptive law)
+    plans = []   # plan_t messages (the planner), as plan_record()s
     skipped = 0
 
     def add(m):
@@ -91,6 +97,8 @@ def read_log(path, rrr_msgs):
                 add(s)
         elif kind[0] == "parameters":
             params.append(msg)
+        elif kind[0] == "plan":
+            plans.append(plan_record(msg))
         elif kind[0] == "timing":
             lat.append(msg.wake_latency_us)
             comp.append(msg.compute_us)
@@ -126,7 +134,68 @@ def read_log(path, rrr_msgs):
     data["latency_us"], data["compute_us"], data["period_us"] = np.asarray(lat), np.asarray(comp), period
     if params:
         data["parameters"] = parameter_series(params)
+    data["plans"] = sorted(plans, key=lambda p: (p["t0"], p["index"]))
     return data
+
+
+def plan_record(m):
+    """A plan_t as plotted: its time t0 (s), whether it was accepted, the
+    tool path it predicted (nodes x 3, m, in {0}: the loop's kinematics) and
+    the spheres of its solve (centres at t0, m; radii, m)."""
+    return {"t0": m.t0, "index": m.solve_index, "accepted": bool(m.accepted),
+            "path": np.asarray(m.tool_path, dtype=float).reshape(-1, 3),
+            "centers": np.asarray(m.obstacle_center, dtype=float).reshape(-1, 3),
+            "radii": np.asarray(m.obstacle_radius, dtype=float)}
+
+
+def plans_at(d, t):
+    """The planner's view at time t (s): the spheres of the latest solve at
+    or before t, and the latest accepted plan's predicted tool path (None
+    for either before there is one)."""
+    latest = accepted = None
+    for p in d.get("plans", []):
+        if p["t0"] > t:
+            break
+        latest = p
+        if p["accepted"]:
+            accepted = p
+    return latest, accepted
+
+
+def sphere_outline(c, r, n=48):
+    """Three great circles of a sphere (centre c, radius r, m): a 3-D wireframe
+    cheap enough to redraw in every frame."""
+    a = np.linspace(0, 2 * np.pi, n)
+    cos, sin, zero = np.cos(a), np.sin(a), np.zeros(n)
+    return [c + r * np.stack(v, axis=1) for v in ((cos, sin, zero), (cos, zero, sin), (zero, cos, sin))]
+
+
+def draw_planner(ax, d, ticks, colors, dims):
+    """The obstacles at each of the snapshot instants (drawn once per
+    distinct position) and the tool path predicted by the plan followed at
+    each (dashed, in that instant's colour). Nothing without plan_t."""
+    if not d.get("plans"):
+        return
+    seen, path_label, sphere_label = set(), "predicted tool path (plan_t)", "obstacle (plan_t)"
+    for k, color in zip(ticks, colors, strict=True):
+        latest, accepted = plans_at(d, d["t"][k])
+        if accepted is not None and len(accepted["path"]):
+            ax.plot(*(accepted["path"][:, i] for i in range(dims)), ":", color=color, lw=1.2, label=path_label,
+                    zorder=2)
+            path_label = None
+        for c, r in zip(latest["centers"] if latest else [], latest["radii"] if latest else [], strict=True):
+            key = (*np.round(c, 4), round(float(r), 4))
+            if key in seen:
+                continue
+            seen.add(key)
+            if dims == 2:
+                ax.add_patch(plt.Circle((c[0], c[1]), r, color="tab:red", alpha=0.3, label=sphere_label, zorder=0))
+            else:
+                for ring in sphere_outline(c, r):
+                    ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color="tab:red", lw=0.8, alpha=0.6,
+                            label=sphere_label)
+                    sphere_label = None
+            sphere_label = None
 
 
 def parameter_series(msgs):
@@ -428,10 +497,12 @@ def draw_tip(ax, d, dims):
     ax.plot(*(des[:, i] for i in range(dims)), "--", color="k", lw=1.0, label="desired tip", zorder=3)
     cmap = plt.get_cmap("viridis")
     ticks = snapshot_ticks(d)
-    for n, k in enumerate(ticks):
+    colors = [cmap(n / max(1, len(ticks) - 1)) for n in range(len(ticks))]
+    for k, color in zip(ticks, colors, strict=True):
         p = arm_points(d, k)
-        ax.plot(*(p[:, i] for i in range(dims)), "-o", color=cmap(n / max(1, len(ticks) - 1)), ms=3, lw=1.5,
+        ax.plot(*(p[:, i] for i in range(dims)), "-o", color=color, ms=3, lw=1.5,
                 alpha=0.8, label=f"arm at t = {d['t'][k]:.1f} s", zorder=1)
+    draw_planner(ax, d, ticks, colors, dims)
     wps = waypoint_ticks(d["qd_des"])
     if wps:
         ax.plot(*(des[wps, i] for i in range(dims)), "X", color="tab:red", ms=9, mec="k", mew=0.6, zorder=4,
@@ -583,6 +654,8 @@ def animate_3d(d, out, s, fps=12.5):
     ax.set_title(f"{robot_title(s)} (true joint angles)", fontsize=10)
     line, = ax.plot([], [], [], "-o", lw=3, color="C1")
     trail, = ax.plot([], [], [], color="C0", lw=1)
+    predicted, = ax.plot([], [], [], ":", color="tab:green", lw=1.5)
+    spheres = []
     label = ax.text2D(0.02, 0.95, "", transform=ax.transAxes)
 
     def draw(frame):
@@ -590,6 +663,14 @@ def animate_3d(d, out, s, fps=12.5):
         p = arm_points(d, k)
         line.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
         trail.set_data_3d(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1], d["tip"][:k + 1, 2])
+        latest, accepted = plans_at(d, d["t"][k])
+        path = accepted["path"] if accepted else np.zeros((0, 3))
+        predicted.set_data_3d(path[:, 0], path[:, 1], path[:, 2])
+        while spheres:
+            spheres.pop().remove()
+        for c, r in zip(latest["centers"] if latest else [], latest["radii"] if latest else [], strict=True):
+            for ring in sphere_outline(c, r, n=24):
+                spheres.append(ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color="tab:red", lw=0.8)[0])
         label.set_text(frame_label(d, k, T, fps))
 
     return write_gif(fig, draw, animation_frames(d, fps), os.path.join(out, "arm.gif"), fps, **PUMA_GIF)
@@ -609,6 +690,8 @@ def animate(d, out, s, fps=25):
     ax.set_title(f"{robot_title(s)} in its vertical plane (true joint angles)", fontsize=10)
     line, = ax.plot([], [], "-o", lw=3, color="C1")
     trail, = ax.plot([], [], color="C0", lw=1)
+    predicted, = ax.plot([], [], ":", color="tab:green", lw=1.5)  # the latest plan's tool path (plan_t)
+    spheres = []
     label = ax.text(0.02, 0.95, "", transform=ax.transAxes)
     fig.tight_layout()
 
@@ -617,6 +700,13 @@ def animate(d, out, s, fps=25):
         p = arm_points(d, k)
         line.set_data(p[:, 0], p[:, 1])
         trail.set_data(d["tip"][:k + 1, 0], d["tip"][:k + 1, 1])
+        latest, accepted = plans_at(d, d["t"][k])
+        path = accepted["path"] if accepted else np.zeros((0, 3))
+        predicted.set_data(path[:, 0], path[:, 1])
+        while spheres:
+            spheres.pop().remove()
+        for c, r in zip(latest["centers"] if latest else [], latest["radii"] if latest else [], strict=True):
+            spheres.append(ax.add_patch(plt.Circle((c[0], c[1]), r, color="tab:red", alpha=0.35)))
         label.set_text(frame_label(d, k, T, fps))
 
     return write_gif(fig, draw, animation_frames(d, fps), os.path.join(out, "arm.gif"), fps)
