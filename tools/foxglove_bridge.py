@@ -23,11 +23,17 @@ Topics, all JSON with JSON Schemas:
                    line strip through its frames (spheres); entity
                    "arm_measured", the arm at the measured q
                    (frame_origins_measured), a thin blue line, while q differs
-                   from q_true (deleted while they are equal)
+                   from q_true (deleted while they are equal); with the
+                   planner (plan_t on --plan-channel), after each solve,
+                   entity "obstacles", the spheres of that solve (red,
+                   translucent, centres at its t0, diameter 2 r), and entity
+                   "plan_path", the tool path the last accepted plan
+                   predicts (green line strip through plan_t.tool_path)
+  /plan            every plan_t (the predicted horizon, solve time, status)
 
   foxglove_bridge.py [--lcm-url URL] [--host 127.0.0.1] [--port 8765]
                      [--every N] [--scene-hz 30] [--duration S]
-                     [--backlog 30000]
+                     [--backlog 30000] [--plan-channel RRR_PLAN]
 
 Without --lcm-url it uses LCM_DEFAULT_URL (and refuses to start without one,
 so it never joins the default multicast group on its own). With --duration it
@@ -109,6 +115,37 @@ def scene_update(state):
     return {"deletions": deletions, "entities": entities}
 
 
+def plan_scene(plan):
+    """The planner's part of /arm after a plan_t: entity "obstacles", the
+    solve's spheres (centres at plan.t0, diameter 2 r, m, in {0}), and, when
+    the plan was accepted, entity "plan_path", its predicted tool path. A
+    refused plan leaves "plan_path" as it was (the loop keeps following the
+    last accepted plan). The points are the planner's: no kinematics here."""
+    stamp = {"sec": int(plan.utime // 1_000_000), "nsec": int(plan.utime % 1_000_000) * 1000}
+    orientation = {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+    ident = {"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": orientation}
+
+    def base(ident_name, what):
+        return {"timestamp": stamp, "frame_id": "base", "id": ident_name, "lifetime": {"sec": 0, "nsec": 0},
+                "frame_locked": False, "lines": [], "spheres": [],
+                "metadata": [{"key": "solve_index", "value": str(plan.solve_index)},
+                             {"key": "t0_s", "value": repr(plan.t0)}, {"key": "what", "value": what}]}
+
+    obstacles = base("obstacles", "the planner's spheres at t0 (plan_t.obstacle_center, obstacle_radius)")
+    obstacles["spheres"] = [{"pose": {"position": {"x": c[0], "y": c[1], "z": c[2]}, "orientation": orientation},
+                             "size": {"x": 2 * r, "y": 2 * r, "z": 2 * r},
+                             "color": {"r": 0.9, "g": 0.15, "b": 0.1, "a": 0.4}}
+                            for c, r in zip(plan.obstacle_center, plan.obstacle_radius, strict=True)]
+    entities = [obstacles]
+    if plan.accepted and plan.num_nodes:
+        path = base("plan_path", "the tool path the plan predicts (plan_t.tool_path)")
+        path["lines"] = [{"type": 0, "pose": ident, "thickness": 0.01, "scale_invariant": False,
+                          "points": [{"x": p[0], "y": p[1], "z": p[2]} for p in plan.tool_path],
+                          "color": {"r": 0.1, "g": 0.75, "b": 0.2, "a": 1.0}, "colors": [], "indices": []}]
+        entities.append(path)
+    return {"deletions": [], "entities": entities}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--lcm-url", default=None)
@@ -122,6 +159,7 @@ def main():
     ap.add_argument("--timing-channel", default="RRR_TIMING")
     ap.add_argument("--status-channel", default="RRR_STATUS")
     ap.add_argument("--parameter-channel", default="RRR_PARAMETERS")
+    ap.add_argument("--plan-channel", default="RRR_PLAN", help="the config's lcm.plan_channel (plan_t)")
     ap.add_argument("--types-path", default=None)
     ap.add_argument("--backlog", type=int, default=30000,
                     help="messages the server keeps per client before it drops the oldest (foxglove-sdk)")
@@ -148,9 +186,10 @@ def main():
         "arm": foxglove.Channel("/arm", message_encoding="json", schema=SCENE_SCHEMA),
         "parameters": foxglove.Channel("/parameters", message_encoding="json",
                                        schema=json_schema(rrr_msgs.parameter_estimate_t, comments)),
+        "plan": foxglove.Channel("/plan", message_encoding="json", schema=json_schema(rrr_msgs.plan_t, comments)),
     }
     served = dict.fromkeys(chans, 0)
-    received = {"states": 0, "timing": 0, "status": 0, "parameters": 0, "undecodable": 0}
+    received = {"states": 0, "timing": 0, "status": 0, "parameters": 0, "plan": 0, "undecodable": 0}
     last_scene = [0.0]
     final = [None]  # the sender's final status (mode STOPPED or later): its telemetry_published
 
@@ -198,13 +237,18 @@ def main():
                 served[key] += 1
                 if key == "status" and m.mode >= rrr_msgs.status_t.STOPPED and final[0] is None:
                     final[0] = m
+                if key == "plan":  # the obstacles and the predicted path in the 3-D scene
+                    chans["arm"].log(plan_scene(m))
+                    served["arm"] += 1
 
     passthrough = {a.timing_channel: ("timing", rrr_msgs.loop_timing_t),
                    a.status_channel: ("status", rrr_msgs.status_t),
-                   a.parameter_channel: ("parameters", rrr_msgs.parameter_estimate_t)}
+                   a.parameter_channel: ("parameters", rrr_msgs.parameter_estimate_t),
+                   a.plan_channel: ("plan", rrr_msgs.plan_t)}
 
     lc = lcm.LCM(url)
-    for ch in (a.state_channel, a.batch_channel, a.timing_channel, a.status_channel, a.parameter_channel):
+    for ch in (a.state_channel, a.batch_channel, a.timing_channel, a.status_channel, a.parameter_channel,
+               a.plan_channel):
         lc.subscribe(ch, on_lcm).set_queue_capacity(100000)
     print(f"foxglove_bridge: serving ws://{a.host}:{server.port} from {url}", flush=True)
     start = time.monotonic()
