@@ -522,3 +522,108 @@ def test_the_adaptive_laws_estimates_reach_the_csv_the_mcap_and_a_convergence_pl
         table = list(csv.DictReader(f))
     assert len(rows) == 11 and rows[-1]["m_6_true_kg"] == "" and rows[-1]["m_6_hat_kg"] != ""
     assert {r["truth_note"] for r in table} == {"plant friction is not in the plant's model parameters"}
+
+
+# --- the planner's telemetry (plan_t) in plot_run and the Foxglove bridge, on
+# rrr_control's own log of the shipped RRR planner demo (offline: the same
+# run each time).
+
+@pytest.fixture(scope="module")
+def planner_run(tmp_path_factory):
+    return logged_run(tmp_path_factory.mktemp("planner_run"), "rrr_planner.json", 3.0, "--offline")
+
+
+def plans_of(log):
+    import lcm
+    dec = common.decoders(rrr_msgs)
+    return [k[1](e.data) for e in lcm.EventLog(log, "r") if (k := dec.get(e.data[:8])) and k[0] == "plan"]
+
+
+def test_each_plan_starts_at_the_logged_tip_of_the_state_it_was_solved_from(planner_run):
+    """Every solve is on the log as plan_t, and its predicted tool path starts
+    where the state stream says the tip was at the tick it answers (ideal
+    sensors: the solve starts at the measured state)."""
+    log, summary = planner_run
+    plans, states = plans_of(log), {s.tick: s for s in states_of(log)}
+    j = common.read_json(summary)
+    assert len(plans) == j["planner"]["solves"] == 60  # 3 s at 20 Hz
+    assert [p.solve_index for p in plans] == list(range(60))
+    for p in plans:
+        assert p.accepted and p.num_nodes == 21 and p.num_joints == 3
+        tip = states[p.answers_tick].tip_position
+        assert max(abs(a - b) for a, b in zip(p.tool_path[0], tip, strict=True)) < 1e-9, p.answers_tick
+        assert p.t0 == pytest.approx(p.answers_tick * 1e-3, abs=1e-12)
+        # The shipped file's sphere (rrr_planner.json), which does not move.
+        assert [list(c) for c in p.obstacle_center] == [[0.45, 0.45, 0.0]] and list(p.obstacle_radius) == [0.08]
+        assert list(p.goal) == [1.2, 1.9, 0.5]
+
+
+def test_the_tip_path_draws_the_planners_sphere_and_predicted_paths(planner_run, figures, tmp_path):
+    plot_run, kept = figures
+    log, summary = planner_run
+    d = plot_run.read_log(log, rrr_msgs)
+    assert len(d["plans"]) == 60
+    plot_run.plot_tip(d, str(tmp_path), "png", plot_run.settings(summary, d["joints"]))
+    ax = kept["tip_path"].axes[0]
+    spheres = [p for p in ax.patches if p.get_label() == "obstacle (plan_t)"]
+    assert len(spheres) == 1  # one sphere that never moves: drawn once
+    assert tuple(spheres[0].center) == (0.45, 0.45) and spheres[0].radius == 0.08
+    predicted = [ln for ln in ax.get_lines() if ln.get_linestyle() == ":"]
+    assert len(predicted) == 6  # one per snapshot instant
+    plans = plans_of(log)
+    for ln, k in zip(predicted, plot_run.snapshot_ticks(d), strict=True):
+        # The plan followed at that instant: the latest solved at or before it.
+        p = [p for p in plans if p.t0 <= d["t"][k]][-1]
+        assert list(ln.get_xdata()) == [x for x, _, _ in p.tool_path]
+
+
+def test_the_gif_draws_the_sphere_and_the_latest_predicted_path_in_each_frame(planner_run, figures, tmp_path):
+    from PIL import Image
+    plot_run, kept = figures
+    log, summary = planner_run
+    d = plot_run.read_log(log, rrr_msgs)
+    path = plot_run.animate(d, str(tmp_path), plot_run.settings(summary, 3))
+    ax = kept["gif"].axes[0]
+    from matplotlib.patches import Circle
+    # The last frame drawn: the sphere and the last plan's path.
+    assert [(tuple(c.center), c.radius) for c in ax.patches if isinstance(c, Circle)] == [((0.45, 0.45), 0.08)]
+    last = plans_of(log)[-1]
+    green = [ln for ln in ax.get_lines() if ln.get_linestyle() == ":"]
+    assert len(green) == 1 and list(green[0].get_xdata()) == [x for x, _, _ in last.tool_path]
+    with Image.open(path) as im:
+        assert im.n_frames == 75  # 3 s at 25 frames/s
+
+
+def test_the_foxglove_scene_draws_the_plans_spheres_and_predicted_path(planner_run):
+    import foxglove_bridge
+    log, _ = planner_run
+    p = plans_of(log)[10]
+    ents = {e["id"]: e for e in foxglove_bridge.plan_scene(p)["entities"]}
+    s = ents["obstacles"]["spheres"]
+    assert [[x["pose"]["position"][c] for c in "xyz"] for x in s] == [[0.45, 0.45, 0.0]]
+    assert s[0]["size"] == {"x": 0.16, "y": 0.16, "z": 0.16}  # the diameter, 2 r
+    pts = [[q["x"], q["y"], q["z"]] for q in ents["plan_path"]["lines"][0]["points"]]
+    assert pts == [list(q) for q in p.tool_path]
+    # A refused plan has no path: the scene keeps the last one (no plan_path entity, no deletion).
+    p.accepted, p.num_nodes, p.q, p.qd, p.tool_path = False, 0, [], [], []
+    scene = foxglove_bridge.plan_scene(p)
+    assert [e["id"] for e in scene["entities"]] == ["obstacles"] and scene["deletions"] == []
+
+
+def test_each_solve_is_a_row_of_the_plan_csv_and_a_message_of_the_mcap(planner_run, tmp_path):
+    import csv
+
+    import lcmlog_to_csv
+    import lcmlog_to_mcap
+    log, _ = planner_run
+    plans = plans_of(log)
+    counts, unknown, malformed, _ = lcmlog_to_csv.convert(log, str(tmp_path / "csv"), rrr_msgs)
+    assert counts["RRR_PLAN"] == 60 and "RRR_PLAN" not in unknown and not malformed
+    with open(tmp_path / "csv" / "RRR_PLAN.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["solve_index"]) for r in rows] == list(range(60))
+    for r, p in zip(rows, plans, strict=True):
+        assert [float(x) for x in r["final_q_rad"].split()] == list(p.q[-1])
+        assert r["obstacles_m"] == "0.45 0.45 0.0 0.08" and r["status"] == p.status
+    topics, skipped = lcmlog_to_mcap.convert(log, str(tmp_path / "run.mcap"), rrr_msgs)
+    assert topics["RRR_PLAN"] == 60 and not skipped
