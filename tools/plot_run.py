@@ -180,8 +180,8 @@ def draw_planner(ax, d, ticks, colors, dims):
     for k, color in zip(ticks, colors, strict=True):
         latest, accepted = plans_at(d, d["t"][k])
         if accepted is not None and len(accepted["path"]):
-            ax.plot(*(accepted["path"][:, i] for i in range(dims)), ":", color=color, lw=1.2, label=path_label,
-                    zorder=2)
+            ax.plot(*(accepted["path"][:, i] for i in range(dims)), ":", color=color, lw=2.0, label=path_label,
+                    zorder=3.5)  # over the tips: it starts on the actual one
             path_label = None
         for c, r in zip(latest["centers"] if latest else [], latest["radii"] if latest else [], strict=True):
             key = (*np.round(c, 4), round(float(r), 4))
