@@ -353,6 +353,12 @@ std::string summary_text(const nlohmann::json& j) {
       os << "    refused " << count.get<long>() << "x: " << status << "\n";
     }
     if (!p["held"].get<std::string>().empty()) os << "  planner held       " << p["held"].get<std::string>() << "\n";
+    if (p.value("goals_applied", 0L) > 0 || p.value("obstacle_sets_taken", 0L) > 0) {
+      os << "  planner over LCM   " << p["goals_applied"].get<long>() << " new goals applied, "
+         << p["obstacle_sets_taken"].get<long>() << " sphere sets taken, " << p["guide"]["plans"].get<long>()
+         << " guide searches, " << p["cold_starts"].get<long>() << " cold restarts, " << p["old_goal_plans"].get<long>()
+         << " plans for a replaced goal not followed\n";
+    }
     if (p["guide"]["used"].get<bool>()) {
       os << "  planner guide      " << (p["guide"]["found"].get<bool>() ? "found" : "NOT found") << ": "
          << p["guide"]["status"].get<std::string>() << "\n";
