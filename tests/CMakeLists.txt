@@ -197,6 +197,14 @@ add_test(NAME send_command_netns
           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(send_command_netns PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 60 RUN_SERIAL TRUE)
 
+# The planner's LCM inputs and plan_t across processes (namespace):
+# tools/send_command.py's goal and obstacles against the RRR planner demo in
+# real time, a plan_t subscriber. About 15 s.
+add_test(NAME planner_send_netns
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh ${CMAKE_CURRENT_SOURCE_DIR}/planner_send_run.sh
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(planner_send_netns PROPERTIES LABELS "lcm;netns;planner" SKIP_RETURN_CODE 77 TIMEOUT 90 RUN_SERIAL TRUE)
+
 # Two hosts on one segment (two namespaces joined by a veth pair): TTL 1
 # carries every tick to the other host, TTL 0 carries none, a command from the
 # other host is answered. About 15 s.
