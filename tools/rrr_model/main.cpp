@@ -113,6 +113,7 @@ struct Flags {
   std::uint64_t guide_seed = 1;
   double mass_error = 0.0;
   std::string law = "computed_torque";
+  double observer_gain = 200.0;  // 1/s
 };
 
 std::string known_robots() {
@@ -499,6 +500,7 @@ json command_plan(const Flags& f) {
   m.guide_settings.seed = f.guide_seed;
   m.mass_error = f.mass_error;
   m.law = f.law;
+  m.observer_gain = f.observer_gain;
   m.guide_settings.fallback_clearance = std::min(m.guide_settings.fallback_clearance, f.guide_clearance);
   if (auto e = rrr::planner::validate(m.guide_settings)) {
     // The settings' names as this command's flags ("guide.lookahead" -> "--guide-lookahead").
@@ -664,8 +666,13 @@ int main(int argc, char** argv) {
                    "the plant's link masses and inertias are (1 + E) x the nominal, which the planner and the law keep")
       ->capture_default_str()
       ->check(kFinite);
-  plan->add_option("--law", f.law, "computed_torque | adaptive (Slotine-Li, the RRR's tested gains)")
+  plan->add_option("--law", f.law,
+                   "computed_torque | observer (computed torque, the momentum observer's estimate fed forward) | "
+                   "adaptive (Slotine-Li, the RRR's tested gains)")
       ->capture_default_str();
+  plan->add_option("--observer-gain", f.observer_gain, "--law observer: K_O on every joint, 1/s")
+      ->capture_default_str()
+      ->check(kFinite);
   plan->add_option("--goal-tol", f.goal_tol, "reached: max |q - goal| below this at the end, rad")
       ->capture_default_str()
       ->check(kFinite);

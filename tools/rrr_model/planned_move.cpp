@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "controller/adaptive.hpp"
+#include "controller/momentum_observer.hpp"
 #include "controller/computed_torque.hpp"
 #include "controller/limits.hpp"
 #include "core/plant.hpp"
@@ -77,8 +78,11 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   }
 
   if (!(std::isfinite(m.mass_error) && m.mass_error > -1.0)) throw std::invalid_argument("--mass-error must be > -1");
-  if (m.law != "computed_torque" && m.law != "adaptive")
-    throw std::invalid_argument("--law: unknown '" + m.law + "' (computed_torque, adaptive)");
+  if (m.law != "computed_torque" && m.law != "adaptive" && m.law != "observer")
+    throw std::invalid_argument("--law: unknown '" + m.law + "' (computed_torque, observer, adaptive)");
+  if (!(m.observer_gain > 0 && m.observer_gain * m.loop_dt <= 1.0))
+    throw std::invalid_argument("--observer-gain must be in (0, " + std::to_string(1.0 / m.loop_dt) +
+                                "] 1/s (K_O dt <= 1, or the discrete estimate oscillates)");
   if (m.law == "adaptive" && !d.rrr_closed_form)
     throw std::invalid_argument("--law adaptive: tested gains exist for the RRR only");
   planner::PlannerSettings settings = m.settings;
@@ -91,8 +95,10 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   integrator.max_steps_per_tick = 10000000;  // offline
   auto plant = make_plant(*plant_arm, integrator, 0.0, PlantState(m.q0, m.qd0));
   std::unique_ptr<Controller> law;
-  if (m.law == "computed_torque") {
+  std::unique_ptr<MomentumObserver> observer;  // "observer": r, fed forward
+  if (m.law == "computed_torque" || m.law == "observer") {
     law = std::make_unique<ComputedTorqueController>(*arm, JointGains::uniform(n, m.kp, m.kd));
+    if (m.law == "observer") observer = std::make_unique<MomentumObserver>(*arm, JointVector::Constant(n, m.observer_gain), m.loop_dt);
   } else {  // "adaptive", the RRR (checked above)
     AdaptiveGains g;
     g.lambda = JointVector::Constant(n, 20.0);
@@ -115,6 +121,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   long saturated_ticks = 0;  // ticks where the law asked for more than a torque limit
   double min_clearance = std::numeric_limits<double>::infinity(), worst_dynamics = 0.0;
   planner::Plan plan;
+  JointVector tau_before = JointVector::Zero(n);  // applied over the tick just ended (the observer's input)
   for (long k = 0; k <= ticks; ++k) {
     const double t = k * m.loop_dt;
     const PlantState x = plant->state();
@@ -150,9 +157,17 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
       desired.qd = p.qd;
       desired.qdd = p.qdd;
     }
-    const TorqueSaturation sat = saturate(law->compute(desired, x), limits);
+    JointVector tau_law = law->compute(desired, x);
+    if (observer) {
+      // r(t_k) from the state now and the torque over the tick just ended, as the loop does.
+      if (k == 0) observer->reset(x);
+      else observer->update(x, tau_before);
+      tau_law -= observer->residual();  // cancel the estimated tau_ext
+    }
+    const TorqueSaturation sat = saturate(tau_law, limits);
     if (sat.saturated_joints > 0) ++saturated_ticks;
     const JointVector& tau = sat.applied;
+    tau_before = tau;
     t_out.push_back(t);
     q_out.push_back(row(x.q));
     qd_out.push_back(row(x.qd));
@@ -187,6 +202,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
           {"saturated_ticks", saturated_ticks},
           {"guide", guide_json(m.guide, guided.guide())},
           {"law", m.law},
+          {"observer_gain", m.law == "observer" ? nlohmann::json(m.observer_gain) : nlohmann::json(nullptr)},
           {"mass_error", m.mass_error}};
 }
 

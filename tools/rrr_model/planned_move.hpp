@@ -35,11 +35,15 @@ struct PlannedMove {
   /// Model error: the plant's link masses and inertias are (1 + mass_error)
   /// times the nominal; the planner and the law keep the nominal. > -1.
   double mass_error = 0.0;
-  /// The loop's law: "computed_torque" (Kp, Kd above) or "adaptive"
+  /// The loop's law: "computed_torque" (Kp, Kd above), "observer"
+  /// (computed torque with the momentum observer's estimate of the torque
+  /// the model does not explain fed forward, tau = tau_CT - r, De Luca and
+  /// Mattone 2003, controller/momentum_observer.hpp; any arm) or "adaptive"
   /// (Slotine-Li, controller/adaptive.hpp, with the RRR's tested gains:
   /// lambda 20 1/s, K_D 2.6, 0.6, 0.1 N m s/rad, Gamma_k = 100 theta_k(0)^2;
   /// the RRR only: no gains are tested for another arm).
   std::string law = "computed_torque";
+  double observer_gain = 200.0;  ///< "observer": K_O, 1/s on every joint, in (0, 1 / loop_dt]
 };
 
 /// Runs the move; the JSON of `rrr_model plan` (tools/README.md). Throws
