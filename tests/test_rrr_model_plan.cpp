@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/arm_model.hpp"
+#include "core/robot_description.hpp"
 #include "rrr_drawing.hpp"
 #include "run_command.hpp"
 #include "usage_error.hpp"
@@ -132,12 +134,55 @@ TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, car
   CHECK(a["mass_error"] == 0.2);
 }
 
+TEST_CASE("with 20 % mass error the momentum observer's estimate fed forward holds the PUMA's and the RRR's goals to "
+          "1e-4 rad, the PUMA's torque at rest its true gravity; computed torque alone stops short",
+          "[planner]") {
+  // The PUMA demo's move past its sphere (controller/rrr_control/config/puma560_planner.json).
+  const std::string puma =
+      "plan --robot puma560 --q0 0,0,0,0,0,0 --goal-q 1.2,1.0,-0.8,0,1,0 --obstacle 0.25,0.35,0.23,0.1 --duration 4 "
+      "--mass-error 0.2 ";
+  const Run ct = run_model(puma + "--law computed_torque");
+  const Run ob = run_model(puma + "--law observer");
+  REQUIRE(ct.exit_code == 0);
+  REQUIRE(ob.exit_code == 0);
+  const json c = json::parse(ct.out), o = json::parse(ob.out);
+  // Measured: 2.4e-3 rad (computed torque alone) and 4.4e-7 rad (with the
+  // observer, K_O = 200 1/s); the issue's target is 1e-4 rad.
+  CHECK(c["final_error"].get<double>() > 1e-3);
+  CHECK(c["reached"] == false);
+  CHECK(o["final_error"].get<double>() < 1e-4);
+  CHECK(o["reached"] == true);
+  CHECK(o["min_clearance"].get<double>() > 0.0);
+  CHECK(o["law"] == "observer");
+  CHECK(o["observer_gain"] == 200.0);
+  // At rest the applied torque is the plant's gravity, and gravity is linear
+  // in the masses and first moments, all 1.2 x the nominal: 1.2 x core's
+  // nominal gravity at the final q (core's RNEA is checked against the
+  // Lagrangian and finite differences in test_chain_model).
+  const auto& q = o["q"].back();
+  const auto& tau = o["tau"].back();
+  rrr::JointVector qv(6);
+  for (int j = 0; j < 6; ++j) qv[j] = q[j].get<double>();
+  const rrr::JointVector g = rrr::make_arm_model(rrr::puma560_description())->gravity_terms(qv);
+  CHECK(o["final_speed"].get<double>() < 1e-6);
+  for (int j = 0; j < 6; ++j) {
+    INFO("joint " << j + 1 << ": tau " << tau[j].get<double>() << ", 1.2 g " << 1.2 * g[j]);
+    CHECK(std::abs(tau[j].get<double>() - 1.2 * g[j]) < 1e-6 * std::max(1.0, std::abs(g[j])));
+  }
+  // The RRR's move as above: the observer does it too.
+  const Run rrr = run_model(
+      "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --obstacle 0.45,0.45,0,0.08 --duration 3 --mass-error 0.2 --law observer");
+  REQUIRE(rrr.exit_code == 0);
+  CHECK(json::parse(rrr.out)["final_error"].get<double>() < 1e-4);  // measured 4.9e-9 rad
+}
+
 TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", "[planner]") {
   const std::string base = "plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 ";
   check_usage_error(base + "--obstacle 0.45,0.45,0.08", "--obstacle (x,y,z,r in m) expects 4");
   check_usage_error(base + "--obstacle 0.45,0.45,0,-0.1", "radius must be");
   check_usage_error(base + "--obstacle-mode wall", "--obstacle-mode: unknown 'wall'");
   check_usage_error(base + "--solve-mode fast", "--solve-mode: unknown 'fast'");
+  check_usage_error(base + "--law observer --observer-gain 2000", "--observer-gain must be in (0, 1000");
   check_usage_error(base + "--guide prm", "--guide: unknown 'prm'");
   check_usage_error(base + "--law pid", "--law: unknown 'pid'");
   check_usage_error(base + "--mass-error -1", "--mass-error must be > -1");
