@@ -6,7 +6,8 @@
       serverInfo and advertise, subscribe to every channel, keep every message for
       SECONDS, write them out
   check_foxglove_bridge.py check OUT.json TRACE.csv SUMMARY.json BRIDGE.out
-      every advertised topic delivered (/parameters: nothing, under computed torque); every state published delivered or
+      every advertised topic delivered (/parameters and /plan: nothing, without the adaptive law or the planner);
+      every state published delivered or
       counted lost, hop by hop; contents against the loop's own trace
       (measured q) and its own state (q_true, tip position)
 Exits non-zero with a message on the first failed check."""
@@ -92,15 +93,18 @@ def check(out_path, trace_path, summary_path, bridge_out):
     got = common.read_json(out_path)
     summary = common.read_json(summary_path)
     want = ["/arm", "/joint_state", "/status", "/timing", "/tracking_error"]
-    # /parameters carries the adaptive law's theta^: advertised always, silent under this run's computed torque.
-    if got["advertised"] != sorted([*want, "/parameters"]):
-        fail(f"advertised {got['advertised']}, expected {sorted([*want, '/parameters'])}")
+    # /parameters carries the adaptive law's theta^ and /plan the planner's solves: advertised always, silent in
+    # this run (computed torque, no planner).
+    silent = ["/parameters", "/plan"]
+    if got["advertised"] != sorted([*want, *silent]):
+        fail(f"advertised {got['advertised']}, expected {sorted([*want, *silent])}")
     msgs = got["messages"]
     for topic in want:
         if not msgs.get(topic):
             fail(f"{topic} delivered nothing")
-    if msgs.get("/parameters"):
-        fail(f"/parameters delivered {len(msgs['/parameters'])} messages under computed torque")
+    for topic in silent:
+        if msgs.get(topic):
+            fail(f"{topic} delivered {len(msgs[topic])} messages in a run without the adaptive law or the planner")
     with open(trace_path) as f:
         trace = {int(r["tick"]): r for r in csv.DictReader(f)}
     joints = sum(1 for k in next(iter(trace.values())) if re.fullmatch(r"q\d+_rad", k))  # q1_rad ... (not q1_true_rad)
