@@ -196,9 +196,27 @@ void ControlLoop::take_plan(const planner::PlanMessage& m, std::int64_t k, doubl
   LoopResult::Planning& p = result_.planning;
   ++p.answers;
   if (k - m.answers_tick >= planner_every_) ++p.late_answers;  // after the next state was due
-  if (!m.accepted) return;  // refused: keep following the last plan (the planner counts why)
+  if (!m.accepted) {
+    // Refused: keep following the last plan (the planner counts why), unless
+    // it would hit spheres that came since: then stop where the arm is asked to be.
+    if (m.hold_now && follow_plans_ && m.goal_generation == goal_generation_) {
+      follower_.hold(desired_at(t).q);
+      ++p.collision_holds;
+    }
+    return;
+  }
   if (m.goal_generation != goal_generation_) {
     ++p.old_goal_plans;  // solved for a goal since replaced
+    return;
+  }
+  if (takeover_pending_ && m.plan.end_time() > t) {
+    // The arm back from the trajectory: blend from its q_d, qd_d (continuous).
+    const DesiredState d = trajectory_.evaluate(t);
+    follower_.hand_over_from(planner::PlanPoint{d.q, d.qd, d.qdd}, m.plan, t);
+    follow_plans_ = true;
+    takeover_pending_ = false;
+    ++p.plans_followed;
+    if (p.first_plan_t < 0) p.first_plan_t = t;
     return;
   }
   if (m.plan.end_time() <= t) {
@@ -227,8 +245,10 @@ bool ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantSta
     copy_joints(s.qd, x.qd);
     s.goal_generation = goal_generation_;
     copy_joints(s.goal, p.goal_q);
+    s.resumed = resumed_;
     if (channels_.planner_states->try_push(s)) {
       ++p.states_handed;
+      resumed_ = false;
       wait_for = config_.offline;  // offline: the answer is part of this tick (deterministic)
     } else {
       ++p.states_dropped;
@@ -285,12 +305,10 @@ const char* ControlLoop::apply_command(const LoopCommand& cmd, double t, const P
       p.goal_q = cmd.waypoints[0].q;
       ++p.goals_applied;
       ++goal_generation_;
-      if (config_.planner.follow && !follow_plans_) {
-        // Back from a trajectory or hold: hold where that left q_d until the
-        // first plan for this goal is handed over (qd_d steps to 0 here).
-        follower_.hold(trajectory_.evaluate(t).q);
-        follow_plans_ = true;
-      }
+      // Back from a trajectory or hold: the trajectory keeps the arm until the
+      // first plan for this goal, which is entered from its q_d, qd_d (take_plan).
+      if (config_.planner.follow && !follow_plans_) takeover_pending_ = true;
+      if (!planner_on_) resumed_ = true;
       planner_on_ = true;
       return nullptr;
     }
@@ -376,8 +394,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
           emit(LoopEvent::kCommandFailed, mode, k, cmd.seq, why, goal);  // answered "not applied", with why
         } else {
           ++r.commands_applied;
-          if (!goal && cmd.kind != LoopCommand::kStop && follow_plans_) {
-            planner_on_ = follow_plans_ = false;  // a trajectory or hold command takes the arm (a planner goal gives it back)
+          if (!goal && cmd.kind != LoopCommand::kStop && (follow_plans_ || takeover_pending_)) {
+            // A trajectory or hold command takes the arm (a planner goal gives it back).
+            planner_on_ = follow_plans_ = takeover_pending_ = false;
             r.planning.released_tick = k;
           }
           if (cmd.kind == LoopCommand::kStop) {
@@ -404,7 +423,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       r.reason = StopReason::kFault;
       break;
     }
-    if (!follow_plans_ && mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
+    if (!follow_plans_ && !takeover_pending_ && mode == LoopMode::kRunning && t >= trajectory_.end_time()) {
       mode = LoopMode::kHolding;
       emit(LoopEvent::kModeChanged, mode, k, -1);
     }

@@ -105,6 +105,8 @@ class ControlLoop {
   bool follow_plans_ = false;   // and followed (planner.follow; false: shadow mode)
   long planner_every_ = 0;  // ticks between two states handed to the planner
   std::int64_t goal_generation_ = 0;  // 0: planner.goal_q; +1 per planner goal applied
+  bool resumed_ = false;           // the planner was idle: tell it with the next state
+  bool takeover_pending_ = false;  // a planner goal came while a command had the arm: the trajectory keeps it until the first plan
   planner::PlanFollower follower_;
   planner::PlanMessage plan_scratch_;
   PlantState truth_, measured_;  // this tick's true and measured state (members: assigned, not built, per tick)

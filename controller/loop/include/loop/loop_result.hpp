@@ -42,6 +42,7 @@ struct LoopResult {
     std::int64_t released_tick = -1;  ///< a trajectory or hold command took the arm from the planner here (-1: never; the last time)
     std::int64_t goals_applied = 0;   ///< planner goals (planner_goal_t) applied
     std::int64_t old_goal_plans = 0;  ///< accepted plans for a goal already replaced: not followed
+    std::int64_t collision_holds = 0; ///< refusals that stopped the arm: the followed plan hit spheres that came since
     bool following_at_end = false;    ///< the planner's plans moved the arm at the last tick
     JointVector goal_q;               ///< the last goal the planner was given, rad (planner.goal_q, then each applied)
   } planning;

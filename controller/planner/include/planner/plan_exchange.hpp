@@ -23,12 +23,18 @@ struct MeasuredState {
   /// planner.goal_q, and each planner goal the loop applies adds 1.
   std::int64_t goal_generation = 0;
   double goal[kMaxJoints] = {};
+  /// The first state after the planner was idle (a command had the arm): the
+  /// last plan is no warm start from here.
+  bool resumed = false;
 };
 
 struct PlanMessage {
   std::int64_t answers_tick = -1;  ///< the MeasuredState::tick the solve started from
   std::int64_t goal_generation = 0;  ///< that state's goal_generation (an older one is not followed)
   bool accepted = false;           ///< false: refused (the loop keeps its plan); `plan` unset
+  /// Refused, and the plan last accepted collides with the spheres now known
+  /// (a new set came since): the loop holds where it is instead of following it.
+  bool hold_now = false;
   Plan plan;                       ///< plan.t0 = that state's t
 };
 

@@ -42,8 +42,8 @@ class PlanFollower {
   }
 
   /// Holds q (at rest) from now until the next hand-over, forgetting the
-  /// plan: how the loop takes the arm back from a trajectory for a new
-  /// planner goal. qd_d steps to 0 here, as when a command takes the arm.
+  /// plan: how the loop stops when the plan it follows would collide with
+  /// spheres that came since. qd_d steps to 0 here.
   void hold(const JointVector& q_hold) noexcept {
     plan_.dof = static_cast<int>(q_hold.size());
     plan_.horizon = 0;
@@ -53,8 +53,12 @@ class PlanFollower {
   }
 
   /// Switches to `next` at time t (s), blending from what was followed at t.
-  void hand_over(const Plan& next, double t) noexcept {
-    const PlanPoint before = sample(t);
+  void hand_over(const Plan& next, double t) noexcept { hand_over_from(sample(t), next, t); }
+
+  /// Switches to `next` at time t (s), blending from `before` (q, qd at t):
+  /// how the loop takes the arm back from a trajectory for a new planner
+  /// goal, continuous in q_d and qd_d.
+  void hand_over_from(const PlanPoint& before, const Plan& next, double t) noexcept {
     plan_ = next;
     const PlanPoint after = plan_.sample(t);
     dq_ = before.q - after.q;
