@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "planner/capsule_clearance.hpp"
 #include "planner/guided_planner.hpp"
 #include "planner/solve_times.hpp"
 #include "rrr_msgs/plan_t.hpp"
@@ -21,7 +22,8 @@ PlannerWorker::PlannerWorker(const LoopConfig& config, SpscRing<planner::Measure
       lcm_(lcm),
       goal_(config.planner.goal_q),
       obstacles_(config.planner.obstacles),
-      answer_(std::make_unique<planner::PlanMessage>()) {
+      answer_(std::make_unique<planner::PlanMessage>()),
+      last_plan_(std::make_unique<planner::Plan>()) {
   // The controller's model of the arm, with the run's limits (config "limits"),
   // which are the ones the loop saturates and faults on; the plan's torque
   // within planner.torque_share of them (the feedback's headroom).
@@ -51,25 +53,42 @@ void PlannerWorker::stop() {
   if (planner_->guide_plans() > 0) report_.guide = planner_->guide();
 }
 
-std::optional<std::string> PlannerWorker::offer_obstacles(const std::vector<planner::SphereObstacle>& spheres) {
+std::optional<std::string> PlannerWorker::offer_obstacles(const std::vector<planner::SphereObstacle>& spheres,
+                                                          double t_given) {
   const int slots = config_.planner.settings.max_obstacles;
   if (static_cast<int>(spheres.size()) > slots) {
     return std::to_string(spheres.size()) + " obstacles, but the problem has " + std::to_string(slots) +
            " slots (planner.max_obstacles)";
   }
   if (auto e = planner::validate(spheres)) return e;
+  // Given where they are at t_given; GuidedPlanner moves centres given at t = 0.
+  std::vector<planner::SphereObstacle> at_zero = spheres;
+  for (planner::SphereObstacle& o : at_zero) o.center -= t_given * o.velocity;
   std::lock_guard<std::mutex> lock(offered_mutex_);
-  offered_ = spheres;  // a newer set replaces one not yet taken
+  offered_ = std::move(at_zero);  // a newer set replaces one not yet taken
   return std::nullopt;
 }
 
+bool PlannerWorker::last_plan_collides(double t) const {
+  const planner::Plan& p = *last_plan_;
+  if (p.empty()) return false;
+  const planner::NmpcPlanner& nmpc = planner_->nmpc();
+  // Its rest of the way, every 10 ms, against the spheres where they will be then.
+  for (double tt = t; tt <= p.end_time() + 1e-9; tt += 0.01) {
+    const JointVector q = p.sample(tt).q;
+    if (planner::min_clearance(model_->frame_origins(q), nmpc.segments(), nmpc.segment_radii(),
+                               nmpc.settings().tool_radius, obstacles_, tt) < 0.0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 void PlannerWorker::take_news(const planner::MeasuredState& s) {
-  const double ticks_per_solve = config_.rate_hz / config_.planner.rate_hz;
-  if (last_tick_ >= 0 && static_cast<double>(s.tick - last_tick_) > 2.0 * ticks_per_solve + 0.5) {
-    planner_->restart_cold();  // the planner was idle: the last plan is no warm start from here
+  if (s.resumed) {
+    planner_->restart_cold();  // the planner was idle (a command had the arm): the last plan is no warm start
     ++report_.cold_starts;
   }
-  last_tick_ = s.tick;
   if (s.goal_generation != goal_generation_) {
     goal_generation_ = s.goal_generation;
     goal_ = Eigen::Map<const Eigen::VectorXd>(s.goal, s.dof);
@@ -82,9 +101,8 @@ void PlannerWorker::take_news(const planner::MeasuredState& s) {
     news.swap(offered_);
   }
   if (news) {
-    // Given where they are now (at s.t); GuidedPlanner moves centres given at t = 0.
-    for (planner::SphereObstacle& o : *news) o.center -= s.t * o.velocity;
     obstacles_ = std::move(*news);
+    spheres_unconfirmed_ = true;  // until a plan around them is accepted
     ++report_.obstacle_sets_taken;
     planner_->replan_guide();
   }
@@ -118,6 +136,7 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
   m.answers_tick = s.tick;
   m.goal_generation = s.goal_generation;
   m.accepted = false;
+  m.hold_now = false;
   planner::SolveReport r;
   const auto started = std::chrono::steady_clock::now();
   try {
@@ -132,6 +151,8 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
   report_.solve_ms.push_back(solve_ms);
   if (r.accepted) {
     m.accepted = true;
+    *last_plan_ = m.plan;
+    spheres_unconfirmed_ = false;
     ++report_.accepted;
     refused_in_row_ = 0;
     report_.min_planned_clearance_m = std::min(report_.min_planned_clearance_m, r.min_clearance_m);
@@ -146,6 +167,10 @@ void PlannerWorker::solve_from(const planner::MeasuredState& s) {
       std::snprintf(t, sizeof t, "%.3f", s.t);
       report_.held = std::to_string(refused_in_row_) + " refused solves in a row by t = " + t +
                      " s (last: " + r.status + "): following the last plan, which ends at rest";
+    }
+    if (spheres_unconfirmed_ && last_plan_collides(s.t)) {
+      m.hold_now = true;  // the loop would follow a plan made before these spheres into one of them
+      ++report_.collision_holds;
     }
     if (refused_in_row_ % config_.planner.hold_after_refused == 0) {
       planner_->restart_cold();  // a real-time iteration does not recover by itself: the next solve starts cold
@@ -185,9 +210,9 @@ void PlannerWorker::publish_plan(const planner::MeasuredState& s, const planner:
   const int n = s.dof;
   msg.num_joints = n;
   msg.goal.assign(goal_.data(), goal_.data() + n);
-  const JointVector& target = planner_->last_target();
+  const JointVector& target = planner_->last_target();  // this solve's (the goal if it threw before choosing)
   if (target.size() == n) msg.sub_goal.assign(target.data(), target.data() + n);
-  else msg.sub_goal = msg.goal;  // the solve threw before it chose one
+  else msg.sub_goal = msg.goal;
   msg.num_nodes = plan ? plan->horizon + 1 : 0;
   msg.dt = plan ? plan->dt : config_.planner.settings.dt;
   for (int k = 0; k < msg.num_nodes; ++k) {
@@ -257,6 +282,7 @@ nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, co
           {"held", p.held},
           {"holds", p.holds},
           {"cold_starts", p.cold_starts},
+          {"collision_holds", l.collision_holds},
           {"solve_ms", {{"median", planner::nearest_rank_percentile(p.solve_ms, 0.5)}, {"p99", planner::nearest_rank_percentile(p.solve_ms, 0.99)},
                         {"max", planner::nearest_rank_percentile(p.solve_ms, 1.0)}}},
           {"min_planned_clearance_m", std::isfinite(p.min_planned_clearance_m) ? nlohmann::json(p.min_planned_clearance_m)

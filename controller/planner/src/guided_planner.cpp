@@ -18,6 +18,7 @@ GuidedPlanner::GuidedPlanner(const RobotDescription& arm, const PlannerSettings&
 
 SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVector& qd, const JointVector& goal,
                                  const std::vector<SphereObstacle>& spheres, Plan& out) {
+  target_ = goal;  // until the guide's sub-goal is known (a search that throws leaves it so)
   std::vector<SphereObstacle> now = spheres;  // where they are at t, moving on at their velocity
   for (SphereObstacle& o : now) o.center += t * o.velocity;
   if (use_guide_ && !guide_planned_) {

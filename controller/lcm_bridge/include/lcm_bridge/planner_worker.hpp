@@ -27,9 +27,14 @@
 ///
 /// Cold starts: a real-time iteration warm-starts from the last plan shifted,
 /// which only helps when the state is near it. The next solve converges
-/// fully from rest (NmpcPlanner::reset) when the state comes more than two
-/// planner periods after the last one solved (the planner was idle: a
-/// command had the arm), and after `hold_after_refused` refusals in a row.
+/// fully from rest (NmpcPlanner::reset) at the first state after the planner
+/// was idle (MeasuredState::resumed: a command had the arm), and after each
+/// `hold_after_refused` refusals in a row.
+///
+/// New spheres: until a plan around them is accepted, each refusal checks the
+/// last accepted plan against them (every 10 ms of its rest); if it would hit
+/// one, the answer says so (PlanMessage::hold_now) and the loop stops where
+/// it is instead of following it.
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -80,7 +85,8 @@ struct PlannerReport {
   long guide_plans = 0;      ///< guide searches: the first solve's, then one per new goal or sphere set
   long goals_taken = 0;      ///< new goals (planner_goal_t, applied by the loop) taken at a solve
   long obstacle_sets_taken = 0;  ///< sphere sets (obstacles_t) taken at a solve
-  long cold_starts = 0;          ///< solves restarted cold after a gap or refusals in a row (not the first)
+  long cold_starts = 0;          ///< solves restarted cold: after a command had the arm, or refusals in a row (not the first)
+  long collision_holds = 0;      ///< refusals answered "hold now": the last plan hits spheres that came since
   long plans_published = 0;      ///< plan_t messages published
   long plan_publish_failures = 0;
 };
@@ -102,16 +108,18 @@ class PlannerWorker {
   void stop();
   const PlannerReport& report() const noexcept { return report_; }  ///< after stop()
 
-  /// New spheres (centres m at the next solve, radius m, velocity m/s),
-  /// replacing the set; from any thread. Returns why they are refused (too
-  /// many for the problem's slots, a radius <= 0, a value not finite), or
-  /// nothing: taken at the next solve.
-  std::optional<std::string> offer_obstacles(const std::vector<planner::SphereObstacle>& spheres);
+  /// New spheres (centres m at time `t_given` s of the run, radius m,
+  /// velocity m/s), replacing the set; from any thread. Returns why they are
+  /// refused (too many for the problem's slots, a radius <= 0, a value not
+  /// finite), or nothing: taken at the next solve, each centre moved on from
+  /// t_given along its velocity.
+  std::optional<std::string> offer_obstacles(const std::vector<planner::SphereObstacle>& spheres, double t_given);
 
  private:
   void run();
   void solve_from(const planner::MeasuredState& s);
   void take_news(const planner::MeasuredState& s);
+  bool last_plan_collides(double t) const;
   void publish_plan(const planner::MeasuredState& s, const planner::SolveReport& r, const planner::Plan* plan,
                     double solve_ms);
 
@@ -123,13 +131,14 @@ class PlannerWorker {
   std::unique_ptr<ArmModel> model_;  // for plan_t's tool path
   JointVector goal_;                 // rad
   std::int64_t goal_generation_ = 0;
-  std::int64_t last_tick_ = -1;  // the last state's tick solved from
+  bool spheres_unconfirmed_ = false;  // a sphere set came and no plan around it is accepted yet
   std::vector<planner::SphereObstacle> obstacles_;  // centres at t = 0 (GuidedPlanner's convention)
   std::mutex offered_mutex_;
-  std::optional<std::vector<planner::SphereObstacle>> offered_;  // guarded by offered_mutex_
+  std::optional<std::vector<planner::SphereObstacle>> offered_;  // guarded by offered_mutex_; centres at t = 0
   long refused_in_row_ = 0;
   PlannerReport report_;
   std::unique_ptr<planner::PlanMessage> answer_;  // 17 kB: not on the thread's stack
+  std::unique_ptr<planner::Plan> last_plan_;      // the last accepted (what the loop most likely follows)
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
