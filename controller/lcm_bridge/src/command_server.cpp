@@ -103,22 +103,23 @@ void CommandServer::on_message(const lcm::ReceiveBuffer* rbuf, const std::string
   status_.publish_status(seq, true, "", tick_before, false, config_.lcm.command_channel);
 }
 
-void CommandServer::queue_and_answer(const LoopCommand& cmd, const std::string& channel) {
+bool CommandServer::queue_and_answer(const LoopCommand& cmd, const std::string& channel) {
   if (commands_closed_.load(std::memory_order_acquire)) {
     counters_.not_applied.fetch_add(1);
     status_.publish_status(cmd.seq, false, "not applied: the loop has stopped and takes no more commands", std::nullopt,
                            false, channel);
-    return;
+    return false;
   }
   const std::int64_t tick_before = loop_.ticks_done() - 1;
   if (!commands_.try_push(cmd)) {
     counters_.rejected.fetch_add(1);
     status_.publish_status(cmd.seq, false, "command queue full (the loop applies at most 8 commands per tick)",
                            std::nullopt, false, channel);
-    return;
+    return false;
   }
   counters_.accepted.fetch_add(1);
   status_.publish_status(cmd.seq, true, "", tick_before, false, channel);
+  return true;
 }
 
 void CommandServer::on_planner_goal(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -136,8 +137,7 @@ void CommandServer::on_planner_goal(const lcm::ReceiveBuffer* rbuf, const std::s
     status_.publish_status(seq, false, reason, std::nullopt, false, channel);
     return;
   }
-  last_goal_ = scratch_.waypoints[0].q;
-  queue_and_answer(scratch_, channel);
+  if (queue_and_answer(scratch_, channel)) last_goal_ = scratch_.waypoints[0].q;  // the next pose IK's seed
 }
 
 void CommandServer::on_obstacles(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -151,14 +151,22 @@ void CommandServer::on_obstacles(const lcm::ReceiveBuffer* rbuf, const std::stri
   std::vector<planner::SphereObstacle> spheres;
   const CommandVerdict v = decode_obstacles(rbuf->data, static_cast<int>(rbuf->data_size),
                                             config_.planner.settings.max_obstacles, spheres, seq, reason);
+  if (v == CommandVerdict::kAccepted && commands_closed_.load(std::memory_order_acquire)) {
+    counters_.not_applied.fetch_add(1);  // the planner thread has stopped with the loop
+    status_.publish_status(seq, false, "not applied: the loop has stopped and takes no more commands", std::nullopt,
+                           false, channel);
+    return;
+  }
   if (v == CommandVerdict::kAccepted) {
-    if (auto why = planner_->offer_obstacles(spheres)) {
+    // The centres are where the spheres are at the loop's next tick, the first that can see them.
+    const std::int64_t tick_before = loop_.ticks_done() - 1;
+    if (auto why = planner_->offer_obstacles(spheres, static_cast<double>(tick_before + 1) * config_.period_s())) {
       counters_.rejected.fetch_add(1);
       status_.publish_status(seq, false, *why, std::nullopt, false, channel);
       return;
     }
     counters_.accepted.fetch_add(1);
-    status_.publish_status(seq, true, "", loop_.ticks_done() - 1, false, channel);
+    status_.publish_status(seq, true, "", tick_before, false, channel);
     return;
   }
   (v == CommandVerdict::kMalformed ? counters_.malformed : counters_.rejected).fetch_add(1);

@@ -198,6 +198,23 @@ CommandVerdict decode_obstacles(const void* data, int size, int max_obstacles,
       reason = *e;
       return CommandVerdict::kRejected;
     }
+    // Finite is not enough: a sphere the size of a room or a centre 1e300 m
+    // away makes every solve fail or its arithmetic overflow.
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const std::string name = "obstacle " + std::to_string(i);
+      if (out[i].center.cwiseAbs().maxCoeff() > kMaxObstacleCentreM) {
+        reason = name + ": the centre must be within " + std::to_string(kMaxObstacleCentreM) + " m of the base";
+        return CommandVerdict::kRejected;
+      }
+      if (out[i].radius > kMaxObstacleRadiusM) {
+        reason = name + ": the radius must be at most " + std::to_string(kMaxObstacleRadiusM) + " m";
+        return CommandVerdict::kRejected;
+      }
+      if (out[i].velocity.norm() > kMaxObstacleSpeedMs) {
+        reason = name + ": the speed must be at most " + std::to_string(kMaxObstacleSpeedMs) + " m/s";
+        return CommandVerdict::kRejected;
+      }
+    }
     return CommandVerdict::kAccepted;
   } catch (...) {
     reason = "malformed: could not be decoded";

@@ -46,8 +46,8 @@ class CommandServer {
   void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_planner_goal(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_obstacles(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  // Queues an accepted command (or planner goal) and answers it on arrival.
-  void queue_and_answer(const LoopCommand& cmd, const std::string& channel);
+  // Queues an accepted command (or planner goal) and answers it on arrival; false: refused (closed, full).
+  bool queue_and_answer(const LoopCommand& cmd, const std::string& channel);
 
   lcm::LCM& lcm_;
   const LoopConfig& config_;

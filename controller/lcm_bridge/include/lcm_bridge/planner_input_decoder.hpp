@@ -33,8 +33,13 @@ CommandVerdict decode_planner_goal(const void* data, int size, const LoopConfig&
 /// decoding the rest: -1 when the bytes are too short for it.
 std::int64_t planner_input_seq(const void* data, int size) noexcept;
 
+inline constexpr double kMaxObstacleCentreM = 100.0;  ///< |centre_i| bound, m
+inline constexpr double kMaxObstacleRadiusM = 10.0;   ///< radius bound, m
+inline constexpr double kMaxObstacleSpeedMs = 10.0;   ///< |velocity| bound, m/s
+
 /// On kAccepted `out` holds the spheres (checked for being finite, radius
-/// > 0, and at most `max_obstacles` of them).
+/// in (0, 10] m, each centre coordinate within 100 m, speed at most 10 m/s,
+/// and at most `max_obstacles` of them).
 CommandVerdict decode_obstacles(const void* data, int size, int max_obstacles,
                                 std::vector<planner::SphereObstacle>& out, std::int64_t& seq,
                                 std::string& reason) noexcept;
