@@ -1,5 +1,6 @@
 #include "loop/task_goal.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "controller/dls_ik.hpp"
@@ -17,8 +18,19 @@ std::optional<JointVector> solve_tip_goal(const LoopConfig& c, const TaskSpaceGo
     error = ik.error;
     return std::nullopt;
   }
-  const JointVector q = *ik.q;
+  JointVector q = *ik.q;
   for (int i = 0; i < q.size(); ++i) {
+    // q1 and q2 are absolute angles: the same tip for q + 2 pi k. The first
+    // turn within the limits, nearest 0 (the tool roll q3 is as asked).
+    if (i < 2 && !(q[i] >= c.limits.q_min[i] && q[i] <= c.limits.q_max[i])) {
+      for (int k : {1, -1, 2, -2}) {
+        const double wrapped = q[i] + 2.0 * M_PI * k;
+        if (wrapped >= c.limits.q_min[i] && wrapped <= c.limits.q_max[i]) {
+          q[i] = wrapped;
+          break;
+        }
+      }
+    }
     if (!(q[i] >= c.limits.q_min[i] && q[i] <= c.limits.q_max[i])) {
       error = "its joints put q[" + std::to_string(i) + "] = " + std::to_string(q[i]) + " rad outside the joint limits";
       return std::nullopt;
