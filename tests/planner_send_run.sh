@@ -3,7 +3,7 @@
 # network namespace made by tools/netns_run.sh (CTest: planner_send_netns),
 # with the tools a user runs: rrr_control on the shipped RRR planner demo in
 # real time, tools/send_command.py sending spheres and goals, and a separate
-# LCM subscriber counting plan_t. Bounded: about 15 s.
+# LCM subscriber counting plan_t. Bounded: about 15 s (at most 60 s).
 #   - 4 spheres (the problem has 3 slots) and a joint goal outside the limits:
 #     refused, the reason printed, exit 1;
 #   - a trajectory takes the arm from the planner; a new sphere is accepted;
@@ -32,12 +32,16 @@ send() {
   [ "$rc" -eq "$want" ] || fail "$name: send_command.py exited $rc, expected $want"
 }
 
-# The plan_t subscriber, started first, ends by itself after 14 s.
+# The plan_t subscriber, started first, ends at rrr_control's final status
+# (mode STOPPED or later), or by itself after 60 s.
 PYTHONPATH="$BUILD/lcm_gen" "$PY" - "$OUT/plans.json" <<'EOF_PY' &
 import json, select, sys, time
 import lcm
-from rrr_msgs import plan_t
-got = {"plans": 0, "accepted": 0, "last_goal": None, "obstacles": []}
+from rrr_msgs import plan_t, status_t
+got = {"plans": 0, "accepted": 0, "last_goal": None, "obstacles": [], "final_status": False}
+def on_status(_c, data):
+    if status_t.decode(data).mode >= status_t.STOPPED:
+        got["final_status"] = True
 def on_plan(_c, data):
     p = plan_t.decode(data)
     got["plans"] += 1
@@ -46,8 +50,9 @@ def on_plan(_c, data):
     got["obstacles"] = [list(c) + [r] for c, r in zip(p.obstacle_center, p.obstacle_radius)]
 lc = lcm.LCM()
 lc.subscribe("RRR_PLAN", on_plan).set_queue_capacity(100000)
-end = time.monotonic() + 14
-while time.monotonic() < end:
+lc.subscribe("RRR_STATUS", on_status)
+end = time.monotonic() + 60
+while time.monotonic() < end and not got["final_status"]:
     if select.select([lc.fileno()], [], [], 0.05)[0]:
         lc.handle()
 json.dump(got, open(sys.argv[1], "w"))
@@ -83,6 +88,8 @@ p = s["planner"]
 got = json.load(open(f"{out}/plans.json"))
 if p["goals_applied"] != 1 or p["obstacle_sets_taken"] != 1 or not p["following_at_end"]:
     fail(f"planner {p}")
+if not got["final_status"]:
+    fail("the subscriber saw no final status within 60 s")
 if got["plans"] != p["plans_published"] or p["plans_published"] != p["solves"]:
     fail(f"plan_t received {got['plans']}, published {p['plans_published']}, solves {p['solves']}")
 if got["obstacles"] != [[-0.5, 0.2, 0.0, 0.06]]:

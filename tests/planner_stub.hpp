@@ -16,7 +16,8 @@ namespace rrr::test {
 class PlannerStub {
  public:
   /// kOldGoal: a plan labelled with the goal before the state's (a solve for a replaced goal).
-  enum class Answer { kPlan, kRefuse, kStalePlan, kSilent, kOldGoal };
+  /// kRefuseHold: refused, with hold_now (the last plan would hit spheres that came since).
+  enum class Answer { kPlan, kRefuse, kStalePlan, kSilent, kOldGoal, kRefuseHold };
   /// policy(i): how to answer the i-th state (i = 0, 1, ...).
   PlannerStub(SpscRing<planner::MeasuredState>& states, SpscRing<planner::PlanMessage>& plans, double v,
               std::function<Answer(int)> policy)
@@ -31,6 +32,7 @@ class PlannerStub {
   /// The goal the last state carried (read after the run), rad, and its generation.
   std::int64_t last_goal_generation() const { return last_goal_generation_.load(); }
   double last_goal(int j) const { return last_goal_[j]; }
+  int resumed_states() const { return resumed_seen_.load(); }  ///< states marked MeasuredState::resumed
 
   /// The stub's plan from state (t0, q0): q_1(t) = q0_1 + v (t - t0), the other joints held; 20 intervals of 50 ms.
   static planner::Plan constant_velocity(const planner::MeasuredState& s, double v) {
@@ -64,7 +66,9 @@ class PlannerStub {
       m_.goal_generation = a == Answer::kOldGoal ? s.goal_generation - 1 : s.goal_generation;
       last_goal_generation_.store(s.goal_generation);
       for (int j = 0; j < s.dof; ++j) last_goal_[j] = s.goal[j];
-      m_.accepted = a != Answer::kRefuse;
+      m_.accepted = a != Answer::kRefuse && a != Answer::kRefuseHold;
+      m_.hold_now = a == Answer::kRefuseHold;
+      resumed_seen_.fetch_add(s.resumed ? 1 : 0);
       if (m_.accepted) {
         m_.plan = constant_velocity(s, v_);
         if (a == Answer::kStalePlan) m_.plan.t0 = s.t - 2.0;  // ended 1 s before it arrives
@@ -81,6 +85,7 @@ class PlannerStub {
   std::atomic<bool> stop_{false};
   std::atomic<int> answered_{0};
   std::atomic<std::int64_t> last_goal_generation_{-1};
+  std::atomic<int> resumed_seen_{0};
   double last_goal_[kMaxJoints] = {};
   std::thread thread_;
 };

@@ -104,6 +104,23 @@ TEST_CASE("the RRR's tip goal puts the drawn tip at the point, elbow up and down
   }
 }
 
+TEST_CASE("a tip whose closed-form angles fall outside the limits is reached a turn of 2 pi further",
+          "[lcm][planner_input]") {
+  // Tip (-0.5, -0.05) m, elbow down: the closed form gives q1 = -3.81 rad,
+  // below the -3.2 limit; q1 + 2 pi = 2.48 rad (q2 absolute, each turned on its own).
+  const Arm rrr(kRrr);
+  LoopCommand out;
+  std::string reason;
+  REQUIRE(decode(rrr, encode(tip_goal(-0.5, -0.05, 0.0, false)), out, reason) == CommandVerdict::kAccepted);
+  const JointVector& q = out.waypoints[0].q;
+  INFO("q " << q.transpose());
+  for (int j = 0; j < 2; ++j) CHECK(std::abs(q[j]) <= 3.2);
+  const double x = 0.4 * std::cos(q[0]) + 0.35 * std::cos(q[1]), y = 0.4 * std::sin(q[0]) + 0.35 * std::sin(q[1]);
+  CHECK(std::hypot(x + 0.5, y + 0.05) < 1e-12);
+  const double ex = std::cos(q[0]), ey = std::sin(q[0]), fx = std::cos(q[1]), fy = std::sin(q[1]);
+  CHECK((ex * fy - ey * fx) > 0);  // elbow down: the forearm turns counter-clockwise
+}
+
 TEST_CASE("the PUMA's pose goal is the joints nearest the current goal that reach it", "[lcm][planner_input]") {
   const Arm puma(kPuma);
   const JointVector q_ref = (JointVector(6) << 0.4, -0.6, 0.5, 0.3, -0.7, 0.2).finished();
@@ -219,6 +236,18 @@ TEST_CASE("obstacles: a valid set is taken as sent; too many, NaN, a radius of 0
   zero_radius.radius[0] = 0.0;
   CHECK(run(encode(zero_radius)) == CommandVerdict::kRejected);
   CHECK(reason == "obstacle 0: the radius must be finite and > 0 m");
+  auto huge = spheres(1);
+  huge.radius[0] = 11.0;
+  CHECK(run(encode(huge)) == CommandVerdict::kRejected);
+  CHECK(reason == "obstacle 0: the radius must be at most 10.000000 m");
+  auto far = spheres(1);
+  far.center[0][0] = 1e300;
+  CHECK(run(encode(far)) == CommandVerdict::kRejected);
+  CHECK(reason == "obstacle 0: the centre must be within 100.000000 m of the base");
+  auto fast = spheres(1);
+  fast.velocity[0] = {8.0, 8.0, 0.0};
+  CHECK(run(encode(fast)) == CommandVerdict::kRejected);
+  CHECK(reason == "obstacle 0: the speed must be at most 10.000000 m/s");
   auto inf_velocity = spheres(1);
   inf_velocity.velocity[0][0] = INFINITY;
   CHECK(run(encode(inf_velocity)) == CommandVerdict::kRejected);

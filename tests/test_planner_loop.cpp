@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <thread>
 #include <string>
 #include <cmath>
 #include <vector>
@@ -144,7 +145,7 @@ TEST_CASE("in real time the loop never waits for the planner: a silent planner l
   CHECK((res.final_state.q - c.initial.q).cwiseAbs().maxCoeff() < 1e-6);  // held its start
 }
 
-TEST_CASE("a hold command takes the arm from the planner for the rest of the run", "[loop]") {
+TEST_CASE("a hold command takes the arm from the planner", "[loop]") {
   Rings r;
   const LoopConfig c = planner_config(true, 0.3);
   ControlLoop loop(c, r.channels());
@@ -193,12 +194,116 @@ TEST_CASE("a planner goal gives the arm back after a trajectory command, and the
   CHECK(stub.last_goal_generation() == 1);
   CHECK(stub.last_goal(0) == 0.7);
   CHECK(stub.last_goal(2) == -0.2);
+  CHECK(stub.resumed_states() == 1);  // the first state after the trajectory had the arm: a cold start
   CHECK(loop.result().commands_applied == 2);
-  // The arm follows the stub's plans (joint 1 at kV from each state), not the trajectory's quintic.
+  // The arm follows the stub's plans (joint 1 at kV from each state), not the
+  // trajectory's quintic (0.1 to 0.5 rad in 1 s: 0.09-0.42 rad/s at these
+  // ticks): at the last tick of each 50 ms blend qd_d is within 2e-3 rad/s
+  // of kV (measured at most 4.8e-4: each plan starts at the measured state,
+  // which lags q_d).
   const std::vector<TickSample> s = r.samples();
   REQUIRE(s.size() == 300);
-  INFO("qd_d at the last tick " << s[299].qd_d[0] << " rad/s");
-  CHECK(std::abs(s[299].qd_d[0] - kV) < 0.05);
+  for (int k : {99, 149, 199, 249}) {
+    INFO("tick " << k << ": qd_d " << s[k].qd_d[0] << " rad/s");
+    CHECK(std::abs(s[k].qd_d[0] - kV) < 2e-3);
+  }
+}
+
+TEST_CASE("a planner goal that comes while a trajectory moves the arm takes it over continuously in q_d and qd_d",
+          "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(false, 1.5);  // real time: the goal is sent while the loop runs
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
+  LoopCommand traj;
+  traj.kind = LoopCommand::kTrajectory;
+  traj.seq = 1;
+  traj.num_waypoints = 1;
+  traj.waypoints[0].q = Vector3(1.1, 0.8, -0.7);  // a 1 s quintic from (0.1, -0.2, 0.3): 1.9 rad/s peak on joint 1
+  traj.waypoints[0].duration = 1.0;
+  REQUIRE(r.commands.try_push(traj));
+  std::atomic<bool> stop{false};
+  std::thread run([&] { loop.run(stop); });
+  while (loop.ticks_done() < 400) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  LoopCommand goal;
+  goal.kind = LoopCommand::kPlannerGoal;
+  goal.seq = 2;
+  goal.num_waypoints = 1;
+  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  REQUIRE(r.commands.try_push(goal));  // the only producer now: the trajectory was taken at tick 0
+  run.join();
+  const LoopResult::Planning& p = loop.result().planning;
+  REQUIRE(loop.result().reason == StopReason::kCompleted);
+  CHECK(p.goals_applied == 1);
+  CHECK(p.following_at_end);
+  CHECK(p.plans_followed >= 10);
+  CHECK(stub.resumed_states() == 1);
+  // q_d and qd_d continuous at every tick, the hand-over from the moving
+  // trajectory included. Between two ticks q_d moves by its speed (at most
+  // 1.9 rad/s: 1.9 mrad) and qd_d by the blend's acceleration, up to
+  // 6 |dq| / T^2 + 4 |dqd| / T over T = 50 ms, with dqd the trajectory's
+  // speed less the plan's (up to 1.7 rad/s): 0.14 rad/s measured. Bounds
+  // 5 mrad and 0.3 rad/s per tick; qd_d stepping to 0 at the hand-over (the
+  // trajectory moves joint 1 at about 1.7 rad/s at t = 0.4 s) fails them.
+  const std::vector<TickSample> s = r.samples();
+  REQUIRE(s.size() == 1500);
+  double dq = 0, dqd = 0;
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    for (int j = 0; j < 3; ++j) {
+      dq = std::max(dq, std::abs(s[k].q_d[j] - s[k - 1].q_d[j]));
+      dqd = std::max(dqd, std::abs(s[k].qd_d[j] - s[k - 1].qd_d[j]));
+    }
+  }
+  INFO("largest step per tick: q_d " << dq << " rad, qd_d " << dqd << " rad/s");
+  CHECK(dq < 5e-3);
+  CHECK(dqd < 0.3);
+  CHECK(std::abs(s.back().qd_d[0] - kV) < 2e-3);  // the stub's plans (measured 2.6e-5)
+}
+
+TEST_CASE("a hold command after a planner goal, before the planner took the arm, keeps it held", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.3);
+  ControlLoop loop(c, r.channels());
+  test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
+  LoopCommand traj, goal, hold;
+  traj.kind = LoopCommand::kTrajectory;
+  traj.num_waypoints = 1;
+  traj.waypoints[0].q = Vector3(0.5, 0.0, 0.0);
+  traj.waypoints[0].duration = 1.0;
+  goal.kind = LoopCommand::kPlannerGoal;
+  goal.num_waypoints = 1;
+  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  hold.kind = LoopCommand::kHold;
+  for (const LoopCommand* cmd : {&traj, &goal, &hold}) REQUIRE(r.commands.try_push(*cmd));  // all at tick 0
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.goals_applied == 1);
+  CHECK(p.plans_followed == 0);
+  CHECK_FALSE(p.following_at_end);
+  CHECK((loop.result().final_state.q - c.initial.q).cwiseAbs().maxCoeff() < 1e-6);  // held
+}
+
+TEST_CASE("a refusal that says the followed plan would hit new spheres stops the arm where it is", "[loop]") {
+  Rings r;
+  const LoopConfig c = planner_config(true, 0.4);
+  ControlLoop loop(c, r.channels());
+  // Plans for the first three states (ticks 0, 50, 100), then "hold now".
+  test::PlannerStub stub(r.states, r.plans, kV, [](int i) { return i < 3 ? Answer::kPlan : Answer::kRefuseHold; });
+  std::atomic<bool> stop{false};
+  loop.run(stop);
+  const LoopResult::Planning& p = loop.result().planning;
+  CHECK(p.plans_followed == 3);
+  CHECK(p.collision_holds == 5);  // ticks 150, 200, ..., 350
+  const std::vector<TickSample> s = r.samples();
+  REQUIRE(s.size() == 400);
+  // From tick 150 q_d stands where the last plan had it (moving at kV until then).
+  CHECK(std::abs(s[149].qd_d[0] - kV) < 2e-3);
+  for (int k = 150; k < 400; ++k) {
+    REQUIRE(s[k].q_d[0] == s[150].q_d[0]);
+    REQUIRE(s[k].qd_d[0] == 0.0);
+  }
+  CHECK(std::abs(s[150].q_d[0] - s[149].q_d[0]) < 1e-3);  // held where it was asked to be, no jump in q_d
 }
 
 TEST_CASE("plans solved for a goal already replaced are counted and not followed", "[loop]") {
