@@ -162,6 +162,12 @@ def plans_at(d, t):
     return latest, accepted
 
 
+def plane_section(c, r):
+    """The radius (m) of the circle a sphere (centre c, radius r) cuts in the
+    plane z = 0, where the planar arm moves: sqrt(r^2 - z^2)."""
+    return float(np.sqrt(r * r - c[2] * c[2]))
+
+
 def sphere_outline(c, r, n=48):
     """Three great circles of a sphere (centre c, radius r, m): a 3-D wireframe
     cheap enough to redraw in every frame."""
@@ -189,7 +195,10 @@ def draw_planner(ax, d, ticks, colors, dims):
                 continue
             seen.add(key)
             if dims == 2:
-                ax.add_patch(plt.Circle((c[0], c[1]), r, color="tab:red", alpha=0.3, label=sphere_label, zorder=0))
+                if abs(c[2]) >= r:
+                    continue  # off the arm's plane: it does not cut it
+                ax.add_patch(plt.Circle((c[0], c[1]), plane_section(c, r), color="tab:red", alpha=0.3,
+                                        label=sphere_label, zorder=0))
             else:
                 for ring in sphere_outline(c, r):
                     ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color="tab:red", lw=0.8, alpha=0.6,
@@ -706,7 +715,8 @@ def animate(d, out, s, fps=25):
         while spheres:
             spheres.pop().remove()
         for c, r in zip(latest["centers"] if latest else [], latest["radii"] if latest else [], strict=True):
-            spheres.append(ax.add_patch(plt.Circle((c[0], c[1]), r, color="tab:red", alpha=0.35)))
+            if abs(c[2]) < r:  # its cut through the arm's plane z = 0
+                spheres.append(ax.add_patch(plt.Circle((c[0], c[1]), plane_section(c, r), color="tab:red", alpha=0.35)))
         label.set_text(frame_label(d, k, T, fps))
 
     return write_gif(fig, draw, animation_frames(d, fps), os.path.join(out, "arm.gif"), fps)

@@ -144,8 +144,7 @@ def send(lc, rrr_msgs, command, command_channel, status_channel, timeout_s, wait
         if command is None:
             if not first:
                 first.append(s)
-        elif s.command_seq == command.seq and s.answered_channel in ("", command_channel):
-            # ("": an rrr_control older than answered_channel answers every command the same way)
+        elif s.command_seq == command.seq and s.answered_channel == command_channel:
             # The application answer: applied, or refused after an acceptance ("not applied: ...").
             if s.command_applied or (first and first[0].command_accepted and not s.command_accepted):
                 applied.append(s)
