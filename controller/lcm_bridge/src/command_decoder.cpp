@@ -2,24 +2,13 @@
 
 #include <cmath>
 
+#include "lcm_wire.hpp"
 #include "rrr_msgs/command_t.hpp"
 
 namespace rrr {
-namespace {
 
-// Big-endian reads for the command header (LCM's wire format).
-std::int64_t be64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
-  return static_cast<std::int64_t>(v);
-}
-std::int32_t be32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v = (v << 8) | p[i];
-  return static_cast<std::int32_t>(v);
-}
-
-}  // namespace
+using lcm_wire::be32;
+using lcm_wire::be64;
 
 CommandVerdict decode_command(const void* data, int size, const JointLimits& limits, LoopCommand& out,
                               bool& emergency, std::int64_t& seq, std::string& reason) noexcept {

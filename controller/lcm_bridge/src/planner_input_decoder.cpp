@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "lcm_wire.hpp"
 #include "loop/task_goal.hpp"
 #include "rrr_msgs/obstacles_t.hpp"
 #include "rrr_msgs/planner_goal_t.hpp"
@@ -10,17 +11,8 @@
 namespace rrr {
 namespace {
 
-// Big-endian reads (LCM's wire format).
-std::int64_t be64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
-  return static_cast<std::int64_t>(v);
-}
-std::int32_t be32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v = (v << 8) | p[i];
-  return static_cast<std::int32_t>(v);
-}
+using lcm_wire::be32;
+using lcm_wire::be64;
 
 bool all_finite(const double* v, int n) {
   for (int i = 0; i < n; ++i) {
