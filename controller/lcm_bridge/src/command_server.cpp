@@ -122,14 +122,17 @@ bool CommandServer::queue_and_answer(const LoopCommand& cmd, const std::string& 
   return true;
 }
 
+bool CommandServer::refused_planner_off(std::int64_t seq, const std::string& channel) {
+  if (planner_) return false;
+  counters_.rejected.fetch_add(1);
+  status_.publish_status(seq, false, "the planner is off (planner.enabled false)", std::nullopt, false, channel);
+  return true;
+}
+
 void CommandServer::on_planner_goal(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   std::int64_t seq = planner_input_seq(rbuf->data, static_cast<int>(rbuf->data_size));
   std::string reason;
-  if (!planner_) {
-    counters_.rejected.fetch_add(1);
-    status_.publish_status(seq, false, "the planner is off (planner.enabled false)", std::nullopt, false, channel);
-    return;
-  }
+  if (refused_planner_off(seq, channel)) return;
   const CommandVerdict v = decode_planner_goal(rbuf->data, static_cast<int>(rbuf->data_size), config_, *arm_,
                                                last_goal_, scratch_, seq, reason);
   if (v != CommandVerdict::kAccepted) {
@@ -143,11 +146,7 @@ void CommandServer::on_planner_goal(const lcm::ReceiveBuffer* rbuf, const std::s
 void CommandServer::on_obstacles(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   std::int64_t seq = planner_input_seq(rbuf->data, static_cast<int>(rbuf->data_size));
   std::string reason;
-  if (!planner_) {
-    counters_.rejected.fetch_add(1);
-    status_.publish_status(seq, false, "the planner is off (planner.enabled false)", std::nullopt, false, channel);
-    return;
-  }
+  if (refused_planner_off(seq, channel)) return;
   std::vector<planner::SphereObstacle> spheres;
   const CommandVerdict v = decode_obstacles(rbuf->data, static_cast<int>(rbuf->data_size),
                                             config_.planner.settings.max_obstacles, spheres, seq, reason);

@@ -48,6 +48,8 @@ class CommandServer {
   void on_obstacles(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   // Queues an accepted command (or planner goal) and answers it on arrival; false: refused (closed, full).
   bool queue_and_answer(const LoopCommand& cmd, const std::string& channel);
+  // Answers a planner input "the planner is off" when it is; true: answered.
+  bool refused_planner_off(std::int64_t seq, const std::string& channel);
 
   lcm::LCM& lcm_;
   const LoopConfig& config_;
