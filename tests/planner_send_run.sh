@@ -15,22 +15,7 @@ set -euo pipefail
 ROOT="$1"
 BUILD="$2"
 OUT="$BUILD/tests/planner_send_out"
-source "$ROOT/tools/lcm_env.sh"  # PY
-rm -rf "$OUT" && mkdir -p "$OUT"
-export RRR_LCM_TYPES="$BUILD/lcm_gen"
-SEND="$ROOT/tools/send_command.py"
-
-fail() { echo "check failed: $*" >&2; exit 1; }
-
-send() {
-  local name="$1" want="$2"; shift 2
-  set +e
-  "$SEND" "$@" > "$OUT/$name.out" 2>&1
-  local rc=$?
-  set -e
-  sed "s/^/  $name: /" "$OUT/$name.out"
-  [ "$rc" -eq "$want" ] || fail "$name: send_command.py exited $rc, expected $want"
-}
+source "$ROOT/tests/send_command_lib.sh"  # PY, SEND, fail, send
 
 # The plan_t subscriber, started first, ends at rrr_control's final status
 # (mode STOPPED or later), or by itself after 60 s.

@@ -14,23 +14,7 @@ set -euo pipefail
 ROOT="$1"
 BUILD="$2"
 OUT="$BUILD/tests/send_command_out"
-source "$ROOT/tools/lcm_env.sh"  # PY
-rm -rf "$OUT" && mkdir -p "$OUT"
-export RRR_LCM_TYPES="$BUILD/lcm_gen"
-SEND="$ROOT/tools/send_command.py"
-
-fail() { echo "check failed: $*" >&2; exit 1; }
-
-# send NAME EXPECTED_RC ARGS...: runs the tool, keeps its output in $OUT/NAME.out.
-send() {
-  local name="$1" want="$2"; shift 2
-  set +e
-  "$SEND" "$@" > "$OUT/$name.out" 2>&1
-  local rc=$?
-  set -e
-  sed "s/^/  $name: /" "$OUT/$name.out"
-  [ "$rc" -eq "$want" ] || fail "$name: send_command.py exited $rc, expected $want"
-}
+source "$ROOT/tests/send_command_lib.sh"  # PY, SEND, fail, send
 
 # Waits until the loop publishes status (at start-up, then once a second): its
 # command subscription exists before its first status message.

@@ -6,6 +6,7 @@
 
 #include "lcm_bridge/command_decoder.hpp"
 #include "lcm_bridge/message_mapping.hpp"
+#include "lcm_encode.hpp"
 #include "rrr_msgs/arm_state_batch_t.hpp"
 #include "rrr_msgs/command_t.hpp"
 #include "rrr_msgs/parameter_estimate_t.hpp"
@@ -15,12 +16,7 @@ using namespace rrr;
 
 namespace {
 
-template <typename M>
-std::vector<std::uint8_t> encode(const M& m) {
-  std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
-  REQUIRE(m.encode(buf.data(), 0, static_cast<int>(buf.size())) == static_cast<int>(buf.size()));
-  return buf;
-}
+using test::encode;
 
 template <typename M>
 M round_trip(const M& m) {

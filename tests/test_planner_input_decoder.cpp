@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lcm_bridge/planner_input_decoder.hpp"
+#include "lcm_encode.hpp"
 #include "rrr_msgs/obstacles_t.hpp"
 #include "rrr_msgs/planner_goal_t.hpp"
 
@@ -18,12 +19,7 @@ using namespace rrr;
 
 namespace {
 
-template <typename M>
-std::vector<std::uint8_t> encode(const M& m) {
-  std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
-  REQUIRE(m.encode(buf.data(), 0, static_cast<int>(buf.size())) == static_cast<int>(buf.size()));
-  return buf;
-}
+using test::encode;
 
 struct Arm {
   LoopConfig config;

@@ -55,6 +55,27 @@ struct Rings {
   }
 };
 
+// A planner goal (planner_goal_t as the command server queues it), rad.
+LoopCommand planner_goal(std::int64_t seq, const Vector3& q) {
+  LoopCommand c;
+  c.kind = LoopCommand::kPlannerGoal;
+  c.seq = seq;
+  c.num_waypoints = 1;
+  c.waypoints[0].q = q;
+  return c;
+}
+
+// A one-waypoint trajectory command: q (rad) in `duration` s.
+LoopCommand trajectory_to(std::int64_t seq, const Vector3& q, double duration) {
+  LoopCommand c;
+  c.kind = LoopCommand::kTrajectory;
+  c.seq = seq;
+  c.num_waypoints = 1;
+  c.waypoints[0].q = q;
+  c.waypoints[0].duration = duration;
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("offline, the loop hands over a state every planner period and follows each plan from the tick it answers",
@@ -169,17 +190,8 @@ TEST_CASE("a planner goal gives the arm back after a trajectory command, and the
   const LoopConfig c = planner_config(true, 0.3);
   ControlLoop loop(c, r.channels());
   test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
-  LoopCommand traj;
-  traj.kind = LoopCommand::kTrajectory;
-  traj.seq = 1;
-  traj.num_waypoints = 1;
-  traj.waypoints[0].q = Vector3(0.5, 0.0, 0.0);
-  traj.waypoints[0].duration = 1.0;
-  LoopCommand goal;
-  goal.kind = LoopCommand::kPlannerGoal;
-  goal.seq = 2;
-  goal.num_waypoints = 1;
-  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  const LoopCommand traj = trajectory_to(1, Vector3(0.5, 0.0, 0.0), 1.0);
+  const LoopCommand goal = planner_goal(2, Vector3(0.7, 0.6, -0.2));
   REQUIRE(r.commands.try_push(traj));  // both applied at tick 0, in order
   REQUIRE(r.commands.try_push(goal));
   std::atomic<bool> stop{false};
@@ -215,21 +227,13 @@ TEST_CASE("a planner goal that comes while a trajectory moves the arm takes it o
   const LoopConfig c = planner_config(false, 1.5);  // real time: the goal is sent while the loop runs
   ControlLoop loop(c, r.channels());
   test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
-  LoopCommand traj;
-  traj.kind = LoopCommand::kTrajectory;
-  traj.seq = 1;
-  traj.num_waypoints = 1;
-  traj.waypoints[0].q = Vector3(1.1, 0.8, -0.7);  // a 1 s quintic from (0.1, -0.2, 0.3): 1.9 rad/s peak on joint 1
-  traj.waypoints[0].duration = 1.0;
+  // A 1 s quintic from (0.1, -0.2, 0.3): 1.9 rad/s peak on joint 1.
+  const LoopCommand traj = trajectory_to(1, Vector3(1.1, 0.8, -0.7), 1.0);
   REQUIRE(r.commands.try_push(traj));
   std::atomic<bool> stop{false};
   std::thread run([&] { loop.run(stop); });
   while (loop.ticks_done() < 400) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  LoopCommand goal;
-  goal.kind = LoopCommand::kPlannerGoal;
-  goal.seq = 2;
-  goal.num_waypoints = 1;
-  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  const LoopCommand goal = planner_goal(2, Vector3(0.7, 0.6, -0.2));
   REQUIRE(r.commands.try_push(goal));  // the only producer now: the trajectory was taken at tick 0
   run.join();
   const LoopResult::Planning& p = loop.result().planning;
@@ -265,16 +269,11 @@ TEST_CASE("a hold command after a planner goal, before the planner took the arm,
   const LoopConfig c = planner_config(true, 0.3);
   ControlLoop loop(c, r.channels());
   test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kPlan; });
-  LoopCommand traj, goal, hold;
-  traj.kind = LoopCommand::kTrajectory;
-  traj.num_waypoints = 1;
-  traj.waypoints[0].q = Vector3(0.5, 0.0, 0.0);
-  traj.waypoints[0].duration = 1.0;
-  goal.kind = LoopCommand::kPlannerGoal;
-  goal.num_waypoints = 1;
-  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  const LoopCommand traj = trajectory_to(-1, Vector3(0.5, 0.0, 0.0), 1.0);
+  const LoopCommand goal = planner_goal(-1, Vector3(0.7, 0.6, -0.2));
+  LoopCommand hold;
   hold.kind = LoopCommand::kHold;
-  for (const LoopCommand* cmd : {&traj, &goal, &hold}) REQUIRE(r.commands.try_push(*cmd));  // all at tick 0
+  for (const LoopCommand& cmd : {traj, goal, hold}) REQUIRE(r.commands.try_push(cmd));  // all at tick 0
   std::atomic<bool> stop{false};
   loop.run(stop);
   const LoopResult::Planning& p = loop.result().planning;
@@ -311,11 +310,7 @@ TEST_CASE("plans solved for a goal already replaced are counted and not followed
   const LoopConfig c = planner_config(true, 0.3);
   ControlLoop loop(c, r.channels());
   test::PlannerStub stub(r.states, r.plans, kV, [](int) { return Answer::kOldGoal; });
-  LoopCommand goal;
-  goal.kind = LoopCommand::kPlannerGoal;
-  goal.seq = 2;
-  goal.num_waypoints = 1;
-  goal.waypoints[0].q = Vector3(0.7, 0.6, -0.2);
+  const LoopCommand goal = planner_goal(2, Vector3(0.7, 0.6, -0.2));
   REQUIRE(r.commands.try_push(goal));
   std::atomic<bool> stop{false};
   loop.run(stop);
