@@ -31,6 +31,29 @@ TEST_CASE("claim and commit publish in place", "[ring]") {
   CHECK(v == 42);
 }
 
+TEST_CASE("front and release read in place, in order, and free the slot only on release", "[ring]") {
+  SpscRing<long> ring(2);
+  CHECK(ring.try_front() == nullptr);  // empty
+  REQUIRE(ring.try_push(1));
+  REQUIRE(ring.try_push(2));
+  CHECK_FALSE(ring.try_push(3));  // full
+  const long* a = ring.try_front();
+  REQUIRE(a != nullptr);
+  CHECK(*a == 1);
+  CHECK(ring.try_front() == a);  // the same slot until released
+  CHECK_FALSE(ring.try_push(3));  // still full: reading frees nothing
+  ring.release();
+  REQUIRE(ring.try_push(3));  // wraps into the released slot
+  long v = 0;
+  REQUIRE(ring.try_pop(v));
+  CHECK(v == 2);
+  const long* c = ring.try_front();
+  REQUIRE(c != nullptr);
+  CHECK(*c == 3);
+  ring.release();
+  CHECK(ring.try_front() == nullptr);
+}
+
 TEST_CASE("a producer and a consumer thread pass a million values in order", "[ring][threads]") {
   SpscRing<long> ring(256);
   constexpr long kN = 1000000;

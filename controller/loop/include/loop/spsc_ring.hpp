@@ -79,6 +79,18 @@ class SpscRing {
     return true;
   }
 
+  /// Consumer only: the oldest slot, read in place (no copy), or null when
+  /// empty. release() frees it for the producer.
+  const T* try_front() noexcept {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_cache_) {
+      head_cache_ = head_.load(std::memory_order_acquire);
+      if (tail == head_cache_) return nullptr;
+    }
+    return &slots_[tail & mask_];
+  }
+  void release() noexcept { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
   /// Approximate fill level (either thread).
   std::size_t size() const noexcept {
     return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
