@@ -85,6 +85,24 @@ TEST_CASE("a hand-over keeps the desired q and qd continuous, and after the blen
   CHECK(f.hand_overs() == 2);
 }
 
+TEST_CASE("assign_used copies a plan's nodes in use: it samples as the plan it copies, over storage that held a longer one",
+          "[planner_model]") {
+  Plan longer = constant_acceleration_plan(6, 0.0, 0.3, -0.2, 1.5, 60, 0.02);  // 6 joints, 60 intervals
+  const Plan next = constant_acceleration_plan(3, 1.0, -0.4, 0.5, -2.0, 20, 0.05);
+  longer.assign_used(next);
+  CHECK(longer.dof == 3);
+  CHECK(longer.horizon == 20);
+  for (double t = 0.9; t < 2.2; t += 0.013) {
+    const PlanPoint a = longer.sample(t), b = next.sample(t);
+    REQUIRE(a.q.size() == 3);
+    for (int j = 0; j < 3; ++j) {
+      REQUIRE(a.q[j] == b.q[j]);
+      REQUIRE(a.qd[j] == b.qd[j]);
+      REQUIRE(a.qdd[j] == b.qdd[j]);
+    }
+  }
+}
+
 TEST_CASE("after a plan's last node the follower holds its end at rest", "[planner_model]") {
   PlanFollower f(JointVector::Zero(2), 0.05);
   Plan p = constant_acceleration_plan(2, 0.0, 0.5, 0.0, 0.0, 4, 0.05);  // at rest at 0.5 rad

@@ -44,6 +44,21 @@ struct Plan {
   NodeMatrix qdd = NodeMatrix::Zero();  ///< column k < N: the acceleration over interval k, rad/s^2
 
   bool empty() const noexcept { return horizon <= 0; }
+
+  /// Copies `other`'s nodes in use only (dof x (horizon + 1) of each matrix,
+  /// 1.5 kB for the RRR's 20 intervals, against 17 kB for the whole): what
+  /// the loop does on the tick a plan arrives. The rest of this plan's
+  /// storage is left as it was, and never read.
+  void assign_used(const Plan& other) noexcept {
+    dof = other.dof;
+    horizon = other.horizon;
+    t0 = other.t0;
+    dt = other.dt;
+    const int cols = horizon + 1;
+    q.topLeftCorner(dof, cols) = other.q.topLeftCorner(dof, cols);
+    qd.topLeftCorner(dof, cols) = other.qd.topLeftCorner(dof, cols);
+    qdd.topLeftCorner(dof, cols) = other.qdd.topLeftCorner(dof, cols);
+  }
   double end_time() const noexcept { return t0 + horizon * dt; }
 
   /// The planned state at time t (s). Before t0: node 0's state, extrapolated

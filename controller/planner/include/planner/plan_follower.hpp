@@ -59,7 +59,7 @@ class PlanFollower {
   /// how the loop takes the arm back from a trajectory for a new planner
   /// goal, continuous in q_d and qd_d.
   void hand_over_from(const PlanPoint& before, const Plan& next, double t) noexcept {
-    plan_ = next;
+    plan_.assign_used(next);
     const PlanPoint after = plan_.sample(t);
     dq_ = before.q - after.q;
     dqd_ = before.qd - after.qd;
