@@ -254,17 +254,23 @@ bool ControlLoop::exchange_with_planner(std::int64_t k, double t, const PlantSta
       ++p.states_dropped;
     }
   }
-  // At most 4 answers per tick keep the tick's cost bounded (the planner sends one per state).
-  for (int i = 0; i < 4 && channels_.plans->try_pop(plan_scratch_); ++i) {
-    take_plan(plan_scratch_, k, t);
-    if (plan_scratch_.answers_tick == k) wait_for = false;
+  // At most 4 answers per tick keep the tick's cost bounded (the planner
+  // sends one per state). Each is read in its ring slot, not copied out
+  // (17 kB); the follower copies only the plan's nodes in use.
+  for (int i = 0; i < 4; ++i) {
+    const planner::PlanMessage* m = channels_.plans->try_front();
+    if (!m) break;
+    take_plan(*m, k, t);
+    if (m->answers_tick == k) wait_for = false;
+    channels_.plans->release();
   }
   const std::int64_t give_up =
       wait_for ? now_ns(CLOCK_MONOTONIC) + std::llround(config_.faults.planner_answer_timeout_s * 1e9) : 0;
   while (wait_for && !stop.load(std::memory_order_relaxed)) {  // offline only: not real time
-    if (channels_.plans->try_pop(plan_scratch_)) {
-      take_plan(plan_scratch_, k, t);
-      if (plan_scratch_.answers_tick == k) wait_for = false;
+    if (const planner::PlanMessage* m = channels_.plans->try_front()) {
+      take_plan(*m, k, t);
+      if (m->answers_tick == k) wait_for = false;
+      channels_.plans->release();
     } else if (now_ns(CLOCK_MONOTONIC) > give_up) {
       return false;  // the planner is gone or stuck: a fault, not a hang
     } else {

@@ -108,7 +108,6 @@ class ControlLoop {
   bool resumed_ = false;           // the planner was idle: tell it with the next state
   bool takeover_pending_ = false;  // a planner goal came while a command had the arm: the trajectory keeps it until the first plan
   planner::PlanFollower follower_;
-  planner::PlanMessage plan_scratch_;
   PlantState truth_, measured_;  // this tick's true and measured state (members: assigned, not built, per tick)
 };
 
