@@ -62,7 +62,13 @@ struct NmpcPlanner::Problem {
   int block = 0;             // nx + nu: the variables of one interval
   int g_per_interval = 0;    // constraint rows of one interval
   int K = 0;                 // obstacle slots
-  Function solver_rti, solver_full;
+  Function solver_full;      // sqpmethod, to convergence (cold starts, offline plans)
+  // The real-time iteration, one Gauss-Newton SQP step done here rather
+  // than by sqpmethod with max_iter = 1, which evaluates the Jacobians a
+  // second time at the new point only to test convergence.
+  Function linearisation;    // (w, p) -> g, J_g, grad f = 2 J_R^T R, H = 2 J_R^T J_R
+  Function rti_qp;           // conic: min 1/2 dw' H dw + grad' dw, lbg - g <= J_g dw <= ubg - g
+  std::vector<double> J_nz, H_nz, g_lin, grad_f;  // nonzeros of the linearisation's outputs
   Function residual;         // (w, p) -> R, cost = |R|^2
   Function constraints;      // (w, p) -> g
   Function clearances;       // (w, p) -> distance - radii at every checked point (m)
@@ -267,14 +273,25 @@ NmpcPlanner::NmpcPlanner(const RobotDescription& arm, const PlannerSettings& set
     common["compiler"] = "shell";
     common["jit_options"] = casadi::Dict{{"flags", std::vector<std::string>{"-O1"}}, {"verbose", false}};
   }
-  casadi::Dict rti = common;
-  rti["max_iter"] = 1;
-  rti["max_iter_ls"] = 0;
   casadi::Dict full = common;
   full["max_iter"] = settings.max_sqp_iterations;
   full["tol_pr"] = settings.sqp_tolerance;
   full["tol_du"] = settings.sqp_tolerance;
-  P->solver_rti = casadi::nlpsol("nmpc_rti", "sqpmethod", nlp, rti);
+  casadi::Dict lin_options;
+  if (settings.jit) {
+    lin_options["jit"] = true;
+    lin_options["compiler"] = "shell";
+    lin_options["jit_options"] = common.at("jit_options");
+  }
+  const SX Jg = SX::jacobian(gv, w);
+  P->linearisation = Function("linearisation", {w, p}, {gv, Jg, 2 * SX::mtimes(J.T(), Rv), 2 * SX::mtimes(J.T(), J)},
+                              {"w", "p"}, {"g", "J_g", "grad_f", "H"}, lin_options);
+  P->rti_qp = casadi::conic("nmpc_rti_qp", settings.qp_solver,
+                            {{"h", P->linearisation.sparsity_out(3)}, {"a", P->linearisation.sparsity_out(1)}}, qp);
+  P->g_lin.resize(P->ng);
+  P->J_nz.resize(P->linearisation.nnz_out(1));
+  P->grad_f.resize(P->nw);
+  P->H_nz.resize(P->linearisation.nnz_out(3));
   P->solver_full = casadi::nlpsol("nmpc_full", "sqpmethod", nlp, full);
   P->residual = Function("residual", {w, p}, {Rv});
   P->constraints = Function("constraints", {w, p}, {gv});
@@ -380,26 +397,93 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
   for (int i = 0; i < P.ng; ++i)
     if (P.g_slot[i] >= static_cast<int>(obstacles.size())) lbg[i] = -kInf;
   const bool full = !warm || settings_.solve_mode == SolveMode::kFullConvergence;
-  const Function& solver = full ? P.solver_full : P.solver_rti;
-  const casadi::DMDict arg{{"x0", DM(w0)},   {"p", DM(pv)},         {"lbx", DM(lbx)},      {"ubx", DM(ubx)},
-                           {"lbg", DM(lbg)}, {"ubg", DM(P.ubg)}, {"lam_x0", DM(lam_x0)}, {"lam_g0", DM(lam_g0)}};
+  std::vector<double> wv, lam_x, lam_g;
+  bool converged = false, solver_ok = false;
+  std::string unified;
   const auto start = std::chrono::steady_clock::now();
-  casadi::DMDict res;
-  try {
-    res = solver(arg);
-  } catch (const std::exception& e) {
-    report.status = std::string("solver error: ") + e.what();
-    return report;
+  if (full) {
+    const casadi::DMDict arg{{"x0", DM(w0)},   {"p", DM(pv)},         {"lbx", DM(lbx)},      {"ubx", DM(ubx)},
+                             {"lbg", DM(lbg)}, {"ubg", DM(P.ubg)}, {"lam_x0", DM(lam_x0)}, {"lam_g0", DM(lam_g0)}};
+    casadi::DMDict res;
+    try {
+      res = P.solver_full(arg);
+    } catch (const std::exception& e) {
+      report.status = std::string("solver error: ") + e.what();
+      return report;
+    }
+    report.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const casadi::Dict stats = P.solver_full.stats();
+    report.status = stats.at("return_status").to_string();
+    report.iterations = static_cast<int>(stats.at("iter_count").to_int());
+    report.qp_time_s = stats.count("t_wall_QP") ? stats.at("t_wall_QP").to_double() : 0.0;
+    unified = stats.count("unified_return_status") ? stats.at("unified_return_status").to_string() : "";
+    converged = unified == "SOLVER_RET_SUCCESS" || (unified.empty() && stats.at("success").to_bool());
+    // An iteration limit is an answer, not a failure: a full solve that ran
+    // out of iterations still returns a plan, which the checks below accept
+    // only if it keeps its dynamics, bounds and limits (Gauss-Newton
+    // converges only linearly while the goal is beyond the horizon's reach).
+    // "Search_Direction_Becomes_Too_Small": the step vanished before the
+    // dual tolerance was met; the same checks decide.
+    solver_ok = converged || unified == "SOLVER_RET_LIMITED" || report.status == "Search_Direction_Becomes_Too_Small";
+    wv = to_vector(res.at("x"));
+    lam_x = to_vector(res.at("lam_x"));
+    lam_g = to_vector(res.at("lam_g"));
+  } else {
+    // One Gauss-Newton SQP step from the shifted guess w0 (Diehl's real-time
+    // iteration), with the full step: w = w0 + dw, where dw solves
+    //   min 1/2 dw' H dw + grad_f' dw
+    //   s.t. lbg - g(w0) <= J_g(w0) dw <= ubg - g(w0),  lbx - w0 <= dw <= ubx - w0,
+    // and the multipliers are the QP's.
+    try {
+      P.linearisation(std::vector<const double*>{w0.data(), pv.data()},
+                      std::vector<double*>{P.g_lin.data(), P.J_nz.data(), P.grad_f.data(), P.H_nz.data()});
+      std::vector<double> lba(P.ng), uba(P.ng), lbdw(P.nw), ubdw(P.nw), dw(P.nw, 0.0), dw0(P.nw, 0.0);
+      for (int i = 0; i < P.ng; ++i) {
+        lba[i] = lbg[i] - P.g_lin[i];
+        uba[i] = P.ubg[i] - P.g_lin[i];
+      }
+      for (int i = 0; i < P.nw; ++i) {
+        lbdw[i] = lbx[i] - w0[i];
+        ubdw[i] = ubx[i] - w0[i];
+      }
+      lam_x.assign(P.nw, 0.0);
+      lam_g.assign(P.ng, 0.0);
+      double qp_cost = 0.0;
+      const auto qp_start = std::chrono::steady_clock::now();
+      // conic's inputs: h, g, a, lba, uba, lbx, ubx, x0, lam_x0, lam_a0, q, p;
+      // outputs: x, cost, lam_a, lam_x.
+      P.rti_qp(std::vector<const double*>{P.H_nz.data(), P.grad_f.data(), P.J_nz.data(), lba.data(), uba.data(),
+                                          lbdw.data(), ubdw.data(), dw0.data(), lam_x0.data(), lam_g0.data(), nullptr,
+                                          nullptr},
+               std::vector<double*>{dw.data(), &qp_cost, lam_g.data(), lam_x.data()});
+      report.qp_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - qp_start).count();
+      wv.resize(P.nw);
+      for (int i = 0; i < P.nw; ++i) wv[i] = w0[i] + dw[i];
+    } catch (const std::exception& e) {
+      report.status = std::string("solver error: ") + e.what();
+      return report;
+    }
+    report.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const casadi::Dict stats = P.rti_qp.stats();
+    // Each QP plugin reports its own return status: a string, or an integer
+    // code (HPIPM: 0 success, 1 iteration limit, 2 minimum step, 3 NaN).
+    std::string qp_status;
+    if (stats.count("return_status")) {
+      const casadi::GenericType& r = stats.at("return_status");
+      qp_status = r.is_string() ? r.to_string() : r.is_int() ? "return status " + std::to_string(r.to_int()) : "";
+    }
+    unified = stats.count("unified_return_status") ? stats.at("unified_return_status").to_string() : "";
+    const int qp_iterations = stats.count("iter_count") ? static_cast<int>(stats.at("iter_count").to_int()) : -1;
+    report.iterations = 1;
+    // A real-time iteration stops at its one step by design; its QP must
+    // have succeeded.
+    solver_ok = stats.count("success") && stats.at("success").to_bool();
+    report.status = "real-time iteration (QP: " + unified + (qp_status.empty() ? "" : ", " + qp_status) +
+                    (qp_iterations >= 0 ? ", " + std::to_string(qp_iterations) + " iterations" : "") + ")";
+    if (!solver_ok && unified.empty()) unified = "the QP failed";
   }
-  report.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const casadi::Dict stats = solver.stats();
   report.full_convergence = full;
-  report.status = stats.at("return_status").to_string();
-  report.iterations = static_cast<int>(stats.at("iter_count").to_int());
-  report.qp_time_s = stats.count("t_wall_QP") ? stats.at("t_wall_QP").to_double() : 0.0;
-  const std::string unified = stats.count("unified_return_status") ? stats.at("unified_return_status").to_string() : "";
 
-  const std::vector<double> wv = to_vector(res.at("x"));
   const std::vector<double> gv = to_vector(P.constraints(std::vector<DM>{DM(wv), DM(pv)})[0]);
   const std::vector<double> Rv = to_vector(P.residual(std::vector<DM>{DM(wv), DM(pv)})[0]);
   const std::vector<double> cv = to_vector(P.clearances(std::vector<DM>{DM(wv), DM(pv)})[0]);
@@ -418,24 +502,13 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
   for (int i = 0; i < P.nw; ++i)
     report.bound_violation = std::max({report.bound_violation, lbx[i] - wv[i], wv[i] - ubx[i]});
 
-  // Acceptance. A real-time iteration stops at its one step by design
-  // (CasADi: Maximum_Iterations_Exceeded); the linear constraints then hold
-  // to the QP's tolerance, the nonlinear ones to first order.
+  // Acceptance. After a real-time iteration's one step the linear
+  // constraints hold to the QP's tolerance, the nonlinear ones to first order.
   double worst_torque_fraction = 0.0;
   for (int i = 0; i < P.ng; ++i)
     if (P.g_kind[i] == 1 && std::isfinite(P.tau_max[i]))
       worst_torque_fraction = std::max(worst_torque_fraction, std::max(std::abs(gv[i]) - P.tau_max[i], 0.0) / P.tau_max[i]);
-  const bool converged = unified == "SOLVER_RET_SUCCESS" || (unified.empty() && stats.at("success").to_bool());
   report.converged = full && converged;
-  // An iteration limit is an answer, not a failure: a real-time iteration
-  // stops at its one step by design, and a full solve that ran out of
-  // iterations still returns a plan, which the checks below accept only if
-  // it keeps its dynamics, bounds and limits (Gauss-Newton converges only
-  // linearly while the goal is beyond the horizon's reach).
-  // "Search_Direction_Becomes_Too_Small": the step vanished before the dual
-  // tolerance was met; the same checks decide.
-  const bool solver_ok = converged || unified == "SOLVER_RET_LIMITED" ||
-                         report.status == "Search_Direction_Becomes_Too_Small";
   if (!finite) {
     report.status += " (refused: not finite)";
   } else if (!solver_ok) {
@@ -454,8 +527,8 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
   P.warm = true;
   P.t_last = t;
   P.w = wv;
-  P.lam_x = to_vector(res.at("lam_x"));
-  P.lam_g = to_vector(res.at("lam_g"));
+  P.lam_x = std::move(lam_x);
+  P.lam_g = std::move(lam_g);
   out.dof = n;
   out.horizon = N;
   out.t0 = t;
