@@ -234,3 +234,33 @@ TEST_CASE("the shifted warm start: one real-time iteration lands near the conver
   INFO("largest node difference from the converged plan: " << worst << " rad");
   CHECK(worst < 1e-4);  // measured 5.3e-6 rad
 }
+
+TEST_CASE("a linear least-squares problem (no sphere, torque limits slack): one real-time iteration reaches sqpmethod's optimum",
+          "[planner]") {
+  // The cost is |R(w)|^2 with R linear in w, the double integrator's
+  // continuity and the bounds are linear: a Gauss-Newton step from any start
+  // solves the problem exactly, so a real-time iteration after a change of
+  // goal must land on what CasADi's sqpmethod converges to.
+  const RobotDescription arm = rrr_description();
+  const JointVector q0 = (JointVector(3) << 0.4, 0.9, 0.2).finished();
+  const JointVector goal = (JointVector(3) << 0.5, 0.8, 0.3).finished();
+  NmpcPlanner rti(arm, PlannerSettings{});
+  PlannerSettings full_settings;
+  full_settings.solve_mode = SolveMode::kFullConvergence;
+  NmpcPlanner full(arm, full_settings);
+  Plan plan, reference;
+  REQUIRE(rti.solve(0.0, q0, JointVector::Zero(3), q0, {}, plan).accepted);  // cold, at rest on its goal
+  const SolveReport rep = rti.solve(0.0, q0, JointVector::Zero(3), goal, {}, plan);
+  INFO(rep.status);
+  REQUIRE(rep.accepted);
+  REQUIRE_FALSE(rep.full_convergence);
+  const SolveReport ref = full.solve(0.0, q0, JointVector::Zero(3), goal, {}, reference);
+  INFO("sqpmethod: " << ref.status << ", " << ref.iterations << " iterations");
+  REQUIRE(ref.accepted);  // it may stop on a vanishing step (Search_Direction_Becomes_Too_Small)
+  const double dq = (plan.q - reference.q).cwiseAbs().maxCoeff();
+  const double dqd = (plan.qd - reference.qd).cwiseAbs().maxCoeff();
+  INFO("largest difference from the converged plan: " << dq << " rad, " << dqd << " rad/s");
+  CHECK(dq < 1e-6);  // measured 7.0e-9 rad and 2.1e-7 rad/s
+  CHECK(dqd < 1e-6);
+  CHECK((plan.q.col(plan.horizon) - reference.q.col(reference.horizon)).norm() < 1e-6);
+}
