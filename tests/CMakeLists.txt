@@ -15,7 +15,9 @@ function(rrr_add_test name label)
   target_compile_definitions(${name} PRIVATE RRR_TEST_TMP_ROOT="${RRR_TEST_TMP_ROOT}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   # One label per binary: Catch2 2.13's discovery cannot pass a list of labels.
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${label}")
+  # A test name with a ";" is split by CMake into two names that match no
+  # test: "-w NoTests" makes such an entry fail instead of passing empty.
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "${label}")
   # Per group, for tsan_tests below, which reads the lists once: a test added
   # after that would be left out of the ThreadSanitizer build unnoticed.
   get_property(tsan_listed GLOBAL PROPERTY RRR_TSAN_TESTS_LISTED)

@@ -226,7 +226,7 @@ TEST_CASE("an unreachable or out-of-limits PUMA pose is rejected with the reason
   CHECK_THROWS_WITH(parse_loop_config(rrr_pose, "rrr"), Catch::Contains("trajectory[0].pose") && Catch::Contains("tip"));
 }
 
-TEST_CASE("a payload on link 6 that the PUMA's controller does not know degrades tracking; knowing it restores it",
+TEST_CASE("a payload on link 6 that the PUMA's controller does not know degrades tracking: knowing it restores it",
           "[control]") {
   LoopConfig unknown = test::puma_config();
   unknown.plant_model_options.payload_kg = 2.0;  // the plant carries 2 kg; the controller's model has none
@@ -519,7 +519,7 @@ TEST_CASE("a 7-joint DH table in the configuration parses and runs as the same a
   CHECK(a.err_max == b.err_max);
 }
 
-TEST_CASE("the robot key: a shipped name, or an object read by the description readers; errors name robot.*",
+TEST_CASE("the robot key: a shipped name, or an object read by the description readers, and errors name robot.*",
           "[control][config]") {
   CHECK_THROWS_WITH(parse_loop_config(R"({"robot": "ur7"})", "t"),
                     Catch::StartsWith("robot: unknown robot \"ur7\"") && Catch::Contains("\"rrr\", \"puma560\""));

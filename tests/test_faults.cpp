@@ -193,7 +193,7 @@ TEST_CASE("a safe stop ends with a zero-torque sample and the state one period a
   }
 }
 
-TEST_CASE("a stop by signal publishes the zero-torque sample too; completion does not", "[faults][safe_stop]") {
+TEST_CASE("a stop by signal publishes the zero-torque sample too: completion does not", "[faults][safe_stop]") {
   LoopConfig c = test::default_config();
   c.duration_s = 0.2;
   SpscRing<TickSample> ring(1 << 10);

@@ -123,7 +123,7 @@ TEST_CASE("the guide around the PUMA's sphere clears it by sampling every link a
   CHECK(dense >= path.clearance - 0.022);
 }
 
-TEST_CASE("the guide refuses a goal that touches a sphere, and says so; a blocked search says how far it looked",
+TEST_CASE("the guide refuses a goal that touches a sphere, and says so: a blocked search says how far it looked",
           "[planner_model]") {
   const RobotDescription arm = rrr_description();
   const auto model = make_arm_model(arm);

@@ -357,7 +357,7 @@ TEST_CASE("an emergency stop is accepted whatever else it carries", "[lcm][comma
   CHECK(estop);
 }
 
-TEST_CASE("a trajectory for another number of joints is rejected; one for the arm's six is taken in order",
+TEST_CASE("a trajectory for another number of joints is rejected: one for the arm's six is taken in order",
           "[lcm][command]") {
   LoopCommand out;
   bool estop = false;

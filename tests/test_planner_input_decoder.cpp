@@ -203,7 +203,7 @@ TEST_CASE("a malformed planner goal is malformed, and a huge joint count is refu
   CHECK(planner_input_seq(buf.data(), 10) == -1);
 }
 
-TEST_CASE("obstacles: a valid set is taken as sent; too many, NaN, a radius of 0, huge counts and truncation are "
+TEST_CASE("obstacles: a valid set is taken as sent, and too many, NaN, a radius of 0, huge counts and truncation are "
           "refused with the reason",
           "[lcm][planner_input]") {
   std::vector<planner::SphereObstacle> out;

@@ -77,7 +77,7 @@ TEMPLATE_TEST_CASE_SIG("above breakaway the joint slides as J qdd = tau - b qd -
   CHECK(plant->state().q[0] == Approx(V * (t - T * (1 - std::exp(-t / T)))).epsilon(0).margin(1e-8));
 }
 
-TEST_CASE("a sliding joint stops at the analytic time and sticks; RK4 stops late by up to a step",
+TEST_CASE("a sliding joint stops at the analytic time and sticks: RK4 stops late by up to a step",
           "[friction]") {
   // v0 = 1 rad/s, tau = 0: J v' = -b v - c until v = 0 at
   // t* = T ln(1 + b v0 / c), then stuck for good (0 is below breakaway).

@@ -102,7 +102,7 @@ TEST_CASE("with friction, sensors and delay, offline gives bit-for-bit the real-
   }
 }
 
-TEST_CASE("the controller sees encoder counts and noise; the telemetry carries both readings", "[realism]") {
+TEST_CASE("the controller sees encoder counts and noise: the telemetry carries both readings", "[realism]") {
   LoopConfig c = realistic_rrr();
   c.sensing.noise_std = 0.0;
   c.sensing.velocity = VelocitySource::kTrue;

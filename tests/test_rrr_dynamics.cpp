@@ -207,7 +207,7 @@ TEST_CASE("q3 is decoupled: I3 q3dd = tau3 - b3 q3d", "[dynamics]") {
   }
 }
 
-TEST_CASE("the arm tip is at the end of both links; at rest in the horizontal pose it reaches L2 + L3",
+TEST_CASE("the arm tip is at the end of both links: at rest in the horizontal pose it reaches L2 + L3",
           "[dynamics][kinematics]") {
   const RrrParameters p;
   CHECK((tip_position(p, Vector3::Zero()) - Vector3(p.L2 + p.L3, 0, 0)).norm() < 1e-15);

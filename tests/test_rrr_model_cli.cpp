@@ -740,7 +740,7 @@ TEST_CASE("rrr_model regressor: at v = qd, a = qdd its tau is the dynamics comma
   }
 }
 
-TEST_CASE("rrr_model regressor: the PUMA's chain regressor gives the dynamics command's torque; bad input exits 2 naming the option", "[cli]") {
+TEST_CASE("rrr_model regressor: the PUMA's chain regressor gives the dynamics command's torque, and bad input exits 2 naming the option", "[cli]") {
   const std::vector<double> q{0.1, -0.5, 0.3, 0.7, -0.2, 1.1}, qd{0.3, -0.2, 0.5, 1.0, -0.4, 0.6},
       a{1, -2, 0.5, 3, -1, 2};
   const std::string state = " --robot puma560 --q " + csv(q) + " --qd " + csv(qd);

@@ -80,7 +80,7 @@ TEST_CASE("rrr_model plan without the guide stops against the sphere (the NMPC's
   CHECK(worst > 0.0);
 }
 
-TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the bare penalty mode goes through the sphere the constraint clears",
+TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad: the bare penalty mode goes through the sphere the constraint clears",
           "[planner]") {
   const Run free = run_model("plan --q0 -0.3,0.2,0 --goal-q 1.2,1.9,0.5 --duration 3");
   REQUIRE(free.exit_code == 0);
@@ -103,7 +103,7 @@ TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad; the bare penalty mode
   CHECK(p["min_clearance"].get<double>() < 0.0);
 }
 
-TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, carrying 1.2 x the nominal gravity; "
+TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, carrying 1.2 x the nominal gravity: "
           "computed torque stops short",
           "[planner]") {
   const std::string move =
@@ -135,7 +135,7 @@ TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, car
 }
 
 TEST_CASE("with 20 % mass error the momentum observer's estimate fed forward holds the PUMA's and the RRR's goals to "
-          "1e-4 rad, the PUMA's torque at rest its true gravity; computed torque alone stops short",
+          "1e-4 rad, the PUMA's torque at rest its true gravity: computed torque alone stops short",
           "[planner]") {
   // The PUMA demo's move past its sphere (controller/rrr_control/config/puma560_planner.json).
   const std::string puma =
