@@ -36,7 +36,11 @@ PlannerWorker::PlannerWorker(const LoopConfig& config, SpscRing<planner::Measure
   }
   planner_ = std::make_unique<planner::GuidedPlanner>(arm, config_.planner.settings, config_.planner.guide);
   model_ = make_arm_model(config_.controller_robot);
+  goal_model_ = make_arm_model(config_.controller_robot);
+  newest_spheres_ = config_.planner.obstacles;
   report_.min_planned_clearance_m = std::numeric_limits<double>::infinity();
+  if (auto why = goal_blocked(config_.planner.goal_q, 0.0))
+    throw std::invalid_argument("planner.goal_q and planner.obstacles: " + *why);
 }
 
 PlannerWorker::~PlannerWorker() { stop(); }
@@ -65,8 +69,16 @@ std::optional<std::string> PlannerWorker::offer_obstacles(const std::vector<plan
   std::vector<planner::SphereObstacle> at_zero = spheres;
   for (planner::SphereObstacle& o : at_zero) o.center -= t_given * o.velocity;
   std::lock_guard<std::mutex> lock(offered_mutex_);
+  newest_spheres_ = at_zero;
   offered_ = std::move(at_zero);  // a newer set replaces one not yet taken
   return std::nullopt;
+}
+
+std::optional<std::string> PlannerWorker::goal_blocked(const JointVector& goal, double t) {
+  const planner::NmpcPlanner& nmpc = planner_->nmpc();  // its geometry is fixed at construction
+  std::lock_guard<std::mutex> lock(offered_mutex_);
+  return planner::goal_blocked_by(goal_model_->frame_origins(goal), nmpc.segments(), nmpc.segment_radii(),
+                                  nmpc.settings().tool_radius, newest_spheres_, t, nmpc.settings().clearance_margin);
 }
 
 bool PlannerWorker::last_plan_collides(double t) const {

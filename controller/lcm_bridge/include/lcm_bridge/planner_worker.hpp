@@ -115,6 +115,12 @@ class PlannerWorker {
   /// t_given along its velocity.
   std::optional<std::string> offer_obstacles(const std::vector<planner::SphereObstacle>& spheres, double t_given);
 
+  /// Why `goal` (rad) cannot be planned to, from any thread: the arm there
+  /// would be within planner.clearance_margin of a sphere of the newest set
+  /// (configured or offered) that does not move, at time `t` s of the run
+  /// (planner::goal_blocked_by). Nothing when it can.
+  std::optional<std::string> goal_blocked(const JointVector& goal, double t);
+
  private:
   void run();
   void solve_from(const planner::MeasuredState& s);
@@ -135,6 +141,8 @@ class PlannerWorker {
   std::vector<planner::SphereObstacle> obstacles_;  // centres at t = 0 (GuidedPlanner's convention)
   std::mutex offered_mutex_;
   std::optional<std::vector<planner::SphereObstacle>> offered_;  // guarded by offered_mutex_; centres at t = 0
+  std::vector<planner::SphereObstacle> newest_spheres_;  // guarded by offered_mutex_; the last set given, centres at t = 0
+  std::unique_ptr<ArmModel> goal_model_;                  // guarded by offered_mutex_: goal_blocked()'s own
   long refused_in_row_ = 0;
   PlannerReport report_;
   std::unique_ptr<planner::PlanMessage> answer_;  // 17 kB: not on the thread's stack
