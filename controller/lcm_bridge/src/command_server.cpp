@@ -133,8 +133,16 @@ void CommandServer::on_planner_goal(const lcm::ReceiveBuffer* rbuf, const std::s
   std::int64_t seq = planner_input_seq(rbuf->data, static_cast<int>(rbuf->data_size));
   std::string reason;
   if (refused_planner_off(seq, channel)) return;
-  const CommandVerdict v = decode_planner_goal(rbuf->data, static_cast<int>(rbuf->data_size), config_, *arm_,
+  CommandVerdict v = decode_planner_goal(rbuf->data, static_cast<int>(rbuf->data_size), config_, *arm_,
                                                last_goal_, scratch_, seq, reason);
+  if (v == CommandVerdict::kAccepted) {
+    // No plan can end where a sphere that stays put leaves the arm no room.
+    const double t_now = static_cast<double>(loop_.ticks_done()) * config_.period_s();
+    if (auto why = planner_->goal_blocked(scratch_.waypoints[0].q, t_now)) {
+      reason = *why;
+      v = CommandVerdict::kRejected;
+    }
+  }
   if (v != CommandVerdict::kAccepted) {
     (v == CommandVerdict::kMalformed ? counters_.malformed : counters_.rejected).fetch_add(1);
     status_.publish_status(seq, false, reason, std::nullopt, false, channel);
@@ -165,7 +173,11 @@ void CommandServer::on_obstacles(const lcm::ReceiveBuffer* rbuf, const std::stri
       return;
     }
     counters_.accepted.fetch_add(1);
-    status_.publish_status(seq, true, "", tick_before, false, channel);
+    // Taken: obstacles are the world, not a request. When they leave the
+    // goal in force no room, the answer says so.
+    const auto blocked = planner_->goal_blocked(last_goal_, static_cast<double>(tick_before + 1) * config_.period_s());
+    status_.publish_status(seq, true, blocked ? "taken, but " + *blocked + ": the arm will stop short of its goal" : "",
+                           tick_before, false, channel);
     return;
   }
   (v == CommandVerdict::kMalformed ? counters_.malformed : counters_.rejected).fetch_add(1);
