@@ -90,6 +90,9 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
   planner::GuidedPlanner guided(d, settings, m.guide, m.guide_settings);
   const planner::NmpcPlanner& planner = guided.nmpc();
   const auto arm = make_arm_model(d);  // the nominal: the planner's and the law's
+  if (auto why = planner::goal_blocked_by(arm->frame_origins(m.goal), planner.segments(), planner.segment_radii(),
+                                          settings.tool_radius, m.obstacles, 0.0, settings.clearance_margin))
+    throw std::invalid_argument("--goal-q and --obstacle: " + *why);
   const auto plant_arm = make_arm_model(with_mass_error(d, m.mass_error));
   IntegratorSettings integrator;
   integrator.max_steps_per_tick = 10000000;  // offline
