@@ -131,6 +131,12 @@ TEST_CASE("planner goals and obstacles over LCM: bad input refused with the reas
   far_tip.kind = rrr_msgs::planner_goal_t::TIP;
   far_tip.position[0] = 2.0;  // beyond the 0.75 m reach
   lcm.publish("RRR_PLANNER_GOAL", &far_tip);
+  // A goal whose forearm lies across the file's sphere (0.45, 0.45) r 0.08,
+  // which does not move: the elbow at 45 degrees, the forearm along the same line.
+  const double q_in = std::atan2(1.0, 1.0);
+  REQUIRE(test::rrr_sampled_clearance(q_in, q_in, 0.45, 0.45, 0.08) < -0.1);  // by the drawing, inside
+  auto inside = joint_goal(8, {q_in, q_in, 0.0});
+  lcm.publish("RRR_PLANNER_GOAL", &inside);
   wait_ticks(1000);
   // A new sphere, rising at 2 cm/s, and a new goal, at t = 1 s: the guide is planned again.
   auto moved = spheres(6, {{-0.1, 0.55, 0.0, 0.08}}, {0.0, 0.02, 0.0});
@@ -155,6 +161,7 @@ TEST_CASE("planner goals and obstacles over LCM: bad input refused with the reas
   refused_with("RRR_PLANNER_GOAL", 3, "q[1] = 9.000000 rad outside the joint limits");
   refused_with("RRR_PLANNER_GOAL", 4, "num_joints 2, but the arm has 3 joints");
   refused_with("RRR_PLANNER_GOAL", 5, "TIP: ");
+  refused_with("RRR_PLANNER_GOAL", 8, "from obstacle 1 (negative: inside it), which does not move");
   CHECK(app.counters().malformed == 1);
   // Accepted: the sphere once, the goal on arrival and when applied.
   const auto sphere_answers = col.answers("RRR_OBSTACLES", 6);
@@ -231,7 +238,7 @@ TEST_CASE("planner goals and obstacles over LCM: bad input refused with the reas
   CHECK(after > 0.01);
 }
 
-TEST_CASE("a trajectory command takes the arm from the planner and a tip goal gives it back; the tip ends where asked",
+TEST_CASE("a trajectory command takes the arm from the planner and a tip goal gives it back: the tip ends where asked",
           "[planner][lcm]") {
   lcm::LCM lcm("memq://");
   Collector col;
@@ -297,6 +304,15 @@ TEST_CASE("a sphere that comes onto the arm stops it where it is: the plan it fo
   const LoopResult& r = app.wait();
   while (lcm.handleTimeout(50) > 0) {
   }
+  // Taken (spheres are the world, not a request), and the answer says the
+  // goal in force has no room left: the drawing's arm at the goal overlaps it.
+  REQUIRE(test::rrr_sampled_clearance(1.2, 1.9, 0.0, 0.0, 0.1) < 0.0);
+  const auto answers = col.answers("RRR_OBSTACLES", 1);
+  REQUIRE(answers.size() == 1);
+  CHECK(answers[0].command_accepted);
+  INFO(answers[0].reason);
+  CHECK(answers[0].reason.find("taken, but the goal puts the arm") == 0);
+  CHECK(answers[0].reason.find("the arm will stop short of its goal") != std::string::npos);
   REQUIRE(trace.close());
   const PlannerReport& p = *app.planner_report();
   INFO(planner_summary_json(c, r, p).dump());

@@ -152,4 +152,13 @@ TEST_CASE("rrr_control with the planner prints and writes what the planner did, 
   const test::Run bad = test::run_command(RRR_CONTROL_EXE, "--config bad.json --offline --quiet");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Contains("planner.goal_q: must be an array of 3 numbers"));
+  // A goal whose forearm lies across a sphere that does not move (the
+  // elbow and the forearm at 45 degrees, through (0.45, 0.45)): refused at start.
+  std::ofstream("blocked.json") << R"({"robot": "rrr", "planner": {"enabled": true, "rate_hz": 20,
+    "goal_q": [0.7853981633974483, 0.7853981633974483, 0.0],
+    "obstacles": [{"center": [0.45, 0.45, 0.0], "radius": 0.08}]}})";
+  const test::Run blocked = test::run_command(RRR_CONTROL_EXE, "--config blocked.json --offline --quiet");
+  CHECK(blocked.exit_code == 2);
+  CHECK_THAT(blocked.err, Catch::Contains("planner.goal_q and planner.obstacles: the goal puts the arm -0."));
+  CHECK_THAT(blocked.err, Catch::Contains("from obstacle 1 (negative: inside it), which does not move"));
 }

@@ -195,6 +195,11 @@ TEST_CASE("rrr_model plan refuses bad arguments with one line and exit code 2", 
   check_usage_error(base + "--dt 0.0505", "whole multiple");
   check_usage_error("plan --q0 -0.3,0.2,0 --goal-q 1.2,9,0.5", "--goal-q: joint 2 (elbow) is outside its limits");
   check_usage_error("plan --robot puma560 --q0 0,0,0 --goal-q 0,0,0", "--q0 expects 6");
+  // The forearm at the goal lies across the sphere: the elbow at 0.4 m and the
+  // tip at 0.75 m along the diagonal, so the forearm runs through the centre
+  // (0.45, 0.45) and the clearance is -(0.05 m link + 0.08 m sphere).
+  check_usage_error("plan --q0 -0.3,0.2,0 --goal-q 0.7853981633974483,0.7853981633974483,0 --obstacle 0.45,0.45,0,0.08",
+                    "--goal-q and --obstacle: the goal puts the arm -0.130 m from obstacle 1 (negative: inside it)");
 }
 
 TEST_CASE("rrr_model plan takes a guide clearance below the NMPC's margin (the fallback follows it down)", "[planner]") {
