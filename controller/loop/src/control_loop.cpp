@@ -468,7 +468,8 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     if (telemetry_) read_modes(*plant_, c.dof(), stick_slip_, modes_before);
     const std::int64_t plant_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
     const StepResult step = plant_->step_to(applied, static_cast<double>(k + 1) * period);
-    if (c.profile_plant) r.plant.record(static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start));
+    const double plant_ns = c.profile_plant ? static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start) : 0.0;
+    if (c.profile_plant) r.plant.record(plant_ns);
     for (const auto& w : c.faults.delays) {
       if (w.first >= 0 && k >= w.first && k < w.first + w.count) busy_wait_ns(w.us * 1e3);
     }
@@ -498,6 +499,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const std::int64_t done = now_ns(CLOCK_MONOTONIC);
     const double compute_ns = static_cast<double>(done - wake);
     r.compute.record(compute_ns);
+    if (c.profile_plant) r.loop_own.record(compute_ns - plant_ns);
     if (!c.offline) {
       r.wake_latency.record(latency_ns);
       if (done > deadline + period_ns) {

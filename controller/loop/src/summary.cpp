@@ -138,6 +138,7 @@ nlohmann::json summary_json(const LoopConfig& c, const LoopResult& r) {
   j["compute_us"] = percentiles_us(r.compute);
   j["plant_us"] = percentiles_us(r.plant);
   j["law_us"] = percentiles_us(r.law);  // controller.type's compute() alone, with loop.profile_plant
+  j["loop_own_us"] = percentiles_us(r.loop_own);  // compute_us less plant_us, tick by tick, with loop.profile_plant
   j["tracking_error_rad"] = {{"rms", vec((r.err_sq_sum / n).cwiseSqrt())},
                              {"max", vec(r.err_max)},
                              {"final", vec(r.final_error)}};

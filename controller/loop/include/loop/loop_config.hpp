@@ -129,7 +129,8 @@ struct LoopConfig {
   RealtimeSettings realtime;
   long stop_after_consecutive_overruns = 0;  ///< 0 = count and continue
   /// Time the plant and the law alone each tick (four more clock reads;
-  /// summary "plant_us", "law_us").
+  /// summary "plant_us", "law_us", and "loop_own_us": compute_us less
+  /// plant_us, tick by tick).
   bool profile_plant = false;
 
   /// The simulated arm ("robot"): a shipped description, a URDF's chain or a

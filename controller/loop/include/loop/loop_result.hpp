@@ -49,6 +49,9 @@ struct LoopResult {
   DurationHistogram wake_latency, compute;  ///< ns
   DurationHistogram plant;  ///< time in the plant's step_to() alone, ns (loop.profile_plant)
   DurationHistogram law;    ///< time in the law's compute() alone, ns (loop.profile_plant)
+  /// compute less the plant's step_to(), ns (loop.profile_plant): the loop's
+  /// own work each tick, all that stays on its thread with a real arm.
+  DurationHistogram loop_own;
   double wall_s = 0.0;
   double sim_s = 0.0;
   // Per joint (n entries, sized by the loop):
