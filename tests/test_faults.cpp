@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -272,4 +273,31 @@ TEST_CASE("the loop itself stops within a period of the stop request, plus its w
   CHECK(last.utime <= stored_us + 1000);    // the last running tick woke before the request
   CHECK(safe.utime >= request_us - 1000);   // the stop came after it
   CHECK(ms < 5.0 + lateness_ms + 5.0);
+}
+
+TEST_CASE("loop.profile_plant splits each tick: an injected delay shows in the loop's own time, never in the plant's",
+          "[faults][overrun]") {
+  // The delay is busy-waited after the plant's step, inside the tick's
+  // compute: loop_own (compute less the plant's step, tick by tick) holds
+  // it whole, the plant's histogram does not.
+  LoopConfig c = test::default_config();
+  c.duration_s = 0.5;
+  c.profile_plant = true;
+  c.faults.delays[0] = {100, 2, 20000};  // ticks 100 and 101, 20 ms each
+  const LoopResult r = test::run_loop(c);
+  REQUIRE(r.reason == StopReason::kCompleted);
+  REQUIRE(r.compute.count() == 500);
+  CHECK(r.plant.count() == 500);
+  CHECK(r.loop_own.count() == 500);
+  INFO("max: compute " << r.compute.max_ns() * 1e-6 << " ms, plant " << r.plant.max_ns() * 1e-6 << " ms, own "
+                       << r.loop_own.max_ns() * 1e-6 << " ms");
+  CHECK(r.loop_own.max_ns() >= 20e6);
+  CHECK(r.plant.max_ns() < 20e6);
+  // Tick by tick compute = plant + own, so the exact means add up (to the
+  // sums' rounding).
+  CHECK(std::abs(r.compute.mean_ns() - r.plant.mean_ns() - r.loop_own.mean_ns()) < 1e-9 * r.compute.mean_ns());
+  // Without profiling there is nothing to split.
+  c.profile_plant = false;
+  const LoopResult plain = test::run_loop(c);
+  CHECK(plain.loop_own.count() == 0);
 }
