@@ -63,6 +63,10 @@ endif()
 # The planner's time per solve (controller/planner): RTI and full convergence.
 add_executable(bench_planner bench/bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE rrr_planner rrr_tools_common nlohmann_json::nlohmann_json)
+# The planner thread's cost to the loop, the same motion with it and with its answers replayed.
+add_executable(bench_planner_replay bench/bench_planner_replay.cpp)
+target_link_libraries(bench_planner_replay PRIVATE rrr_lcm_bridge rrr_tools_common nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_planner_replay PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}")
 # The planner in closed loop on random obstacle scenarios, constraint against penalty.
 add_executable(bench_planner_scenarios bench/bench_planner_scenarios.cpp)
 target_link_libraries(bench_planner_scenarios PRIVATE rrr_planned_move rrr_tools_common)
