@@ -46,7 +46,7 @@ for i in $(seq 1 "$pairs"); do
 done
 
 python3 - "$work" "$pairs" <<'PY'
-import json, sys
+import json, statistics, sys
 work, pairs = sys.argv[1], int(sys.argv[2])
 modes = ("without", "shadow", "one_move", "follow")
 pairs_of = {"shadow / without": ("shadow", "without"), "follow / one_move": ("follow", "one_move")}
@@ -70,5 +70,5 @@ for i in range(1, pairs + 1):
         a, b = pairs_of[k]
         v.append(s[a][keys[m]]["p99"] / s[b][keys[m]]["p99"])
 for (k, m), v in ratios.items():
-    print(f"{m} {k}: " + ", ".join(f"{r:.2f}" for r in v) + f" (median {sorted(v)[len(v) // 2]:.2f})")
+    print(f"{m} {k}: " + ", ".join(f"{r:.2f}" for r in v) + f" (median {statistics.median(v):.2f})")
 PY
