@@ -213,6 +213,13 @@ JointVector GuideFollower::point_at(double s) const {
   return w.back();
 }
 
+std::vector<JointVector> GuideFollower::rest() const {
+  std::vector<JointVector> out{point_at(progress_)};
+  for (std::size_t i = 0; i < path_.waypoints.size(); ++i)
+    if (arc_[i] > progress_) out.push_back(path_.waypoints[i]);
+  return out;
+}
+
 JointVector GuideFollower::sub_goal(const JointVector& q) {
   // The nearest point of the path at or beyond the progress so far, looked
   // for within one lookahead of it (the progress moves on, never back).

@@ -106,6 +106,9 @@ class GuideFollower {
   JointVector sub_goal(const JointVector& q);
   double progress() const noexcept { return progress_; }  ///< rad along the path
   const GuidePath& path() const noexcept { return path_; }
+  /// The path still ahead: the point at the progress, then every waypoint
+  /// beyond it (the goal last), rad.
+  std::vector<JointVector> rest() const;
 
  private:
   JointVector point_at(double s) const;
