@@ -1,6 +1,7 @@
 #include "planner/guided_planner.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace rrr::planner {
@@ -20,11 +21,27 @@ SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVect
                                  const std::vector<SphereObstacle>& spheres, Plan& out) {
   target_ = goal;  // until the guide's sub-goal is known (a search that throws leaves it so)
   std::vector<SphereObstacle> now = spheres;  // where they are at t, moving on at their velocity
-  for (SphereObstacle& o : now) o.center += t * o.velocity;
+  bool moving = false;
+  for (SphereObstacle& o : now) {
+    o.center += t * o.velocity;
+    moving = moving || o.velocity.squaredNorm() > 0.0;
+  }
+  const CollisionBodies bodies{nmpc_.segments(), nmpc_.segment_radii(), nmpc_.settings().tool_radius};
+  if (use_guide_ && guide_planned_ && guide_.found && moving && t - guide_planned_at_ >= kGuideReplanInterval) {
+    const std::vector<JointVector> ahead = follower_.rest();
+    double clearance = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < ahead.size(); ++i)
+      clearance = std::min(clearance, segment_clearance(*model_, bodies, now, ahead[i], ahead[i + 1],
+                                                        guide_settings_.check_step));
+    if (clearance < guide_settings_.fallback_clearance) {
+      guide_planned_ = false;
+      ++guide_blocked_replans_;
+    }
+  }
   if (use_guide_ && !guide_planned_) {
-    const CollisionBodies bodies{nmpc_.segments(), nmpc_.segment_radii(), nmpc_.settings().tool_radius};
     guide_ = plan_guide_path(arm_, *model_, bodies, now, q, goal, guide_settings_);
     guide_planned_ = true;  // after the search: one that threw is tried again at the next solve
+    guide_planned_at_ = t;
     ++guide_plans_;
     if (guide_.found) follower_ = GuideFollower(guide_, guide_settings_.lookahead);
   }

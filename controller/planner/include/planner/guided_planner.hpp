@@ -7,6 +7,13 @@
 /// they are then. The spheres are given at t = 0 and moved to each solve's
 /// time along their velocity: centre(t) = center + velocity t.
 ///
+/// A sphere that moves can come onto the path ahead. While any sphere moves,
+/// each solve checks the rest of the guide (from the follower's progress,
+/// every check_step rad) against the spheres where they are then; when it
+/// comes within the guide's fallback clearance (the NMPC's margin), the
+/// guide is planned again from the state then, at most once every
+/// kGuideReplanInterval s (a search can take a few hundred ms).
+///
 /// Inputs per solve: t (s), the measured q (rad) and qd (rad/s), the goal
 /// (rad). Output: the SolveReport and, when accepted, the plan.
 /// Not real-time (it allocates): a planner thread, or offline runs.
@@ -18,6 +25,9 @@
 #include "planner/nmpc_planner.hpp"
 
 namespace rrr::planner {
+
+/// The shortest time between two guide searches for moving spheres, s.
+inline constexpr double kGuideReplanInterval = 1.0;
 
 class GuidedPlanner {
  public:
@@ -40,6 +50,7 @@ class GuidedPlanner {
 
   bool uses_guide() const noexcept { return use_guide_; }
   long guide_plans() const noexcept { return guide_plans_; }           ///< guide searches run so far
+  long guide_blocked_replans() const noexcept { return guide_blocked_replans_; }  ///< of which: a moving sphere came onto the path ahead
   const JointVector& last_target() const noexcept { return target_; }  ///< the last solve's sub-goal (or goal), rad
   bool guide_planned() const noexcept { return guide_planned_; }
   const GuidePath& guide() const noexcept { return guide_; }  ///< after the first solve
@@ -53,6 +64,8 @@ class GuidedPlanner {
   GuideSettings guide_settings_;
   bool guide_planned_ = false;
   long guide_plans_ = 0;
+  long guide_blocked_replans_ = 0;
+  double guide_planned_at_ = 0.0;  // s
   JointVector target_;
   GuidePath guide_;
   GuideFollower follower_;
