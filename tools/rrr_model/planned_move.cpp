@@ -25,13 +25,13 @@ nlohmann::json row(const JointVector& v) {
   return out;
 }
 
-nlohmann::json guide_json(bool used, const planner::GuidePath& g) {
+nlohmann::json guide_json(bool used, const planner::GuidePath& g, long plans, long blocked_replans) {
   if (!used) return {{"used", false}};
   nlohmann::json w = nlohmann::json::array();
   for (const JointVector& q : g.waypoints) w.push_back(row(q));
   return {{"used", true},         {"found", g.found},   {"status", g.status},
           {"samples", g.samples}, {"clearance", g.clearance}, {"length", g.length}, {"min_clearance", g.found ? g.min_clearance : 0.0},
-          {"waypoints", w}};
+          {"waypoints", w}, {"plans", plans}, {"blocked_replans", blocked_replans}};
 }
 
 /// The arm with every link's mass and inertia about its COM scaled by
@@ -203,7 +203,7 @@ nlohmann::json run_planned_move(const RobotDescription& d, const PlannedMove& m)
                         {"max", planner::nearest_rank_percentile(solve_ms, 1.0)}}},
           {"max_dynamics_violation", worst_dynamics},
           {"saturated_ticks", saturated_ticks},
-          {"guide", guide_json(m.guide, guided.guide())},
+          {"guide", guide_json(m.guide, guided.guide(), guided.guide_plans(), guided.guide_blocked_replans())},
           {"law", m.law},
           {"observer_gain", m.law == "observer" ? nlohmann::json(m.observer_gain) : nlohmann::json(nullptr)},
           {"mass_error", m.mass_error}};

@@ -54,6 +54,7 @@ void PlannerWorker::stop() {
   if (thread_.joinable()) thread_.join();
   report_.guide_used = planner_->uses_guide();
   report_.guide_plans = planner_->guide_plans();
+  report_.guide_blocked_replans = planner_->guide_blocked_replans();
   if (planner_->guide_plans() > 0) report_.guide = planner_->guide();
 }
 
@@ -253,7 +254,7 @@ nlohmann::json planner_summary_json(const LoopConfig& c, const LoopResult& r, co
   const double goal_error = (r.final_state.q - goal).cwiseAbs().maxCoeff();
   nlohmann::json refused = nlohmann::json::object();
   for (const auto& [status, count] : p.refused_by_status) refused[status] = count;
-  nlohmann::json guide = {{"used", p.guide_used}, {"plans", p.guide_plans}};
+  nlohmann::json guide = {{"used", p.guide_used}, {"plans", p.guide_plans}, {"blocked_replans", p.guide_blocked_replans}};
   if (p.guide_used) {
     guide["found"] = p.guide.found;
     guide["status"] = p.guide.status;

@@ -83,6 +83,7 @@ struct PlannerReport {
   bool guide_used = false;
   planner::GuidePath guide;  ///< the last guide planned
   long guide_plans = 0;      ///< guide searches: the first solve's, then one per new goal or sphere set
+  long guide_blocked_replans = 0;  ///< of which: a moving sphere came onto the guide's path ahead
   long goals_taken = 0;      ///< new goals (planner_goal_t, applied by the loop) taken at a solve
   long obstacle_sets_taken = 0;  ///< sphere sets (obstacles_t) taken at a solve
   long cold_starts = 0;          ///< solves restarted cold: after a command had the arm, or refusals in a row (not the first)
