@@ -5,7 +5,9 @@
 // CasADi's solvers: label planner, not under AddressSanitizer.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "planner/guided_planner.hpp"
 #include "rrr_drawing.hpp"
@@ -66,4 +68,63 @@ TEST_CASE("the guide is planned once, from the first solve's state, around the s
   GuideSettings bad;
   bad.lookahead = -1.0;
   CHECK_THROWS_WITH(GuidedPlanner(rrr_description(), PlannerSettings{}, true, bad), Catch::Contains("lookahead"));
+}
+
+namespace {
+// The smallest clearance (m) by the test's drawing between a joint-space
+// path (straight segments, 100 points each) and the circle (cx, cy, r).
+double drawn_path_clearance(const std::vector<JointVector>& w, double cx, double cy, double r) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i)
+    for (int k = 0; k <= 100; ++k) {
+      const JointVector q = w[i] + (k / 100.0) * (w[i + 1] - w[i]);
+      best = std::min(best, rrr_sampled_clearance(q[0], q[1], cx, cy, r));
+    }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("a sphere that moves onto the guide's path ahead has the guide planned again around it, at most once a "
+          "second",
+          "[planner]") {
+  // The straight joint-space move from q0 to the goal is free at t = 0. At
+  // its middle configuration (0.45, 1.05, 0.25) the forearm's midpoint is at
+  // (0.447, 0.326) m by the drawing; a sphere of 0.05 m starts 1 m beyond it
+  // in x, out of the arm's 0.75 m reach, and arrives there at 0.5 m/s at t = 2 s.
+  const JointVector q0 = (JointVector(3) << -0.3, 0.2, 0.0).finished();
+  const JointVector goal = (JointVector(3) << 1.2, 1.9, 0.5).finished();
+  const double mx = 0.4 * std::cos(0.45) + 0.175 * std::cos(1.05), my = 0.4 * std::sin(0.45) + 0.175 * std::sin(1.05);
+  const SphereObstacle sphere{Eigen::Vector3d(mx + 1.0, my, 0.0), 0.05, Eigen::Vector3d(-0.5, 0.0, 0.0)};
+  auto x_at = [&](double t) { return mx + 1.0 - 0.5 * t; };
+  GuidedPlanner planner(rrr_description(), PlannerSettings{}, /*use_guide=*/true);
+  Plan plan;
+  (void)planner.solve(0.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  REQUIRE(planner.guide().found);
+  const std::vector<JointVector> first = planner.guide().waypoints;
+  CHECK(drawn_path_clearance(first, x_at(0.0), my, 0.05) > 0.5);
+  // Where the sphere is at t = 2 s, the first guide passes through it (the premise).
+  REQUIRE(drawn_path_clearance(first, x_at(2.0), my, 0.05) < 0.0);
+  // At 0.5 s: within a second of the last search, not checked. At 1 s the
+  // sphere (at x = 0.947 m) is out of reach still: the path ahead is clear.
+  (void)planner.solve(0.5, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  (void)planner.solve(1.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_plans() == 1);
+  CHECK(planner.guide_blocked_replans() == 0);
+  // At 2 s it is on the path ahead: planned again, around where it is then.
+  (void)planner.solve(2.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_blocked_replans() == 1);
+  CHECK(planner.guide_plans() == 2);
+  REQUIRE(planner.guide().found);
+  const double around = drawn_path_clearance(planner.guide().waypoints, x_at(2.0), my, 0.05);
+  INFO("the new guide's clearance from the sphere at t = 2 s, by the drawing: " << around << " m");
+  CHECK(around > 0.015);  // the guide keeps 0.05 m (or its 0.02 m fallback); the drawing samples to 1 mm
+  CHECK(planner.guide().waypoints.front() == q0);
+  // The sphere moves on across the new guide (by the drawing, from about
+  // 2.2 s), but no search runs until 3 s, a second after the last.
+  REQUIRE(drawn_path_clearance(planner.guide().waypoints, x_at(2.5), my, 0.05) < 0.0);
+  (void)planner.solve(2.5, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_plans() == 2);
+  (void)planner.solve(3.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_plans() == 3);
+  CHECK(planner.guide_blocked_replans() == 2);
 }
