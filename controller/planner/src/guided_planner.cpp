@@ -27,13 +27,23 @@ SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVect
     moving = moving || o.velocity.squaredNorm() > 0.0;
   }
   const CollisionBodies bodies{nmpc_.segments(), nmpc_.segment_radii(), nmpc_.settings().tool_radius};
-  if (use_guide_ && guide_planned_ && guide_.found && moving && t - guide_planned_at_ >= kGuideReplanInterval) {
-    const std::vector<JointVector> ahead = follower_.rest();
-    double clearance = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i + 1 < ahead.size(); ++i)
-      clearance = std::min(clearance, segment_clearance(*model_, bodies, now, ahead[i], ahead[i + 1],
-                                                        guide_settings_.check_step));
-    if (clearance < guide_settings_.fallback_clearance) {
+  // A search for moving spheres keeps the guide being followed if it finds
+  // nothing (a sphere passing over the goal, or the arm): the next try is a
+  // kGuideReplanInterval later. A search for a new goal or sphere set
+  // (replan_guide) does not: the old guide led elsewhere.
+  bool for_moving_spheres = false;
+  if (use_guide_ && guide_planned_ && moving && t - guide_planned_at_ >= kGuideReplanInterval) {
+    if (!following_guide_ || !guide_.found) {
+      for_moving_spheres = true;  // the last search found nothing: try again
+    } else {
+      const std::vector<JointVector> ahead = follower_.rest();
+      double clearance = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i + 1 < ahead.size(); ++i)
+        clearance = std::min(clearance, segment_clearance(*model_, bodies, now, ahead[i], ahead[i + 1],
+                                                          guide_settings_.check_step));
+      for_moving_spheres = clearance < guide_settings_.fallback_clearance;
+    }
+    if (for_moving_spheres) {
       guide_planned_ = false;
       ++guide_blocked_replans_;
     }
@@ -43,9 +53,14 @@ SolveReport GuidedPlanner::solve(double t, const JointVector& q, const JointVect
     guide_planned_ = true;  // after the search: one that threw is tried again at the next solve
     guide_planned_at_ = t;
     ++guide_plans_;
-    if (guide_.found) follower_ = GuideFollower(guide_, guide_settings_.lookahead);
+    if (guide_.found) {
+      follower_ = GuideFollower(guide_, guide_settings_.lookahead);
+      following_guide_ = true;
+    } else if (!for_moving_spheres) {
+      following_guide_ = false;
+    }
   }
-  target_ = use_guide_ && guide_.found ? follower_.sub_goal(q) : goal;
+  target_ = use_guide_ && following_guide_ ? follower_.sub_goal(q) : goal;
   return nmpc_.solve(t, q, qd, target_, now, out);
 }
 

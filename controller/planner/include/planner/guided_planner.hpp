@@ -12,7 +12,9 @@
 /// every check_step rad) against the spheres where they are then; when it
 /// comes within the guide's fallback clearance (the NMPC's margin), the
 /// guide is planned again from the state then, at most once every
-/// kGuideReplanInterval s (a search can take a few hundred ms).
+/// kGuideReplanInterval s (a search can take a few hundred ms). A search
+/// that finds nothing then (a sphere passing over the goal) keeps the guide
+/// being followed, and is tried again a kGuideReplanInterval later.
 ///
 /// Inputs per solve: t (s), the measured q (rad) and qd (rad/s), the goal
 /// (rad). Output: the SolveReport and, when accepted, the plan.
@@ -50,7 +52,8 @@ class GuidedPlanner {
 
   bool uses_guide() const noexcept { return use_guide_; }
   long guide_plans() const noexcept { return guide_plans_; }           ///< guide searches run so far
-  long guide_blocked_replans() const noexcept { return guide_blocked_replans_; }  ///< of which: a moving sphere came onto the path ahead
+  long guide_blocked_replans() const noexcept { return guide_blocked_replans_; }  ///< of which: for moving spheres (the path ahead blocked, or the last such search found nothing)
+  bool following_guide() const noexcept { return following_guide_; }  ///< a found guide gives the sub-goals
   const JointVector& last_target() const noexcept { return target_; }  ///< the last solve's sub-goal (or goal), rad
   bool guide_planned() const noexcept { return guide_planned_; }
   const GuidePath& guide() const noexcept { return guide_; }  ///< after the first solve
@@ -66,6 +69,7 @@ class GuidedPlanner {
   long guide_plans_ = 0;
   long guide_blocked_replans_ = 0;
   double guide_planned_at_ = 0.0;  // s
+  bool following_guide_ = false;   // follower_ holds a found guide for this goal
   JointVector target_;
   GuidePath guide_;
   GuideFollower follower_;
