@@ -128,3 +128,36 @@ TEST_CASE("a sphere that moves onto the guide's path ahead has the guide planned
   CHECK(planner.guide_plans() == 3);
   CHECK(planner.guide_blocked_replans() == 2);
 }
+
+TEST_CASE("a search that finds nothing while a sphere passes over the goal keeps the guide, and is tried again a "
+          "second later",
+          "[planner]") {
+  // A sphere of 0.05 m crosses the goal's forearm midpoint (by the drawing)
+  // at t = 2 s, moving at 0.5 m/s along x from 1 m beyond it: out of reach at
+  // t = 0, over the goal at 2 s (no path can end there), 0.5 m past it at 3 s.
+  const JointVector q0 = (JointVector(3) << -0.3, 0.2, 0.0).finished();
+  const JointVector goal = (JointVector(3) << 1.2, 1.9, 0.5).finished();
+  const double gx = 0.4 * std::cos(1.2) + 0.175 * std::cos(1.9), gy = 0.4 * std::sin(1.2) + 0.175 * std::sin(1.9);
+  const SphereObstacle sphere{Eigen::Vector3d(gx + 1.0, gy, 0.0), 0.05, Eigen::Vector3d(-0.5, 0.0, 0.0)};
+  REQUIRE(rrr_sampled_clearance(goal[0], goal[1], gx, gy, 0.05) < 0.0);           // over the goal at 2 s
+  REQUIRE(rrr_sampled_clearance(goal[0], goal[1], gx - 0.5, gy, 0.05) > 0.05);   // clear of it at 3 s
+  GuidedPlanner planner(rrr_description(), PlannerSettings{}, /*use_guide=*/true);
+  Plan plan;
+  (void)planner.solve(0.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  REQUIRE(planner.guide().found);
+  const JointVector first_target = planner.last_target();
+  CHECK(first_target != goal);  // a sub-goal 0.8 rad along the guide
+  (void)planner.solve(2.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_plans() == 2);
+  INFO(planner.guide().status);
+  CHECK_FALSE(planner.guide().found);
+  // The guide being followed is kept: the same sub-goal, not the bare goal.
+  CHECK(planner.following_guide());
+  CHECK(planner.last_target() == first_target);
+  (void)planner.solve(2.5, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_plans() == 2);
+  (void)planner.solve(3.0, q0, JointVector::Zero(3), goal, {sphere}, plan);
+  CHECK(planner.guide_plans() == 3);
+  CHECK(planner.guide().found);
+  CHECK(planner.following_guide());
+}
