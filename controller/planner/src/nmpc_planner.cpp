@@ -473,13 +473,14 @@ SolveReport NmpcPlanner::solve(double t, const JointVector& q, const JointVector
       qp_status = r.is_string() ? r.to_string() : r.is_int() ? "return status " + std::to_string(r.to_int()) : "";
     }
     unified = stats.count("unified_return_status") ? stats.at("unified_return_status").to_string() : "";
-    const int qp_iterations = stats.count("iter_count") ? static_cast<int>(stats.at("iter_count").to_int()) : -1;
     report.iterations = 1;
     // A real-time iteration stops at its one step by design; its QP must
-    // have succeeded.
+    // have succeeded. (sqpmethod with max_iter 1 answered its iteration
+    // limit whatever the QP did, and a QP cut short at its own limit was
+    // taken.) The status names no iteration count: the summaries count
+    // refusals by status.
     solver_ok = stats.count("success") && stats.at("success").to_bool();
-    report.status = "real-time iteration (QP: " + unified + (qp_status.empty() ? "" : ", " + qp_status) +
-                    (qp_iterations >= 0 ? ", " + std::to_string(qp_iterations) + " iterations" : "") + ")";
+    report.status = "real-time iteration (QP: " + unified + (qp_status.empty() ? "" : ", " + qp_status) + ")";
     if (!solver_ok && unified.empty()) unified = "the QP failed";
   }
   report.full_convergence = full;
