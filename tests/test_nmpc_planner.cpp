@@ -250,17 +250,23 @@ TEST_CASE("a linear least-squares problem (no sphere, torque limits slack): one 
   NmpcPlanner full(arm, full_settings);
   Plan plan, reference;
   REQUIRE(rti.solve(0.0, q0, JointVector::Zero(3), q0, {}, plan).accepted);  // cold, at rest on its goal
-  const SolveReport rep = rti.solve(0.0, q0, JointVector::Zero(3), goal, {}, plan);
+  // The next state jumps off the warm start (x_0 is the measured state, the
+  // shifted guess still rests at q0): the continuity rows start with a gap,
+  // which the step must close, and the goal is new.
+  const JointVector q1 = q0 + (JointVector(3) << 0.02, -0.01, 0.015).finished();
+  const JointVector qd1 = (JointVector(3) << 0.05, -0.04, 0.0).finished();
+  const SolveReport rep = rti.solve(0.0, q1, qd1, goal, {}, plan);
   INFO(rep.status);
   REQUIRE(rep.accepted);
   REQUIRE_FALSE(rep.full_convergence);
-  const SolveReport ref = full.solve(0.0, q0, JointVector::Zero(3), goal, {}, reference);
+  CHECK(rep.status == "real-time iteration (QP: SOLVER_RET_SUCCESS, return status 0)");
+  const SolveReport ref = full.solve(0.0, q1, qd1, goal, {}, reference);
   INFO("sqpmethod: " << ref.status << ", " << ref.iterations << " iterations");
   REQUIRE(ref.accepted);  // it may stop on a vanishing step (Search_Direction_Becomes_Too_Small)
   const double dq = (plan.q - reference.q).cwiseAbs().maxCoeff();
   const double dqd = (plan.qd - reference.qd).cwiseAbs().maxCoeff();
   INFO("largest difference from the converged plan: " << dq << " rad, " << dqd << " rad/s");
-  CHECK(dq < 1e-6);  // measured 7.0e-9 rad and 2.1e-7 rad/s
+  CHECK(dq < 1e-6);  // measured 4.0e-9 rad and 8.2e-8 rad/s
   CHECK(dqd < 1e-6);
   CHECK((plan.q.col(plan.horizon) - reference.q.col(reference.horizon)).norm() < 1e-6);
 }
