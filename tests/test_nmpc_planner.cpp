@@ -9,6 +9,7 @@
 
 #include "core/arm_model.hpp"
 #include "core/robot_description.hpp"
+#include "planner/capsule_clearance.hpp"
 #include "planner/nmpc_planner.hpp"
 #include "sampled_clearance.hpp"
 
@@ -269,4 +270,34 @@ TEST_CASE("a linear least-squares problem (no sphere, torque limits slack): one 
   CHECK(dq < 1e-6);  // measured 4.0e-9 rad and 8.2e-8 rad/s
   CHECK(dqd < 1e-6);
   CHECK((plan.q.col(plan.horizon) - reference.q.col(reference.horizon)).norm() < 1e-6);
+}
+
+TEST_CASE("a goal is blocked within the clearance margin of a sphere that does not move, not beyond it, and never by a "
+          "moving one",
+          "[planner]") {
+  // The RRR at q = (45 deg, 45 deg, 0): both links lie along the diagonal,
+  // the forearm from 0.4 m to 0.75 m. A sphere of 0.08 m centred d off the
+  // diagonal beside the forearm's middle (0.575 m along it) clears the
+  // 0.05 m forearm capsule by d - 0.13 m; the upper arm and the tool are
+  // farther (their nearest points are 0.175 m along the diagonal away).
+  const RobotDescription arm = rrr_description();
+  NmpcPlanner planner(arm, PlannerSettings{});
+  const auto model = make_arm_model(arm);
+  const double a = std::atan2(1.0, 1.0);
+  const JointVector goal = (JointVector(3) << a, a, 0.0).finished();
+  const Eigen::Vector3d along(std::cos(a), std::sin(a), 0.0), across(-std::sin(a), std::cos(a), 0.0);
+  auto blocked = [&](double d, Eigen::Vector3d velocity) {
+    const SphereObstacle s{0.575 * along + d * across, 0.08, velocity};
+    return goal_blocked_by(model->frame_origins(goal), planner.segments(), planner.segment_radii(),
+                           planner.settings().tool_radius, {s}, 0.0, planner.settings().clearance_margin);
+  };
+  const Eigen::Vector3d still = Eigen::Vector3d::Zero();
+  REQUIRE(planner.settings().clearance_margin == 0.02);
+  const auto inside = blocked(0.0, still), within = blocked(0.14, still), beyond = blocked(0.16, still);
+  REQUIRE(inside);
+  CHECK_THAT(*inside, Catch::StartsWith("the goal puts the arm -0.130 m from obstacle 1"));
+  REQUIRE(within);  // clearance 0.010 m: outside the sphere, inside the margin
+  CHECK_THAT(*within, Catch::StartsWith("the goal puts the arm 0.010 m from obstacle 1"));
+  CHECK_FALSE(beyond);  // 0.030 m
+  CHECK_FALSE(blocked(0.0, Eigen::Vector3d(0.0, 0.0, 0.01)));  // moving: it passes on
 }
