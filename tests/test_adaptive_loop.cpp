@@ -62,7 +62,7 @@ std::vector<TickSample> run(const LoopConfig& c, LoopResult& r) {
 
 }  // namespace
 
-TEST_CASE("under a 20 % mass error it does not know, the adaptive law holds the goal below 1e-5 rad: computed torque misses by more than 1e-3",
+TEST_CASE("under a 20 % mass error it does not know, the adaptive law holds the goal below 1e-5 rad, and computed torque misses by more than 1e-3",
           "[control][adaptive]") {
   const LoopConfig base = mismatched_rrr();
   REQUIRE(base.controller_robot.rrr_closed_form->m2 != base.robot.rrr_closed_form->m2);  // the controller does not know

@@ -226,7 +226,7 @@ TEST_CASE("an unreachable or out-of-limits PUMA pose is rejected with the reason
   CHECK_THROWS_WITH(parse_loop_config(rrr_pose, "rrr"), Catch::Contains("trajectory[0].pose") && Catch::Contains("tip"));
 }
 
-TEST_CASE("a payload on link 6 that the PUMA's controller does not know degrades tracking: knowing it restores it",
+TEST_CASE("a payload on link 6 that the PUMA's controller does not know degrades tracking, and knowing it restores it",
           "[control]") {
   LoopConfig unknown = test::puma_config();
   unknown.plant_model_options.payload_kg = 2.0;  // the plant carries 2 kg; the controller's model has none

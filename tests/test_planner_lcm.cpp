@@ -238,7 +238,7 @@ TEST_CASE("planner goals and obstacles over LCM: bad input refused with the reas
   CHECK(after > 0.01);
 }
 
-TEST_CASE("a trajectory command takes the arm from the planner and a tip goal gives it back: the tip ends where asked",
+TEST_CASE("a trajectory command takes the arm from the planner and a tip goal gives it back, the tip ending where asked",
           "[planner][lcm]") {
   lcm::LCM lcm("memq://");
   Collector col;

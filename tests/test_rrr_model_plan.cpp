@@ -103,7 +103,7 @@ TEST_CASE("rrr_model plan reaches a free goal to 1e-3 rad: the bare penalty mode
   CHECK(p["min_clearance"].get<double>() < 0.0);
 }
 
-TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, carrying 1.2 x the nominal gravity: "
+TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, carrying 1.2 x the nominal gravity, while "
           "computed torque stops short",
           "[planner]") {
   const std::string move =
@@ -135,7 +135,7 @@ TEST_CASE("with 20 % mass error the adaptive law holds the goal to 1e-4 rad, car
 }
 
 TEST_CASE("with 20 % mass error the momentum observer's estimate fed forward holds the PUMA's and the RRR's goals to "
-          "1e-4 rad, the PUMA's torque at rest its true gravity: computed torque alone stops short",
+          "1e-4 rad, the PUMA's torque at rest its true gravity, while computed torque alone stops short",
           "[planner]") {
   // The PUMA demo's move past its sphere (controller/rrr_control/config/puma560_planner.json).
   const std::string puma =
