@@ -4,6 +4,8 @@
 #   (this folder)  control laws, limits, trajectories, task-space goals  (core)
 #   planner/       nonlinear MPC around obstacles (CasADi)               (+ core)
 #                  (rrr_planner_settings: the plan and its messages, no CasADi)
+#   hardware/      the robot's side of the wire: validation, watchdog,
+#                  braking (RobotServo)                                  (+ controller)
 #   loop/          configuration, the fixed-step loop, summary           (+ controller, rrr_planner_settings)
 #   lcm_bridge/    telemetry publisher, command server, trace, planner
 #                  thread, app                                           (+ loop, planner, LCM)
@@ -20,6 +22,7 @@ target_link_libraries(rrr_controller PUBLIC rrr_core)
 
 add_subdirectory(description)
 add_subdirectory(planner)
+add_subdirectory(hardware)
 add_subdirectory(loop)
 add_subdirectory(lcm_bridge)
 add_subdirectory(rrr_control)
