@@ -57,6 +57,12 @@ if(TARGET bench_pinocchio)
   set_tests_properties(test_pinocchio_urdf PROPERTIES LABELS "pinocchio" TIMEOUT 60)
 endif()
 
+# The robot's side of the wire (controller/hardware): validation, watchdog, braking.
+rrr_add_test(test_robot_servo hardware)
+target_link_libraries(test_robot_servo PRIVATE rrr_hardware)
+if(NOT RRR_SANITIZE)  # the malloc-counting case
+  target_compile_definitions(test_robot_servo PRIVATE RRR_COUNT_ALLOCATIONS=1)
+endif()
 rrr_add_test(test_rrr_model_cli cli)
 target_link_libraries(test_rrr_model_cli PRIVATE rrr_description nlohmann_json::nlohmann_json)  # example_robot_data_dir()
 target_compile_definitions(test_rrr_model_cli PRIVATE
