@@ -11,7 +11,9 @@ set(RRR_LCM_TYPES
   ${CMAKE_CURRENT_SOURCE_DIR}/parameter_estimate_t.lcm
   ${CMAKE_CURRENT_SOURCE_DIR}/planner_goal_t.lcm
   ${CMAKE_CURRENT_SOURCE_DIR}/obstacles_t.lcm
-  ${CMAKE_CURRENT_SOURCE_DIR}/plan_t.lcm)
+  ${CMAKE_CURRENT_SOURCE_DIR}/plan_t.lcm
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot_state_t.lcm
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot_command_t.lcm)
 
 lcm_wrap_types(
   CPP_HEADERS RRR_LCM_CPP_HEADERS
