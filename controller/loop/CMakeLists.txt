@@ -15,4 +15,4 @@ add_library(rrr_loop STATIC
 )
 target_include_directories(rrr_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
-target_link_libraries(rrr_loop PUBLIC rrr_planner_settings rrr_controller rrr_description rrr_core nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(rrr_loop PUBLIC rrr_planner_settings rrr_hardware rrr_controller rrr_description rrr_core nlohmann_json::nlohmann_json Threads::Threads)

@@ -382,6 +382,14 @@ LoopConfig loop_config_for(const RobotDescription& d) {
   return c;
 }
 
+hardware::RobotServoConfig LoopConfig::robot_servo_config() const {
+  hardware::RobotServoConfig s = servo;
+  s.period_s = period_s();
+  s.limits = limits;
+  if (s.damping.size() == 0) s.damping = 0.1 * limits.tau_max;  // N m s/rad: full torque at 10 rad/s
+  return s;
+}
+
 long LoopConfig::ticks() const noexcept { return std::lround(duration_s * rate_hz); }
 double LoopConfig::period_s() const noexcept { return 1.0 / rate_hz; }
 
@@ -910,6 +918,23 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
     if (c.trajectory.empty() && !(c.planner.enabled && c.planner.follow)) {
       c.notes.push_back("no trajectory: the arm only holds its initial pose (until a trajectory command arrives)");
     }
+    if (const json* j = top.take("servo")) {
+      Section s(*j, "servo");
+      double timeout_ms = c.servo.command_timeout_s * 1e3;
+      s.number("command_timeout_ms", timeout_ms, 0.0, 10000.0, true);
+      c.servo.command_timeout_s = timeout_ms * 1e-3;
+      long window = c.servo.late_window, max_late = c.servo.max_late;
+      s.integer("late_window", window, 1, 4096);
+      s.integer("max_late", max_late, 0, 4095);
+      c.servo.late_window = static_cast<int>(window);
+      c.servo.max_late = static_cast<int>(max_late);
+      std::string brake = c.servo.brake == hardware::BrakeKind::kZeroTorque ? "zero_torque" : "damped_hold";
+      s.string("brake", brake);
+      if (brake == "damped_hold") c.servo.brake = hardware::BrakeKind::kDampedHold;
+      else if (brake == "zero_torque") c.servo.brake = hardware::BrakeKind::kZeroTorque;
+      else throw ConfigError("servo.brake: must be \"damped_hold\" or \"zero_torque\" (got \"" + brake + "\")");
+      s.joints("damping", c.servo.damping, n, 0.0, 1e6);
+    }
     if (const json* j = top.take("output")) {
       Section s(*j, "output");
       s.string("summary_json", c.summary_path);
@@ -928,7 +953,9 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
                                 {"parameter_channel", &c.lcm.parameter_channel},
                                 {"planner_goal_channel", &c.lcm.planner_goal_channel},
                                 {"obstacles_channel", &c.lcm.obstacles_channel},
-                                {"plan_channel", &c.lcm.plan_channel}}) {
+                                {"plan_channel", &c.lcm.plan_channel},
+                                {"robot_state_channel", &c.lcm.robot_state_channel},
+                                {"robot_command_channel", &c.lcm.robot_command_channel}}) {
         s.string(key, *field);
         if (field->empty() || field->size() > 200) throw ConfigError(s.child(key) + ": must be 1..200 characters");
       }

@@ -18,6 +18,7 @@
 #include "core/joint_sensors.hpp"
 #include "core/plant.hpp"
 #include "core/robot_description.hpp"
+#include "hardware/robot_servo.hpp"
 #include "loop/config_error.hpp"
 #include "loop/realtime_settings.hpp"
 #include "planner/planner_settings.hpp"
@@ -76,6 +77,8 @@ struct LcmSettings {
   std::string planner_goal_channel = "RRR_PLANNER_GOAL";  ///< planner_goal_t, received (planner.enabled)
   std::string obstacles_channel = "RRR_OBSTACLES";        ///< obstacles_t, received (planner.enabled)
   std::string plan_channel = "RRR_PLAN";                  ///< plan_t, one per planner solve
+  std::string robot_state_channel = "RRR_ROBOT_STATE";    ///< robot_state_t, the robot's every tick (controller/hardware)
+  std::string robot_command_channel = "RRR_ROBOT_COMMAND";  ///< robot_command_t, the controller's answers
   long publish_every = 1;                           ///< publish every Nth tick
   /// Ticks per message (1: arm_state_t per tick). 0 = automatic: 1 up to
   /// 2 kHz, rate / 1000 above (one message per ms), 100 in offline mode.
@@ -226,6 +229,11 @@ struct LoopConfig {
   bool progress = true;        ///< one line per second on stderr on long runs
   LcmSettings lcm;
   FaultInjection faults;
+  /// The robot's side of the wire, for rrr_robot ("servo": command_timeout_ms,
+  /// late_window, max_late, brake, damping; controller/hardware/README.md).
+  /// Its period and limits are the loop's (robot_servo_config()). The
+  /// section is not called "robot": that key names the arm.
+  hardware::RobotServoConfig servo;
 
   int dof() const noexcept { return robot.dof(); }  ///< joints of the robot
   /// The plant's and the controller's models of the arm. For flexible joints
@@ -241,6 +249,10 @@ struct LoopConfig {
   /// The controller's B (flexible joints): controller_motor_inertia, or the
   /// nominal one when that is empty. kg m^2 per joint.
   JointVector controller_B() const;
+  /// `servo` with the period 1 / rate_hz, the limits, and the damping
+  /// filled in when not given (D_i = 0.1 s x tau_max_i / rad: the brake's
+  /// full torque at 10 rad/s). Start-up only.
+  hardware::RobotServoConfig robot_servo_config() const;
   long ticks() const noexcept;       ///< round(duration_s * rate_hz)
   double period_s() const noexcept;  ///< 1 / rate_hz
 };
