@@ -6,10 +6,11 @@
 #                  (rrr_planner_settings: the plan and its messages, no CasADi)
 #   hardware/      the robot's side of the wire: validation, watchdog,
 #                  braking (RobotServo)                                  (+ controller)
-#   loop/          configuration, the fixed-step loop, summary           (+ controller, rrr_planner_settings)
+#   loop/          configuration, the fixed-step loop, summary           (+ hardware, rrr_planner_settings)
 #   lcm_bridge/    telemetry publisher, command server, trace, planner
 #                  thread, app                                           (+ loop, planner, LCM)
 #   rrr_control/   the executable and its shipped configurations         (+ lcm_bridge)
+#   rrr_robot/     the simulated robot process (RobotNode)               (+ lcm_bridge)
 add_library(rrr_controller STATIC
   src/trajectory.cpp
   src/task_space_goal.cpp
@@ -26,3 +27,4 @@ add_subdirectory(hardware)
 add_subdirectory(loop)
 add_subdirectory(lcm_bridge)
 add_subdirectory(rrr_control)
+add_subdirectory(rrr_robot)
