@@ -63,6 +63,9 @@ target_link_libraries(test_robot_servo PRIVATE rrr_hardware)
 if(NOT RRR_SANITIZE)  # the malloc-counting case
   target_compile_definitions(test_robot_servo PRIVATE RRR_COUNT_ALLOCATIONS=1)
 endif()
+rrr_add_test(test_robot_node memq)  # rrr_robot's node over memq:// in real time
+target_link_libraries(test_robot_node PRIVATE rrr_lcm_bridge)
+target_compile_definitions(test_robot_node PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}")
 rrr_add_test(test_rrr_model_cli cli)
 target_link_libraries(test_rrr_model_cli PRIVATE rrr_description nlohmann_json::nlohmann_json)  # example_robot_data_dir()
 target_compile_definitions(test_rrr_model_cli PRIVATE
