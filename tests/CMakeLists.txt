@@ -67,6 +67,10 @@ rrr_add_test(test_robot_node memq)  # rrr_robot's node over memq:// in real time
 target_link_libraries(test_robot_node PRIVATE rrr_lcm_bridge)
 target_compile_definitions(test_robot_node PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}")
 rrr_add_test(test_rrr_model_cli cli)
+rrr_add_test(test_rrr_robot_cli cli)
+target_link_libraries(test_rrr_robot_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_rrr_robot_cli PRIVATE RRR_ROBOT_EXE="$<TARGET_FILE:rrr_robot>")
+add_dependencies(test_rrr_robot_cli rrr_robot)
 target_link_libraries(test_rrr_model_cli PRIVATE rrr_description nlohmann_json::nlohmann_json)  # example_robot_data_dir()
 target_compile_definitions(test_rrr_model_cli PRIVATE
   RRR_MODEL_EXE="$<TARGET_FILE:rrr_model>"

@@ -125,7 +125,7 @@ TEST_CASE("a controller that answers every state keeps the robot on and moves th
   CHECK(ctl.states.front().reason == "start-up: waiting for a reset");
 }
 
-TEST_CASE("a controller that falls silent meets the brake 3 to 5 ticks after its last answer, the arm at rest",
+TEST_CASE("a controller that falls silent meets the brake 4 to 6 ticks after its last answer, the arm at rest",
           "[memq][hardware]") {
   LoopConfig c = robot_config(2.0);
   lcm::LCM lcm("memq://");
