@@ -153,7 +153,7 @@ TEST_CASE("the watchdog rides out floor(timeout / T) - 1 silent ticks and brakes
   CHECK(servo.counters().missed == 2);
   const ServoOutput& out = servo.tick(5, q, kAtRest);       // 3 ms: brake
   CHECK(out.mode == RobotMode::kBraking);
-  CHECK(std::string(out.reason) == "watchdog: no valid command within robot.command_timeout_ms");
+  CHECK(std::string(out.reason) == "watchdog: no valid command within servo.command_timeout_ms");
   CHECK(servo.counters().timeouts == 1);
   // Braking is the damped hold at rest: the seed's gravity K(q).
   const Vector3 K = seed_gravity(p, 0.3, -0.5);
@@ -286,19 +286,19 @@ TEST_CASE("the servo's settings are checked, naming the field", "[hardware]") {
   const RrrArmModel arm(RrrParameters{});
   RobotServoConfig c = rrr_config();
   c.command_timeout_s = 0.5e-3;
-  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("robot.command_timeout_ms"));
+  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("servo.command_timeout_ms"));
   c = rrr_config();
   c.damping = JointVector::Constant(2, 1.0);
-  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("robot.damping"));
+  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("servo.damping"));
   c = rrr_config();
   c.damping[1] = -1.0;
-  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("robot.damping[1]"));
+  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("servo.damping[1]"));
   c = rrr_config();
   c.max_late = c.late_window;
-  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("robot.max_late"));
+  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("servo.max_late"));
   c = rrr_config();
   c.period_s = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("robot.rate_hz"));
+  CHECK_THROWS_WITH(RobotServo(arm, c), Catch::Contains("loop.rate_hz"));
 }
 
 #ifdef RRR_COUNT_ALLOCATIONS

@@ -23,7 +23,7 @@ const char* command_verdict_name(CommandVerdict v) noexcept {
     case CommandVerdict::kUnknownSeq: return "answers a state the robot has not published";
     case CommandVerdict::kDuplicate: return "duplicate: answers the same state as the last accepted command";
     case CommandVerdict::kOutOfOrder: return "out of order: answers an older state than the last accepted command";
-    case CommandVerdict::kStale: return "stale: answers a state older than robot.command_timeout_ms";
+    case CommandVerdict::kStale: return "stale: answers a state older than servo.command_timeout_ms";
     case CommandVerdict::kUnknownKind: return "unknown command kind";
     case CommandVerdict::kResetRefused: return "reset refused: the state is outside its limits";
     case CommandVerdict::kBraking: return "dropped: the robot is braking until a reset";
@@ -33,22 +33,22 @@ const char* command_verdict_name(CommandVerdict v) noexcept {
 
 std::optional<std::string> validate(const RobotServoConfig& c, int n) {
   if (!std::isfinite(c.period_s) || c.period_s <= 0.0 || c.period_s > 1.0) {
-    return "robot.rate_hz: the period must be in (0, 1] s";
+    return "loop.rate_hz: the servo period must be in (0, 1] s";
   }
   if (!std::isfinite(c.command_timeout_s) || c.command_timeout_s < c.period_s * (1.0 - 1e-9)) {
-    return "robot.command_timeout_ms: must be finite and at least one servo period";
+    return "servo.command_timeout_ms: must be finite and at least one servo period";
   }
-  if (c.command_timeout_s > 10.0) return "robot.command_timeout_ms: at most 10000 ms";
-  if (c.late_window < 1 || c.late_window > 4096) return "robot.late_window: must be in 1 .. 4096 ticks";
-  if (c.max_late < 0 || c.max_late >= c.late_window) return "robot.max_late: must be in 0 .. late_window - 1";
-  if (c.damping.size() != n) return "robot.damping: needs one entry per joint (" + std::to_string(n) + ")";
+  if (c.command_timeout_s > 10.0) return "servo.command_timeout_ms: at most 10000 ms";
+  if (c.late_window < 1 || c.late_window > 4096) return "servo.late_window: must be in 1 .. 4096 ticks";
+  if (c.max_late < 0 || c.max_late >= c.late_window) return "servo.max_late: must be in 0 .. late_window - 1";
+  if (c.damping.size() != n) return "servo.damping: needs one entry per joint (" + std::to_string(n) + ")";
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(c.damping[i]) || c.damping[i] < 0.0) {
-      return "robot.damping[" + std::to_string(i) + "]: must be finite and >= 0 N m s/rad";
+      return "servo.damping[" + std::to_string(i) + "]: must be finite and >= 0 N m s/rad";
     }
   }
-  if (auto e = rrr::validate(c.limits)) return "robot.limits: " + *e;
-  if (c.limits.tau_max.size() != n) return "robot.limits: needs one entry per joint (" + std::to_string(n) + ")";
+  if (auto e = rrr::validate(c.limits)) return "limits: " + *e;
+  if (c.limits.tau_max.size() != n) return "limits: needs one entry per joint (" + std::to_string(n) + ")";
   return std::nullopt;
 }
 
@@ -185,10 +185,10 @@ const ServoOutput& RobotServo::tick(std::int64_t seq, const JointVector& q, cons
   if (mode_ == RobotMode::kOk) {
     if (late_in_window_ > config_.max_late) {
       ++k.late_trips;
-      brake("watchdog: too many late commands (robot.max_late in robot.late_window ticks)");
+      brake("watchdog: too many late commands (servo.max_late in servo.late_window ticks)");
     } else if (seq - last_valid_tick_ >= timeout_ticks_) {
       ++k.timeouts;
-      brake("watchdog: no valid command within robot.command_timeout_ms");
+      brake("watchdog: no valid command within servo.command_timeout_ms");
     } else if (have_command_ && !fresh_this_tick_) {
       ++k.missed;  // the zero-order hold repeats the last torque
     }

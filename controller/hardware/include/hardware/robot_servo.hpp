@@ -56,7 +56,7 @@ struct RobotServoConfig {
 };
 
 /// Checks the ranges for an arm of n joints; the message names the field
-/// ("robot.command_timeout_ms: ...").
+/// ("servo.command_timeout_ms: ...").
 std::optional<std::string> validate(const RobotServoConfig& c, int n);
 
 /// One received command, decoded (robot_command_t).
