@@ -113,6 +113,14 @@ TEST_CASE("a controller that answers every state keeps the robot on and moves th
   INFO("accepted " << r.counters.accepted << ", late " << r.counters.late << ", missed " << r.counters.missed);
   CHECK(on_time >= 1200);
   CHECK(on_time + r.counters.missed <= 1500);
+  // Every accepted command's round trip is measured, from the state's
+  // hand-off to the command's arrival: over 1 us, and for an on-time one
+  // under a period plus the latest wake-up (it arrived before tick j+1 took it).
+  CHECK(r.round_trip.count() == static_cast<std::uint64_t>(r.counters.accepted + r.counters.resets));
+  INFO("round trip p1 " << r.round_trip.percentile_ns(1) << " ns, p50 " << r.round_trip.percentile_ns(50) << " ns, max "
+                        << r.round_trip.max_ns() << " ns");
+  CHECK(r.round_trip.percentile_ns(1) > 1e3);  // two thread hops: measured p1 20-23 us; a negative time would read as 10 ns
+  if (r.counters.late == 0) CHECK(r.round_trip.max_ns() < 1e6 + r.wake_latency.max_ns());  // arrived before tick j+1 woke
   // PD + gravity with the exact g: the arm settles on the goal (time constant
   // about kd / kp = 0.2 s; 1.5 s is over 7 of them).
   for (int i = 0; i < 3; ++i) CHECK(r.final_state.q[i] == Approx(ctl.goal[i]).margin(2e-3));

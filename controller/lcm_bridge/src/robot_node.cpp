@@ -38,6 +38,7 @@ constexpr int kMaxWireJoints = 64;
 struct RobotNode::Received {
   hardware::RobotCommand cmd;
   bool malformed = false;
+  std::int64_t arrival_ns = 0;  ///< CLOCK_MONOTONIC at the receiver
 };
 
 struct RobotNode::StateSample {
@@ -79,6 +80,7 @@ RobotNode::~RobotNode() {
 
 void RobotNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   Received r;
+  r.arrival_ns = now_ns(CLOCK_MONOTONIC);
   const auto* p = static_cast<const std::uint8_t*>(rbuf->data);
   const int size = static_cast<int>(rbuf->data_size);
   // The header first, so that a huge joint count costs nothing.
@@ -161,6 +163,9 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
   const bool ideal = config_.sensing.ideal();
   PlantState truth, measured;
   hardware::RobotMode previous = hardware::RobotMode::kBraking;
+  // When each of the last kHandoffs states was handed to the publisher (ns), for the round trip.
+  constexpr std::int64_t kHandoffs = 1024;
+  std::int64_t handed_ns[kHandoffs] = {};
   r.stop_reason = "completed";
   int plant_flag = 0;
   std::int64_t j = 0;
@@ -183,8 +188,11 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
     // The commands that arrived since the last tick, in arrival order.
     Received c;
     while (received_->try_pop(c)) {
-      if (c.malformed) servo_->count_malformed();
-      else servo_->offer(c.cmd, j);
+      if (c.malformed) {
+        servo_->count_malformed();
+      } else if (servo_->offer(c.cmd, j) == hardware::CommandVerdict::kAccepted && c.cmd.answers_seq > j - kHandoffs) {
+        r.round_trip.record(static_cast<double>(c.arrival_ns - handed_ns[c.cmd.answers_seq % kHandoffs]));
+      }
     }
     truth = plant_->state();
     if (!ideal) measured = sensors_->measure(truth);
@@ -209,10 +217,12 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
       s->mode = out.mode;
       s->reason = out.reason;
       s->counters = servo_->counters();
+      handed_ns[j % kHandoffs] = now_ns(CLOCK_MONOTONIC);  // before the hand-off: no answer can precede it
       states_->commit();
       sem_post(&wake_publisher_);
     } else {
       ++r.states_dropped;
+      handed_ns[j % kHandoffs] = 0;  // never published: nothing can answer it
     }
 
     const StepResult step = plant_->step_to(out.tau, static_cast<double>(j + 1) * period);
@@ -260,6 +270,10 @@ nlohmann::json robot_summary_json(const LoopConfig& config, const RobotRunResult
   j["overruns"] = r.overruns;
   j["wake_latency_us"] = {{"p50", us(r.wake_latency, 50)}, {"p99", us(r.wake_latency, 99)}, {"max", r.wake_latency.max_ns() / 1e3}};
   j["compute_us"] = {{"p50", us(r.compute, 50)}, {"p99", us(r.compute, 99)}, {"max", r.compute.max_ns() / 1e3}};
+  j["round_trip_us"] = {{"p50", us(r.round_trip, 50)},
+                        {"p99", us(r.round_trip, 99)},
+                        {"max", r.round_trip.max_ns() / 1e3},
+                        {"count", r.round_trip.count()}};
   j["states_dropped"] = r.states_dropped;
   j["commands_overflow"] = r.commands_overflow;
   j["lcm_receive_errors"] = r.receive_errors;

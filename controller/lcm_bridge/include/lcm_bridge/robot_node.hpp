@@ -42,6 +42,10 @@ struct RobotRunResult {
   std::int64_t overruns = 0;           ///< ticks whose work ended after the next deadline
   DurationHistogram wake_latency;      ///< wake-up minus deadline, ns
   DurationHistogram compute;           ///< a tick's work, ns
+  /// State-to-command round trip, ns: from the tick handing state j to the
+  /// publisher to the arrival (at the receiver) of the accepted command that
+  /// answers j. Every accepted command (resets and late ones included).
+  DurationHistogram round_trip;
   std::int64_t states_dropped = 0;     ///< states the publisher had no room for (not published)
   std::int64_t commands_overflow = 0;  ///< commands the receiver had no room for (not seen by the servo)
   std::int64_t receive_errors = 0;     ///< LCM handle errors
