@@ -39,6 +39,12 @@ std::optional<std::string> validate(const RobotServoConfig& c, int n) {
     return "servo.command_timeout_ms: must be finite and at least one servo period";
   }
   if (c.command_timeout_s > 10.0) return "servo.command_timeout_ms: at most 10000 ms";
+  // The watchdog works in whole ticks: a timeout between two would brake at
+  // the shorter silence without saying so.
+  const double periods = c.command_timeout_s / c.period_s;
+  if (std::abs(periods - std::round(periods)) > 1e-6) {
+    return "servo.command_timeout_ms: must be a whole number of servo periods (1 / loop.rate_hz)";
+  }
   if (c.late_window < 1 || c.late_window > 4096) return "servo.late_window: must be in 1 .. 4096 ticks";
   if (c.max_late < 0 || c.max_late >= c.late_window) return "servo.max_late: must be in 0 .. late_window - 1";
   if (c.damping.size() != n) return "servo.damping: needs one entry per joint (" + std::to_string(n) + ")";
@@ -56,7 +62,7 @@ RobotServo::RobotServo(const ArmModel& model, const RobotServoConfig& config)
     : model_(model.clone()), config_(config), n_(model.dof()) {
   if (auto e = validate(config_, n_)) throw std::invalid_argument(*e);
   // Whole periods of silence the watchdog rides out (3 ms / 1 ms = 3).
-  timeout_ticks_ = static_cast<std::int64_t>(std::floor(config_.command_timeout_s / config_.period_s + 1e-9));
+  timeout_ticks_ = std::llround(config_.command_timeout_s / config_.period_s);
   held_tau_ = JointVector::Zero(n_);
   out_.tau = JointVector::Zero(n_);
 }
@@ -104,16 +110,19 @@ CommandVerdict RobotServo::offer(const RobotCommand& c, std::int64_t now_seq) no
       ++k.resets_refused;
       return CommandVerdict::kResetRefused;
     }
+    ++k.resets;
+    if (mode_ == RobotMode::kOk) return CommandVerdict::kAccepted;  // nothing to leave: it feeds no watchdog
+    // Out of braking: the damped hold stays on until the first torque
+    // command, and the late window starts empty (or it would trip again).
     last_answered_ = c.answers_seq;
     last_valid_tick_ = now_seq;
-    ++k.resets;
-    if (mode_ != RobotMode::kOk) {
-      // Out of braking: the damped hold stays on until the first torque command.
-      mode_ = RobotMode::kOk;
-      reason_ = "";
-      have_command_ = false;
-      held_seq_ = -1;
-    }
+    mode_ = RobotMode::kOk;
+    reason_ = "";
+    have_command_ = false;
+    held_seq_ = -1;
+    for (int i = 0; i < config_.late_window; ++i) late_ring_[i] = 0;
+    late_in_window_ = 0;
+    late_this_tick_ = 0;
     return CommandVerdict::kAccepted;
   }
   if (mode_ != RobotMode::kOk) {

@@ -42,10 +42,10 @@ const char* robot_mode_name(RobotMode m) noexcept;
 
 struct RobotServoConfig {
   double period_s = 1e-3;            ///< servo period T, s (1 kHz)
-  /// No valid command for this long (s): brake. Default 3 ms: with T = 1 ms,
-  /// the last valid command taken at tick L, ticks L+1 and L+2 repeat it
-  /// (counted as missed) and tick L+3 brakes: floor(timeout / T) ticks after
-  /// the last one.
+  /// No valid command for this long (s, a whole number N of periods): brake.
+  /// Default 3 ms: with T = 1 ms, the last valid command taken at tick L,
+  /// ticks L+1 and L+2 repeat it (counted as missed) and tick L+3 brakes:
+  /// the first tick at which none has arrived for the timeout.
   double command_timeout_s = 3e-3;
   /// More than `max_late` late commands in the last `late_window` ticks: brake.
   int late_window = 100;
@@ -88,7 +88,7 @@ const char* command_verdict_name(CommandVerdict v) noexcept;
 struct RobotCounters {
   std::int64_t accepted = 0;      ///< torque commands accepted (resets not included)
   std::int64_t late = 0;          ///< accepted, but answering a state before j-1
-  std::int64_t missed = 0;        ///< ticks in mode ok with no new on-time command (the hold repeated)
+  std::int64_t missed = 0;        ///< ticks in OK, a torque held, with no on-time command (the previous torque, or a late one, applied)
   std::int64_t malformed = 0;     ///< could not be decoded (counted by the transport: count_malformed)
   std::int64_t wrong_joints = 0;
   std::int64_t not_finite = 0;
@@ -98,7 +98,7 @@ struct RobotCounters {
   std::int64_t out_of_order = 0;
   std::int64_t stale = 0;
   std::int64_t unknown_kind = 0;
-  std::int64_t resets = 0;        ///< accepted resets
+  std::int64_t resets = 0;        ///< accepted resets (in OK one changes nothing)
   std::int64_t resets_refused = 0;
   std::int64_t while_braking = 0; ///< torque commands dropped while braking or in fault (valid, but not applied)
   std::int64_t timeouts = 0;      ///< watchdog: braked for no valid command within command_timeout
@@ -152,7 +152,7 @@ class RobotServo {
   std::unique_ptr<ArmModel> model_;
   RobotServoConfig config_;
   int n_ = 0;
-  std::int64_t timeout_ticks_ = 3;   ///< command_timeout / T, rounded down
+  std::int64_t timeout_ticks_ = 3;   ///< N = command_timeout / T
   RobotMode mode_ = RobotMode::kBraking;
   const char* reason_ = "start-up: waiting for a reset";
   bool have_command_ = false;        ///< a torque command is held (mode ok)
