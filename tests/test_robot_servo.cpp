@@ -324,3 +324,91 @@ TEST_CASE("offer and tick allocate nothing", "[hardware][alloc]") {
   CHECK(n == 0);
 }
 #endif
+
+TEST_CASE("a reset while on changes nothing and does not feed the watchdog", "[hardware]") {
+  RobotServo servo(RrrArmModel(RrrParameters{}), rrr_config());
+  const JointVector q = at(0, 0, 0);
+  servo.tick(0, q, kAtRest);
+  REQUIRE(servo.offer(reset(0), 1) == CommandVerdict::kAccepted);
+  servo.tick(1, q, kAtRest);
+  REQUIRE(servo.offer(torque(1, 3.0), 2) == CommandVerdict::kAccepted);  // the last torque, taken at tick 2
+  servo.tick(2, q, kAtRest);
+  // Only resets from now on: each accepted, none keeps the robot on.
+  CHECK(servo.offer(reset(2), 3) == CommandVerdict::kAccepted);
+  CHECK(servo.tick(3, q, kAtRest).tau[0] == 3.0);
+  CHECK(servo.offer(reset(3), 4) == CommandVerdict::kAccepted);
+  CHECK(servo.tick(4, q, kAtRest).tau[0] == 3.0);
+  CHECK(servo.offer(reset(4), 5) == CommandVerdict::kAccepted);
+  CHECK(servo.tick(5, q, kAtRest).mode == RobotMode::kBraking);  // 3 ticks after the last torque
+  CHECK(servo.counters().resets == 4);
+  // And a torque answering a state a reset answered is not a duplicate.
+  REQUIRE(servo.offer(reset(5), 6) == CommandVerdict::kAccepted);
+  servo.tick(6, q, kAtRest);
+  CHECK(servo.offer(torque(6, 1.0), 7) == CommandVerdict::kAccepted);
+}
+
+TEST_CASE("a reset after a late trip starts the late window empty", "[hardware]") {
+  RobotServoConfig c = rrr_config();
+  c.late_window = 50;
+  c.max_late = 2;
+  RobotServo servo(RrrArmModel(RrrParameters{}), c);
+  const JointVector q = at(0, 0, 0);
+  servo.tick(0, q, kAtRest);
+  servo.offer(reset(0), 1);
+  servo.tick(1, q, kAtRest);
+  // Every third answer one tick late (nothing before tick 3k, the late one
+  // and the on-time one before 3k + 1): the third late one (tick 10) trips it.
+  std::int64_t j = 2;
+  for (; servo.output().mode == RobotMode::kOk && j < 40; ++j) {
+    if (j % 3 == 1) REQUIRE(servo.offer(torque(j - 2, 0.1), j) == CommandVerdict::kAccepted);
+    if (j % 3 != 0) REQUIRE(servo.offer(torque(j - 1, 0.1), j) == CommandVerdict::kAccepted);
+    servo.tick(j, q, kAtRest);
+  }
+  REQUIRE(j - 1 == 10);
+  REQUIRE(servo.counters().late_trips == 1);
+  REQUIRE(servo.counters().late == 3);
+  // Reset within the window, then answers on time: it stays on.
+  REQUIRE(servo.offer(reset(j - 1), j) == CommandVerdict::kAccepted);
+  servo.tick(j, q, kAtRest);
+  for (std::int64_t i = j + 1; i < j + 60; ++i) {
+    REQUIRE(servo.offer(torque(i - 1, 0.1), i) == CommandVerdict::kAccepted);
+    REQUIRE(servo.tick(i, q, kAtRest).mode == RobotMode::kOk);
+  }
+  CHECK(servo.counters().late_trips == 1);
+}
+
+TEST_CASE("a command answering the oldest state within the timeout is late, one older is stale", "[hardware]") {
+  const JointVector q = at(0, 0, 0);
+  // N = 3 ticks: at tick j a command answering j - 3 is valid (late), j - 4 stale.
+  RobotServo fresh(RrrArmModel(RrrParameters{}), rrr_config());
+  fresh.tick(0, q, kAtRest);
+  fresh.offer(reset(0), 1);
+  fresh.tick(1, q, kAtRest);
+  fresh.offer(torque(1, 0.5), 2);
+  fresh.tick(2, q, kAtRest);
+  fresh.offer(torque(2, 0.5), 3);
+  fresh.tick(3, q, kAtRest);
+  fresh.offer(torque(3, 0.5), 4);
+  fresh.tick(4, q, kAtRest);
+  CHECK(fresh.offer(torque(0, 0.5), 5) == CommandVerdict::kStale);   // 5 - 0 = 5 > 3
+  CHECK(fresh.offer(torque(1, 0.5), 5) == CommandVerdict::kStale);   // 4 > 3
+  CHECK(fresh.offer(torque(4, 0.5), 5) == CommandVerdict::kAccepted);
+  fresh.tick(5, q, kAtRest);
+  fresh.tick(6, q, kAtRest);
+  CHECK(fresh.offer(torque(4, 0.7), 7) == CommandVerdict::kDuplicate);
+  fresh.tick(7, q, kAtRest);
+  CHECK(fresh.offer(torque(5, 0.7), 8) == CommandVerdict::kAccepted);  // 8 - 5 = 3: the oldest valid
+  CHECK(fresh.counters().late == 1);
+  // A command failing two rules counts under the first in the contract's order.
+  CHECK(fresh.offer(torque(1, std::numeric_limits<double>::quiet_NaN()), 9) == CommandVerdict::kNotFinite);  // also stale
+  RobotCommand both = torque(100, 50.0);  // over the limit and a state never published
+  CHECK(fresh.offer(both, 9) == CommandVerdict::kOverLimit);
+}
+
+TEST_CASE("a timeout that is not a whole number of periods is refused", "[hardware]") {
+  RobotServoConfig c = rrr_config();
+  c.command_timeout_s = 2.5e-3;
+  CHECK_THROWS_WITH(RobotServo(RrrArmModel(RrrParameters{}), c), Catch::Contains("whole number of servo periods"));
+  c.command_timeout_s = 2e-3;
+  CHECK_NOTHROW(RobotServo(RrrArmModel(RrrParameters{}), c));
+}
