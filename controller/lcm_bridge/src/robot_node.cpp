@@ -31,7 +31,7 @@ void sleep_until_ns(std::int64_t t) noexcept {
 // robot_command_t on the wire: fingerprint 8, utime 8, answers_seq 8, kind 1,
 // num_joints 4, then num_joints doubles.
 constexpr int kHeaderBytes = 29;
-constexpr int kMaxWireJoints = 64;
+constexpr int kMaxWireJoints = (1 << 26) / 8;  // 64 MiB: more than LCM carries in one message
 
 }  // namespace
 
@@ -60,7 +60,23 @@ RobotNode::RobotNode(const LoopConfig& config, lcm::LCM& lcm) : config_(config),
         "controller.torque_delay_ticks: must be 0 for a robot (the wire's own delay applies: a command acts from the tick after its state)");
   }
   const int n = config_.dof();
-  servo_ = std::make_unique<hardware::RobotServo>(*config_.plant_model(), config_.robot_servo_config());
+  const hardware::RobotServoConfig servo = config_.robot_servo_config();
+  const std::unique_ptr<ArmModel> arm = config_.plant_model();
+  servo_ = std::make_unique<hardware::RobotServo>(*arm, servo);
+  if (servo.brake == hardware::BrakeKind::kDampedHold) {
+    // The brake -D qd is held over a period: joint i alone decays by
+    // (1 - D_i T / M_ii) a tick, which overshoots past 1 and diverges past 2.
+    const JointVector q0 = config_.initial.q.size() == n ? config_.initial.q : JointVector::Zero(n);
+    const JointMatrix M = arm->mass_matrix(q0);
+    for (int i = 0; i < n; ++i) {
+      const double ratio = servo.damping[i] * servo.period_s / M(i, i);
+      if (!(ratio < 1.0)) {
+        throw std::invalid_argument("servo.damping[" + std::to_string(i) + "]: D T / M_ii = " + std::to_string(ratio) +
+                                    " at the initial pose; the held brake overshoots at 1 and diverges at 2: lower D "
+                                    "or raise loop.rate_hz");
+      }
+    }
+  }
   plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
   sensors_ = std::make_unique<JointSensors>(config_.sensing, n, config_.period_s());
   received_ = std::make_unique<SpscRing<Received>>(256);
@@ -86,6 +102,8 @@ void RobotNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   // The header first, so that a huge joint count costs nothing.
   const std::int32_t joints = size >= kHeaderBytes ? lcm_wire::be32(p + 25) : -1;
   rrr_msgs::robot_command_t m;
+  // A well-formed message of any joint count decodes (what it allocates is
+  // its own size); the servo counts a count that is not the arm's.
   if (joints < 0 || joints > kMaxWireJoints || size != kHeaderBytes + 8 * joints || m.decode(rbuf->data, 0, size) != size) {
     r.malformed = true;
   } else {
@@ -190,7 +208,8 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
     while (received_->try_pop(c)) {
       if (c.malformed) {
         servo_->count_malformed();
-      } else if (servo_->offer(c.cmd, j) == hardware::CommandVerdict::kAccepted && c.cmd.answers_seq > j - kHandoffs) {
+      } else if (servo_->offer(c.cmd, j) == hardware::CommandVerdict::kAccepted && c.cmd.answers_seq > j - kHandoffs &&
+                 handed_ns[c.cmd.answers_seq % kHandoffs] != 0) {  // 0: a state never published (a forged seq)
         r.round_trip.record(static_cast<double>(c.arrival_ns - handed_ns[c.cmd.answers_seq % kHandoffs]));
       }
     }
@@ -198,8 +217,10 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
     if (!ideal) measured = sensors_->measure(truth);
     const PlantState& x = ideal ? truth : measured;
     const hardware::ServoOutput& out = servo_->tick(j, x.q, x.qd);
-    if (previous == hardware::RobotMode::kOk && out.mode != hardware::RobotMode::kOk && r.first_braking_tick < 0) {
-      r.first_braking_tick = j;
+    if (previous == hardware::RobotMode::kOk && out.mode != hardware::RobotMode::kOk) {
+      if (r.first_braking_tick < 0) r.first_braking_tick = j;
+      r.last_braking_tick = j;
+      ++r.brakings;
     }
     previous = out.mode;
 
@@ -267,6 +288,8 @@ nlohmann::json robot_summary_json(const LoopConfig& config, const RobotRunResult
   j["final_mode"] = hardware::robot_mode_name(r.final_mode);
   j["final_reason"] = r.final_reason;
   j["first_braking_tick"] = r.first_braking_tick;
+  j["last_braking_tick"] = r.last_braking_tick;
+  j["brakings"] = r.brakings;
   j["overruns"] = r.overruns;
   j["wake_latency_us"] = {{"p50", us(r.wake_latency, 50)}, {"p99", us(r.wake_latency, 99)}, {"max", r.wake_latency.max_ns() / 1e3}};
   j["compute_us"] = {{"p50", us(r.compute, 50)}, {"p99", us(r.compute, 99)}, {"max", r.compute.max_ns() / 1e3}};

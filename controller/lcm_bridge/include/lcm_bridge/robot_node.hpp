@@ -50,6 +50,8 @@ struct RobotRunResult {
   std::int64_t commands_overflow = 0;  ///< commands the receiver had no room for (not seen by the servo)
   std::int64_t receive_errors = 0;     ///< LCM handle errors
   std::int64_t first_braking_tick = -1;  ///< the first tick in BRAKING or FAULT after one in OK; -1 none
+  std::int64_t last_braking_tick = -1;   ///< the last such tick; -1 none
+  std::int64_t brakings = 0;             ///< changes from OK to BRAKING or FAULT
   hardware::RobotCounters counters;
   hardware::RobotMode final_mode = hardware::RobotMode::kBraking;
   std::string final_reason;
@@ -63,6 +65,8 @@ nlohmann::json robot_summary_json(const LoopConfig& config, const RobotRunResult
 
 class RobotNode {
  public:
+  /// `lcm` is the node's: only its receiver thread may handle() it (a second
+  /// handler thread would make two producers of the command ring).
   /// Builds the plant, sensors and servo from `config` (its arm, plant.*,
   /// sensing, limits, loop.rate_hz, loop.duration_s, servo) and subscribes.
   /// Throws std::invalid_argument naming the field when something cannot run
