@@ -34,8 +34,9 @@ LoopConfig robot_config(double duration_s) {
   return c;
 }
 
-// A PD + gravity controller on the robot's states, holding q_goal. It sends a
-// RESET first, then one TORQUE per state until `answer_until` (a seq).
+// A PD + gravity controller on the robot's states, holding q_goal. It answers
+// every state until `answer_until` (a seq): a RESET while the robot is not
+// OK, else a TORQUE.
 class TestController {
  public:
   TestController(lcm::LCM& lcm, const LoopConfig& c, std::int64_t answer_until)
@@ -57,9 +58,8 @@ class TestController {
     rrr_msgs::robot_command_t cmd;
     cmd.answers_seq = s->seq;
     cmd.num_joints = s->num_joints;
-    if (s->mode != rrr_msgs::robot_state_t::OK && !reset_sent_) {
-      cmd.kind = rrr_msgs::robot_command_t::RESET;
-      reset_sent_ = true;
+    if (s->mode != rrr_msgs::robot_state_t::OK) {
+      cmd.kind = rrr_msgs::robot_command_t::RESET;  // at start-up, and after a brake (a stalled test machine)
     } else {
       cmd.kind = rrr_msgs::robot_command_t::TORQUE;
       JointVector q(3), qd(3);
@@ -85,7 +85,6 @@ class TestController {
   std::int64_t answer_until_;
   std::string channel_;
   lcm::Subscription* sub_ = nullptr;
-  bool reset_sent_ = false;
 };
 
 }  // namespace
@@ -104,7 +103,7 @@ TEST_CASE("a controller that answers every state keeps the robot on and moves th
   CHECK(r.stop_reason == "completed");
   CHECK(r.ticks == 1500);
   CHECK(r.final_mode == hardware::RobotMode::kOk);
-  CHECK(r.counters.resets == 1);
+  CHECK(r.counters.resets >= 1);  // one more for each state still braking when its answer left
   CHECK(r.counters.rejected() == 0);
   CHECK(r.counters.timeouts == 0);
   // Most answers are on time. At most one on-time answer per tick, and a
@@ -143,17 +142,16 @@ TEST_CASE("a controller that falls silent meets the brake 4 to 6 ticks after its
   const RobotRunResult r = robot.run(stop);
   REQUIRE(r.final_mode == hardware::RobotMode::kBraking);
   CHECK(r.final_reason == "watchdog: no valid command within servo.command_timeout_ms");
-  // The last answer (state A) is taken at tick A+1 (on time) .. A+3 (older is
-  // stale); the brake comes floor(3 ms / 1 ms) = 3 ticks later. If the
-  // controller missed earlier the robot may have braked before A: then it
-  // braked for the same reason, and stayed.
+  // The last answer (to state A) is taken at tick A+1 (on time) .. A+3
+  // (older is stale), and the brake comes N = 3 ticks after it. An earlier
+  // brake (a stalled machine) was answered by a RESET; the last brake is the
+  // one after A.
   const std::int64_t A = ctl.last_answered;
   CHECK(A == 300);
-  CHECK(r.counters.timeouts >= 1);
-  if (r.counters.timeouts == 1) {
-    CHECK(r.first_braking_tick >= A + 4);
-    CHECK(r.first_braking_tick <= A + 6);
-  }
+  INFO("brakings " << r.brakings << ", first at " << r.first_braking_tick);
+  CHECK(r.counters.timeouts == r.brakings);
+  CHECK(r.last_braking_tick >= A + 4);
+  CHECK(r.last_braking_tick <= A + 6);
   // The damped hold g(q) - D qd brings the arm to rest where it was.
   for (int i = 0; i < 3; ++i) CHECK(std::abs(r.final_state.qd[i]) < 1e-3);
   CHECK(r.counters.faults == 0);
@@ -186,6 +184,8 @@ TEST_CASE("bad commands from a third party are each dropped and counted, and the
   };
   const std::int8_t T = rrr_msgs::robot_command_t::TORQUE;
   send(T, seq, {1.0, 1.0});                                                 // wrong joint count
+  send(T, seq, std::vector<double>(8, 0.0));                                // 8 joints: one more than any arm here
+  send(T, seq, std::vector<double>(100, 0.0));                              // 100: well-formed, so wrong_joints too
   send(T, seq, {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0});       // NaN
   send(T, seq, {25.0, 0.0, 0.0});                                           // over tau_max[0] = 20 N m
   send(T, seq - 40, {1.0, 0.0, 0.0});                                       // stale: 40 ticks old
@@ -204,14 +204,14 @@ TEST_CASE("bad commands from a third party are each dropped and counted, and the
   run.join();
   lcm.unsubscribe(sub);
   const hardware::RobotCounters& k = r.counters;
-  CHECK(k.wrong_joints == 1);
+  CHECK(k.wrong_joints == 3);
   CHECK(k.not_finite == 1);
   CHECK(k.over_limit == 1);
   CHECK(k.stale == 1);
   CHECK(k.unknown_seq == 1);
   CHECK(k.unknown_kind == 1);
   CHECK(k.malformed == 2);
-  CHECK(k.rejected() == 8);
+  CHECK(k.rejected() == 10);
   CHECK(k.accepted == 0);
   CHECK(r.ticks == 500);  // on its clock to the end
   CHECK(r.final_mode == hardware::RobotMode::kBraking);  // never reset: nothing applied
@@ -229,4 +229,10 @@ TEST_CASE("a robot refuses the settings it cannot run, naming them", "[memq][har
   c = robot_config(0.1);
   c.servo.command_timeout_s = 0.2e-3;  // under one 1 ms period
   CHECK_THROWS_WITH(RobotNode(c, lcm), Catch::Contains("servo.command_timeout_ms"));
+  // The tool roll's inertia is I3 = 0.005 kg m^2: D T / M_33 = 10 x 1e-3 / 0.005 = 2.
+  c = robot_config(0.1);
+  c.servo.damping = Vector3(2.0, 1.0, 10.0);
+  CHECK_THROWS_WITH(RobotNode(c, lcm), Catch::Contains("servo.damping[2]: D T / M_ii = 2.0"));
+  c.servo.damping = Vector3(2.0, 1.0, 4.9);  // 0.98: still under 1
+  CHECK_NOTHROW(RobotNode(c, lcm));
 }
