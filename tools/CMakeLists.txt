@@ -26,6 +26,8 @@ foreach(b bench_plant bench_dynamics bench_loop bench_rt bench_integrators)
 endforeach()
 add_executable(bench_subscriber bench/bench_subscriber.cpp)
 target_link_libraries(bench_subscriber PRIVATE rrr_lcm_types rrr_tools_common)
+add_executable(bench_robot_echo bench/bench_robot_echo.cpp)
+target_link_libraries(bench_robot_echo PRIVATE rrr_lcm_types CLI11::CLI11)
 
 # Pinocchio as a baseline and a check of our dynamics (the PyPI wheel
 # pin==4.1.0 in .venv, from `tools/install_deps.sh --with-pinocchio`):
