@@ -6,27 +6,13 @@
 #include <stdexcept>
 
 #include "lcm_wire.hpp"
+#include "loop/monotonic_clock.hpp"
 #include "loop/realtime_settings.hpp"
 #include "rrr_msgs/robot_command_t.hpp"
 #include "rrr_msgs/robot_state_t.hpp"
 
 namespace rrr {
 namespace {
-
-constexpr std::int64_t kNsPerS = 1000000000;
-
-std::int64_t now_ns(clockid_t clock) noexcept {
-  timespec ts;
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-void sleep_until_ns(std::int64_t t) noexcept {
-  timespec ts;
-  ts.tv_sec = t / kNsPerS;
-  ts.tv_nsec = t % kNsPerS;
-  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);  // EINTR: the stop flag is checked next
-}
 
 // robot_command_t on the wire: fingerprint 8, utime 8, answers_seq 8, kind 1,
 // num_joints 4, then num_joints doubles.

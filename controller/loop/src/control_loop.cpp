@@ -12,27 +12,12 @@
 #include "controller/adaptive.hpp"
 #include "controller/sliding_surface.hpp"
 #include "loop/control_law.hpp"
+#include "loop/monotonic_clock.hpp"
 
 namespace rrr {
 namespace {
 
 enum FaultKind { kNoFault, kIntegrator, kNanState, kNanTorque, kLimit, kPlannerSilent };
-
-constexpr std::int64_t kNsPerS = 1000000000;
-
-std::int64_t now_ns(clockid_t clock) noexcept {
-  timespec ts;
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-void sleep_until_ns(std::int64_t t) noexcept {
-  timespec ts;
-  ts.tv_sec = t / kNsPerS;
-  ts.tv_nsec = t % kNsPerS;
-  // EINTR (a signal) just ends the sleep early; the stop flag is checked next.
-  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
-}
 
 void busy_wait_ns(double ns) noexcept {
   const std::int64_t end = now_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(ns);
