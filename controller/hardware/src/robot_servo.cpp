@@ -144,8 +144,8 @@ CommandVerdict RobotServo::offer(const RobotCommand& c, std::int64_t now_seq) no
   return CommandVerdict::kAccepted;
 }
 
-void RobotServo::brake(const char* reason) noexcept {
-  mode_ = RobotMode::kBraking;
+void RobotServo::stop(RobotMode mode, const char* reason) noexcept {
+  mode_ = mode;
   reason_ = reason;
   have_command_ = false;
   held_seq_ = -1;
@@ -154,12 +154,7 @@ void RobotServo::brake(const char* reason) noexcept {
 JointVector RobotServo::braking_torque(const JointVector& q, const JointVector& qd) const noexcept {
   if (config_.brake == BrakeKind::kZeroTorque || !q.allFinite() || !qd.allFinite()) return JointVector::Zero(n_);
   // tau = g(q) - D qd, each joint clamped to its limit.
-  JointVector tau = model_->gravity_terms(q) - config_.damping.cwiseProduct(qd);
-  for (int i = 0; i < n_; ++i) {
-    const double m = config_.limits.tau_max[i];
-    tau[i] = tau[i] > m ? m : (tau[i] < -m ? -m : tau[i]);
-  }
-  return tau;
+  return saturate(model_->gravity_terms(q) - config_.damping.cwiseProduct(qd), config_.limits).applied;
 }
 
 const ServoOutput& RobotServo::tick(std::int64_t seq, const JointVector& q, const JointVector& qd) noexcept {
@@ -179,27 +174,24 @@ const ServoOutput& RobotServo::tick(std::int64_t seq, const JointVector& q, cons
   state_in_limits_ = fault == nullptr;
   if (fault && mode_ != RobotMode::kFault) {
     ++k.faults;
-    mode_ = RobotMode::kFault;
-    reason_ = fault;
-    have_command_ = false;
-    held_seq_ = -1;
+    stop(RobotMode::kFault, fault);
   }
 
   // Late commands in the last late_window ticks, this one included.
   const int slot = static_cast<int>(seq % config_.late_window);
   late_in_window_ += late_this_tick_ - late_ring_[slot];
-  late_ring_[slot] = static_cast<std::uint16_t>(late_this_tick_ > 65535 ? 65535 : late_this_tick_);
+  late_ring_[slot] = late_this_tick_;
   late_this_tick_ = 0;
 
   if (mode_ == RobotMode::kOk) {
     if (late_in_window_ > config_.max_late) {
       ++k.late_trips;
-      brake("watchdog: too many late commands (servo.max_late in servo.late_window ticks)");
+      stop(RobotMode::kBraking, "watchdog: too many late commands (servo.max_late in servo.late_window ticks)");
     } else if (seq - last_valid_tick_ >= timeout_ticks_) {
       ++k.timeouts;
-      brake("watchdog: no valid command within servo.command_timeout_ms");
+      stop(RobotMode::kBraking, "watchdog: no valid command within servo.command_timeout_ms");
     } else if (have_command_ && !fresh_this_tick_) {
-      ++k.missed;  // the zero-order hold repeats the last torque
+      ++k.missed;  // no on-time answer: the previous torque, or a late one, is applied
     }
   }
   fresh_this_tick_ = false;

@@ -146,7 +146,8 @@ class RobotServo {
   const RobotServoConfig& config() const noexcept { return config_; }
 
  private:
-  void brake(const char* reason) noexcept;
+  /// Into BRAKING or FAULT: the held torque is dropped.
+  void stop(RobotMode mode, const char* reason) noexcept;
   JointVector braking_torque(const JointVector& q, const JointVector& qd) const noexcept;
 
   std::unique_ptr<ArmModel> model_;
@@ -164,7 +165,7 @@ class RobotServo {
   bool state_in_limits_ = true;      ///< at the last tick (a reset from fault needs it)
   // Late commands in the last late_window ticks: a ring of per-tick counts.
   static constexpr int kMaxWindow = 4096;
-  std::uint16_t late_ring_[kMaxWindow] = {};
+  int late_ring_[kMaxWindow] = {};
   int late_in_window_ = 0;
   int late_this_tick_ = 0;
   RobotCounters counters_;
