@@ -11,6 +11,7 @@
 
 #include "controller/adaptive.hpp"
 #include "controller/sliding_surface.hpp"
+#include "hardware/simulated_arm.hpp"
 #include "loop/control_law.hpp"
 #include "loop/monotonic_clock.hpp"
 
@@ -41,19 +42,13 @@ void assign(JointVector& dst, const JointVector& src) noexcept {
   dst.resize(src.size());
   copy_n(dst.data(), src.data(), src.size());
 }
-void assign(PlantState& dst, const PlantState& src) noexcept {
-  assign(dst.q, src.q);
-  assign(dst.qd, src.qd);
-  assign(dst.theta, src.theta);
-  assign(dst.thetad, src.thetad);
-}
 
 using FrictionModes = std::array<std::int8_t, kMaxJoints>;
 
 // The plant's friction modes before its step (the previous tick's end): with
 // the state and the torque they determine qdd at t_k (TickDerivation::fill).
-void read_modes(const Plant& plant, int n, bool stick_slip, FrictionModes& modes) noexcept {
-  for (int i = 0; i < n; ++i) modes[i] = stick_slip ? static_cast<std::int8_t>(plant.friction_mode(i)) : 0;
+void read_modes(const hardware::ArmInterface& arm, int n, bool stick_slip, FrictionModes& modes) noexcept {
+  for (int i = 0; i < n; ++i) modes[i] = stick_slip ? static_cast<std::int8_t>(arm.friction_mode(i)) : 0;
 }
 
 // The motion part of a sample: the measured and the true state at t_k, the
@@ -113,15 +108,22 @@ ControlLoop::ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemet
     : ControlLoop(config, LoopChannels{telemetry, nullptr, nullptr, nullptr, nullptr}) {}
 
 ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels)
+    : ControlLoop(config, channels, nullptr) {}
+
+ControlLoop::ControlLoop(const LoopConfig& config, const LoopChannels& channels,
+                         std::unique_ptr<hardware::ArmInterface> arm)
     : config_(config),
       channels_(channels),
       telemetry_(channels.telemetry),
-      sensors_(config.sensing, config.dof(), config.period_s()),
+      arm_(std::move(arm)),
       delayed_torque_(JointVector::Zero(config.dof())) {
   validate_loop_config(config_);
   stick_slip_ = config_.plant_options.friction.model == FrictionModel::kStickSlip;
-  ideal_sensors_ = config_.sensing.ideal();
-  plant_ = make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options);
+  if (!arm_) {
+    arm_ = std::make_unique<hardware::SimulatedArm>(
+        make_plant(*config_.plant_model(), config_.integrator, 0.0, config_.initial, config_.plant_options),
+        config_.sensing, config_.period_s(), config_.faults.nan_state_tick);
+  }
   const std::unique_ptr<ArmModel> model = config_.controller_arm_model();
   const int n = config_.dof();
   ControlLaw law = make_control_law(config_, *model);
@@ -357,16 +359,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
 
     // --- control ---------------------------------------------------------
     const double t = static_cast<double>(k) * period;
-    PlantState& truth = truth_;
-    assign(truth, plant_->state());
-    if (k == c.faults.nan_state_tick) {
-      truth.q[0] = std::numeric_limits<double>::quiet_NaN();
-      plant_->set_state(truth);
-    }
-    // The controller sees the sensors' reading, never the true state (ideal
-    // sensors read it exactly: no copy).
-    if (!ideal_sensors_) measured_ = sensors_.measure(truth);
-    const PlantState& x = ideal_sensors_ ? truth : measured_;
+    // The controller sees the arm's measured state, never the true one.
+    const hardware::ArmReading reading = arm_->read(k, stop);
+    const PlantState& truth = *reading.truth;
+    const PlantState& x = *reading.measured;
     if (channels_.emergency_stop) {
       const std::int64_t estop = channels_.emergency_stop->load(std::memory_order_acquire);
       if (estop >= 0) {
@@ -450,9 +446,9 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     }
     const JointVector& applied = c.torque_delay_ticks == 1 ? delayed : sat.applied;
     FrictionModes modes_before;
-    if (telemetry_) read_modes(*plant_, c.dof(), stick_slip_, modes_before);
+    if (telemetry_) read_modes(*arm_, c.dof(), stick_slip_, modes_before);
     const std::int64_t plant_start = c.profile_plant ? now_ns(CLOCK_MONOTONIC) : 0;
-    const StepResult step = plant_->step_to(applied, static_cast<double>(k + 1) * period);
+    const StepResult step = arm_->write(applied, static_cast<double>(k + 1) * period);
     const double plant_ns = c.profile_plant ? static_cast<double>(now_ns(CLOCK_MONOTONIC) - plant_start) : 0.0;
     if (c.profile_plant) r.plant.record(plant_ns);
     for (const auto& w : c.faults.delays) {
@@ -529,7 +525,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
       ++k;
       break;
     }
-    const LimitCheck lc = check_limits(plant_->state(), c.limits);
+    const LimitCheck lc = check_limits(arm_->state(), c.limits);
     if (lc.violation != LimitViolation::kNone) {
       fault_kind_ = kLimit;
       fault_limit_ = lc;
@@ -558,7 +554,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
                     now_ns(CLOCK_REALTIME) / 1000, true);
   }
   emit(LoopEvent::kRunEnded, final_mode, k, r.emergency_stop_seq);
-  r.final_state = plant_->state();
+  r.final_state = arm_->state();
   r.planning.following_at_end = planner_on_ && follow_plans_;
   r.sim_s = static_cast<double>(k) * period;
   r.wall_s = static_cast<double>(now_ns(CLOCK_MONOTONIC) - wall_start) * 1e-9;
@@ -613,16 +609,20 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   // still finite, so the reported final state is the one after the zero torque.
   LoopResult& r = result_;
   const double t = static_cast<double>(k) * period;
-  const PlantState x = plant_->state();
+  // The state at t_k as the arm reads it (the sensors' one reading of this tick).
+  const std::atomic<bool> no_stop{false};
+  const hardware::ArmReading reading = arm_->read(k, no_stop);
+  const PlantState x = *reading.truth;
+  const PlantState measured = *reading.measured;
   const JointVector zero = JointVector::Zero(config_.dof());
   const bool finite = all_finite(x);
   const std::int64_t wake = now_ns(CLOCK_MONOTONIC);
   const DesiredState d = desired_at(t);
   StepStats stats;
   FrictionModes modes_before;
-  read_modes(*plant_, config_.dof(), stick_slip_, modes_before);
+  read_modes(*arm_, config_.dof(), stick_slip_, modes_before);
   if (finite && fault_kind_ != kIntegrator) {
-    const StepResult step = plant_->step_to(zero, static_cast<double>(k + 1) * period);
+    const StepResult step = arm_->write(zero, static_cast<double>(k + 1) * period);
     stats = step.stats;
     if (!step.ok) {  // the final state is then the one at t_k (the fault text says so)
       safe_stop_failed_ = true;
@@ -643,7 +643,6 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
     return;
   }
   TickSample& s = *slot;
-  const PlantState measured = sensors_.measure(x);
   fill_motion(s, config_.dof(), k, t, (wake / 1000) + epoch_offset_us, x, measured, modes_before, d, zero, zero,
               d.q - x.q);
   s.wake_latency_ns = 0.0;

@@ -8,8 +8,9 @@
 ///      planner/plan_follower.hpp); the sensors read the plant
 ///      (quantized, noisy, estimated rates: JointSensors)
 ///   3. tau = saturate(controller(desired, measured))
-///   4. plant integrates [t_k, t_{k+1}] with tau held (zero-order hold), or
-///      with the previous tick's tau when the torque is delayed a tick
+///   4. the arm is written: tau held over [t_k, t_{k+1}] (zero-order hold; the
+///      simulated arm integrates its plant), or the previous tick's tau when
+///      the torque is delayed a tick
 ///   5. checks: finite state and torque, integrator flag, joint limits
 ///   6. hands a TickSample to the telemetry ring (never waits in real time);
 ///      what is derived from the state (qdd, tool pose) is computed by the
@@ -29,7 +30,7 @@
 #include <memory>
 
 #include "controller/momentum_observer.hpp"
-#include "core/joint_sensors.hpp"
+#include "hardware/arm_interface.hpp"
 #include "loop/loop_channels.hpp"
 #include "loop/loop_config.hpp"
 #include "loop/loop_result.hpp"
@@ -45,6 +46,9 @@ class ControlLoop {
   /// on bad input. `telemetry` may be null (no samples handed off).
   ControlLoop(const LoopConfig& config, SpscRing<TickSample>* telemetry);
   ControlLoop(const LoopConfig& config, const LoopChannels& channels);
+  /// With the arm given (null: the simulated arm, the configuration's plant
+  /// and sensors). The controller is the same for every arm.
+  ControlLoop(const LoopConfig& config, const LoopChannels& channels, std::unique_ptr<hardware::ArmInterface> arm);
   ~ControlLoop();
 
   /// Runs until the duration is over, `stop` becomes true, or a fault.
@@ -76,11 +80,10 @@ class ControlLoop {
   LoopConfig config_;
   LoopChannels channels_;
   SpscRing<TickSample>* telemetry_;
-  std::unique_ptr<Plant> plant_;
+  std::unique_ptr<hardware::ArmInterface> arm_;  // read(): the state the controller sees; write(): tau over the tick
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<MomentumObserver> observer_;  // "controller.observer": null when off
   AdaptiveController* adaptive_ = nullptr;  // controller_ (or the law inside it) when the law is adaptive
-  JointSensors sensors_;
   // Lambda of a law with a sliding variable (sliding_mode, adaptive), 1/s;
   // empty for the others. The telemetry's s is formed with it.
   JointVector sliding_lambda_;
@@ -98,7 +101,6 @@ class ControlLoop {
   LoopCommand command_scratch_;  // a member: no 2 kB to construct per tick
   std::int64_t fault_tick_ = -1;
   bool stick_slip_ = false;  // the plant has friction modes for the samples to carry
-  bool ideal_sensors_ = false;  // the sensors read the true state exactly (JointSensors::measure copies it)
   // The planner (config.planner.enabled, with both planner channels): the
   // plan followed, and the scratch an answer is popped into (17 kB: a member).
   bool planner_on_ = false;     // states handed over, answers taken
@@ -108,7 +110,6 @@ class ControlLoop {
   bool resumed_ = false;           // the planner was idle: tell it with the next state
   bool takeover_pending_ = false;  // a planner goal came while a command had the arm: the trajectory keeps it until the first plan
   planner::PlanFollower follower_;
-  PlantState truth_, measured_;  // this tick's true and measured state (members: assigned, not built, per tick)
 };
 
 }  // namespace rrr
