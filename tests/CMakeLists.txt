@@ -118,7 +118,7 @@ target_link_libraries(test_planner_lcm PRIVATE rrr_lcm_bridge)
 target_compile_definitions(test_planner_lcm PRIVATE RRR_CONFIG_DIR="${RRR_CONFIG_DIR}")
 
 # Loop-level tests use the shipped default configuration.
-foreach(t test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop test_adaptive_loop
+foreach(t test_arm_interface test_control test_control_loop_alloc test_plant_realism test_tick_derivation test_sliding_mode_loop test_adaptive_loop
         test_friction_compensation test_momentum_observer test_planner_loop)
   if(t STREQUAL "test_control_loop_alloc")
     rrr_add_test(${t} alloc)  # replaces malloc: not under the sanitizers
