@@ -35,7 +35,7 @@ ArmReading SimulatedArm::read(std::int64_t k, const std::atomic<bool>& /*stop*/)
   }
   // The controller sees the sensors' reading, never the true state.
   if (!ideal_sensors_) measured_ = sensors_.measure(truth_);
-  return ArmReading{ArmReading::kOk, &truth_, ideal_sensors_ ? &truth_ : &measured_};
+  return ArmReading{ArmReading::kOk, k, &truth_, ideal_sensors_ ? &truth_ : &measured_};
 }
 
 StepResult SimulatedArm::write(const JointVector& tau, double t_next) noexcept {

@@ -20,6 +20,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 
 #include "core/plant.hpp"
 
@@ -31,8 +32,13 @@ struct ArmReading {
     kOk = 0,      ///< a state for tick k
     kLost = 1,    ///< no state within the arm's timeout (a remote arm: the robot is gone)
     kStopped = 2, ///< the caller's stop flag was raised while waiting
+    kRobotStopped = 3,  ///< the robot stopped itself (braking or fault: it says why)
   };
   Status status = kOk;
+  /// The tick of the state: k for an arm the loop paces; for an arm that
+  /// paces the loop, its state's seq counted from the loop's first tick
+  /// (it jumps over states never received or never answered).
+  std::int64_t tick = 0;
   /// The true state where the arm knows it (a simulated arm); a remote arm's
   /// true state is its measurement. Valid until the next read().
   const PlantState* truth = nullptr;
@@ -55,6 +61,9 @@ class ArmInterface {
   /// Stick-slip friction mode of a joint (Plant::friction_mode); 0 where the
   /// arm does not model it.
   virtual int friction_mode(int /*joint*/) const noexcept { return 0; }
+  /// Why read() returned kLost or kRobotStopped, for the run's fault text.
+  /// After the run (allocates).
+  virtual std::string stop_text() const { return {}; }
   /// True if read() waits for the arm's own clock: the loop then does not
   /// sleep to its deadlines (event-driven, libfranka's callback).
   virtual bool paces_loop() const noexcept { return false; }
