@@ -463,6 +463,18 @@ void validate_loop_config(const LoopConfig& c) {
                       no_nominal_b(c.controller_robot) + ", and the controller does not take the plant's B");
   }
   if (auto err = validate(c.plant_options, n)) throw ConfigError("plant." + *err);
+  if (c.arm.kind == LoopConfig::Arm::kLcm) {
+    if (c.offline) throw ConfigError("arm.kind: \"lcm\" runs on the robot's clock, in real time: not with loop.offline (--offline)");
+    if (c.torque_delay_ticks != 0) {
+      throw ConfigError("controller.torque_delay_ticks: must be 0 with arm.kind \"lcm\" (the wire is the delay)");
+    }
+    if (c.plant_options.flexible) {
+      throw ConfigError("plant.flexible: not with arm.kind \"lcm\" (robot_state_t carries no motor state)");
+    }
+    if (!(c.arm.state_timeout_s > 0 && c.arm.state_timeout_s <= 10.0)) {
+      throw ConfigError("arm.state_timeout_ms: must be in (0, 10000] (got " + fmt(c.arm.state_timeout_s * 1e3) + ")");
+    }
+  }
   if (auto err = validate(c.sensing, n)) throw ConfigError("sensing." + *err);
   if (c.motor_velocity_gain.size() != 0 && !c.plant_options.flexible) {
     throw ConfigError("controller.motor_velocity_gain: for flexible joints only (plant.flexible)");
@@ -934,6 +946,19 @@ LoopConfig parse_loop_config(const std::string& json_text, const std::string& or
       else if (brake == "zero_torque") c.servo.brake = hardware::BrakeKind::kZeroTorque;
       else throw ConfigError("servo.brake: must be \"damped_hold\" or \"zero_torque\" (got \"" + brake + "\")");
       s.joints("damping", c.servo.damping, n, 0.0, 1e6);
+    }
+    if (const json* j = top.take("arm")) {
+      Section s(*j, "arm");
+      std::string kind = c.arm.kind == LoopConfig::Arm::kLcm ? "lcm" : "simulated";
+      s.string("kind", kind);
+      if (kind == "simulated") c.arm.kind = LoopConfig::Arm::kSimulated;
+      else if (kind == "lcm") c.arm.kind = LoopConfig::Arm::kLcm;
+      else throw ConfigError("arm.kind: must be \"simulated\" or \"lcm\" (got \"" + kind + "\")");
+      double state_ms = c.arm.state_timeout_s * 1e3, connect_ms = c.arm.connect_timeout_s * 1e3;
+      s.number("state_timeout_ms", state_ms, 0.0, 10000.0, true);
+      s.number("connect_timeout_ms", connect_ms, 0.0, 600000.0, true);
+      c.arm.state_timeout_s = state_ms * 1e-3;
+      c.arm.connect_timeout_s = connect_ms * 1e-3;
     }
     if (const json* j = top.take("output")) {
       Section s(*j, "output");

@@ -234,6 +234,21 @@ struct LoopConfig {
   /// Its period and limits are the loop's (robot_servo_config()). The
   /// section is not called "robot": that key names the arm.
   hardware::RobotServoConfig servo;
+  /// The arm the loop drives ("arm"; hardware/arm_interface.hpp).
+  struct Arm {
+    /// kSimulated: the in-process plant (the default). kLcm: a robot over
+    /// LCM (rrr_robot or a driver for a real arm), the loop paced by its
+    /// robot_state_t (event-driven; real time only).
+    enum Kind { kSimulated, kLcm };
+    Kind kind = kSimulated;
+    /// kLcm: no robot_state_t for this long (s): the arm is lost, the loop
+    /// stops (exit code 3). Default 10 ms, ten servo periods at 1 kHz.
+    double state_timeout_s = 10e-3;
+    /// kLcm, start-up: how long to wait for the robot's first state and for
+    /// it to leave braking after the RESET, s.
+    double connect_timeout_s = 2.0;
+  };
+  Arm arm;
 
   int dof() const noexcept { return robot.dof(); }  ///< joints of the robot
   /// The plant's and the controller's models of the arm. For flexible joints
