@@ -18,7 +18,7 @@
 namespace rrr {
 namespace {
 
-enum FaultKind { kNoFault, kIntegrator, kNanState, kNanTorque, kLimit, kPlannerSilent };
+enum FaultKind { kNoFault, kIntegrator, kNanState, kNanTorque, kLimit, kPlannerSilent, kArmStopped };
 
 void busy_wait_ns(double ns) noexcept {
   const std::int64_t end = now_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(ns);
@@ -100,6 +100,7 @@ const char* stop_reason_name(StopReason r) noexcept {
     case StopReason::kOverruns: return "overruns";
     case StopReason::kEmergencyStop: return "emergency_stop";
     case StopReason::kStopCommand: return "stop_command";
+    case StopReason::kArmLost: return "arm_lost";
   }
   return "?";
 }
@@ -315,6 +316,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
   const double period = c.period_s();
   const std::int64_t period_ns = std::llround(period * 1e9);
   const double spin_ns = c.realtime.spin_margin_us * 1e3;
+  // An arm with its own clock (a robot over LCM) paces the loop: read()
+  // waits for its state, so the loop neither sleeps nor counts overruns.
+  const bool paced = arm_->paces_loop();
+  const bool own_deadlines = !c.offline && !paced;
   LoopResult& r = result_;
   std::int64_t consecutive_overruns = 0;
   LoopMode mode = LoopMode::kRunning;
@@ -334,7 +339,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const std::int64_t deadline = start + k * period_ns;
     double latency_ns = 0.0;
     std::int64_t wake = 0;
-    if (!c.offline) {
+    if (own_deadlines) {
       if (spin_ns > 0) {
         sleep_until_ns(deadline - static_cast<std::int64_t>(spin_ns));
         while (now_ns(CLOCK_MONOTONIC) < deadline) {
@@ -358,9 +363,27 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     if (telemetry_) telemetry_->prefetch_next();
 
     // --- control ---------------------------------------------------------
-    const double t = static_cast<double>(k) * period;
     // The controller sees the arm's measured state, never the true one.
     const hardware::ArmReading reading = arm_->read(k, stop);
+    if (reading.status == hardware::ArmReading::kStopped) {
+      r.reason = StopReason::kSignal;
+      break;
+    }
+    if (reading.status != hardware::ArmReading::kOk) {
+      fault_kind_ = kArmStopped;
+      fault_tick_ = k;
+      r.reason = StopReason::kArmLost;
+      break;
+    }
+    if (paced) {
+      wake = now_ns(CLOCK_MONOTONIC);  // the state's hand-over: the tick's work starts here
+      if (reading.tick > k) k = reading.tick;  // states skipped: time is the robot's
+      if (k >= n_ticks) {
+        k = n_ticks;
+        break;
+      }
+    }
+    const double t = static_cast<double>(k) * period;
     const PlantState& truth = *reading.truth;
     const PlantState& x = *reading.measured;
     if (channels_.emergency_stop) {
@@ -481,7 +504,7 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
     const double compute_ns = static_cast<double>(done - wake);
     r.compute.record(compute_ns);
     if (c.profile_plant) r.loop_own.record(compute_ns - plant_ns);
-    if (!c.offline) {
+    if (own_deadlines) {
       r.wake_latency.record(latency_ns);
       if (done > deadline + period_ns) {
         ++r.overruns;
@@ -608,6 +631,13 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
   // (safe_stop), and the plant runs one period under it where its state is
   // still finite, so the reported final state is the one after the zero torque.
   LoopResult& r = result_;
+  if (arm_->paces_loop()) {
+    // A remote arm's safe stop is the robot's own: the loop stops answering
+    // and the robot brakes on its watchdog (controller/hardware/README.md).
+    // Nothing is written: a zero torque would drop the arm under gravity.
+    r.final_torque = JointVector::Zero(config_.dof());
+    return;
+  }
   const double t = static_cast<double>(k) * period;
   // The state at t_k as the arm reads it (the sensors' one reading of this tick).
   const std::atomic<bool> no_stop{false};
@@ -668,6 +698,7 @@ void ControlLoop::finish_fault_text() {
       break;
     case kNanState: os << "non-finite plant state at tick " << fault_tick_; break;
     case kNanTorque: os << "non-finite commanded torque at tick " << fault_tick_; break;
+    case kArmStopped: os << "the arm at tick " << fault_tick_ << ": " << arm_->stop_text(); break;
     case kPlannerSilent:
       os << "the planner did not answer the state of tick " << fault_tick_ << " within "
          << config_.faults.planner_answer_timeout_s << " s (offline)";

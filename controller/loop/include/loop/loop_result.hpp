@@ -12,7 +12,9 @@
 
 namespace rrr {
 
-enum class StopReason { kCompleted, kSignal, kFault, kOverruns, kEmergencyStop, kStopCommand };
+/// kArmLost: a remote arm sent no state within arm.state_timeout_ms, or
+/// stopped itself (its state's mode braking or fault).
+enum class StopReason { kCompleted, kSignal, kFault, kOverruns, kEmergencyStop, kStopCommand, kArmLost };
 const char* stop_reason_name(StopReason r) noexcept;
 
 struct LoopResult {
