@@ -12,6 +12,7 @@ add_library(rrr_lcm_bridge STATIC
   src/planner_worker.cpp
   src/control_app.cpp
   src/robot_node.cpp
+  src/lcm_arm.cpp
 )
 target_include_directories(rrr_lcm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rrr_lcm_bridge PUBLIC rrr_loop rrr_planner rrr_lcm_types)
