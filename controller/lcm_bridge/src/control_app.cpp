@@ -39,7 +39,8 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
       loop_(std::make_unique<ControlLoop>(
           config_, channels_for(trace || lcm, lcm != nullptr, samples_, events_, commands_, emergency_stop_,
                                 commands_closed_, lcm ? &parameters_ : nullptr, config_.planner.enabled,
-                                planner_states_, plans_))),
+                                planner_states_, plans_),
+          connect_arm())),
       publisher_(lcm, config_, samples_, events_, counters_, trace) {
   // theta^'s telemetry, with what does not change in a run: the names, theta^(0), Gamma and the plant's truth.
   if (lcm && loop_->result().adaptation.active) publisher_.publish_parameters_from(parameters_, loop_->result().adaptation);
@@ -47,6 +48,17 @@ ControlApp::ControlApp(const LoopConfig& config, lcm::LCM* lcm, TraceWriter* tra
     server_ = std::make_unique<CommandServer>(*lcm, config_, commands_, emergency_stop_, commands_closed_, counters_,
                                               publisher_, *loop_, planner_.get());
   }
+}
+
+std::unique_ptr<hardware::ArmInterface> ControlApp::connect_arm() {
+  if (config_.arm.kind != LoopConfig::Arm::kLcm) return nullptr;
+  if (config_.lcm.url.empty()) throw std::invalid_argument("arm.kind: \"lcm\" needs an LCM URL (--lcm-url or LCM_DEFAULT_URL)");
+  auto arm = std::make_unique<LcmArm>(config_, config_.lcm.url);
+  // The loop starts where the robot is (its trajectory too).
+  config_.initial.q = arm->first_state().q;
+  config_.initial.qd = arm->first_state().qd;
+  lcm_arm_ = arm.get();
+  return arm;
 }
 
 ControlApp::~ControlApp() {
@@ -71,6 +83,7 @@ const LoopResult& ControlApp::wait() {
   if (!waited_) {
     waited_ = true;
     if (rt_.joinable()) rt_.join();
+    if (lcm_arm_) link_ = lcm_arm_->finish();
     if (planner_) planner_->stop();
     if (server_) server_->stop();
     // Commands queued before the loop closed its inbox but never applied.

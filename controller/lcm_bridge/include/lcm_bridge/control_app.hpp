@@ -21,6 +21,7 @@
 
 #include "lcm_bridge/bridge_counters.hpp"
 #include "lcm_bridge/command_server.hpp"
+#include "lcm_bridge/lcm_arm.hpp"
 #include "lcm_bridge/planner_worker.hpp"
 #include "lcm_bridge/telemetry_publisher.hpp"
 #include "lcm_bridge/trace_writer.hpp"
@@ -55,6 +56,10 @@ class ControlApp {
   const BridgeCounters& counters() const noexcept { return counters_; }
   /// The real-time settings granted to the loop thread (valid after wait()).
   const RealtimeGrant& realtime_grant() const noexcept { return grant_; }
+  /// The link to a remote arm (arm.kind "lcm"; valid after wait()); null for the simulated arm.
+  const LinkFigures* link() const noexcept { return lcm_arm_ ? &link_ : nullptr; }
+  /// The remote arm (arm.kind "lcm"), for progress lines; null otherwise.
+  const LcmArm* lcm_arm() const noexcept { return lcm_arm_; }
   /// The planner thread's report (valid after wait()); null when the planner is off.
   const PlannerReport* planner_report() const noexcept { return planner_ ? &planner_->report() : nullptr; }
 
@@ -71,6 +76,11 @@ class ControlApp {
   std::atomic<bool> commands_closed_{false};
   BridgeCounters counters_;
   TraceWriter* trace_;
+  // arm.kind "lcm": the arm the loop owns, connected at construction (its
+  // first state is the loop's initial state); null for the simulated arm.
+  std::unique_ptr<hardware::ArmInterface> connect_arm();
+  LcmArm* lcm_arm_ = nullptr;
+  LinkFigures link_;
   std::unique_ptr<ControlLoop> loop_;
   TelemetryPublisher publisher_;
   std::unique_ptr<CommandServer> server_;
