@@ -1,7 +1,7 @@
 // rrr_control: an arm (the RRR or the PUMA 560) in closed loop, in real time or offline (as fast as possible).
 //
 //   rrr_control [--config FILE] [--duration S] [--rate HZ] [--offline]
-//               [--summary FILE] [--trace FILE] [--lcm-url URL] [--quiet]
+//               [--summary FILE] [--trace FILE] [--lcm-url URL] [--arm simulated|lcm] [--quiet]
 //   rrr_control --help
 //
 // With no arguments it runs controller/rrr_control/config/default.json. LCM
@@ -9,7 +9,8 @@
 // lcm.url, or LCM_DEFAULT_URL); never implicitly on the default multicast group.
 // Exit codes: 0 completed, stopped by SIGINT/SIGTERM or a STOP command;
 // 1 fault (reason printed) or an output file that could not be written;
-// 2 bad command line or configuration (nothing started); 3 emergency stop.
+// 2 bad command line or configuration (nothing started); 3 emergency stop, or
+// (--arm lcm) the robot lost or stopped by itself.
 
 #include <CLI/CLI.hpp>
 #include <pthread.h>
@@ -63,11 +64,11 @@ int main(int argc, char** argv) {
                "in a fixed-step loop, real time or offline. The summary goes to stdout, and to a\n"
                "JSON file only if asked (--summary or output.summary_json).\n"
                "Exit codes: 0 completed, signal or STOP command; 1 fault or an unwritable output; "
-               "2 bad command line or configuration; 3 emergency stop."};
+               "2 bad command line or configuration; 3 emergency stop, or a remote arm lost or stopped."};
   std::string config_path = RRR_DEFAULT_CONFIG;
   double duration = 0, rate = 0;
   bool offline = false, quiet = false;
-  std::string summary_path, trace_path, lcm_url;
+  std::string summary_path, trace_path, lcm_url, arm_kind;
   cli.add_option("--config", config_path, "configuration file (JSON with // comments)")->capture_default_str();
   cli.add_option("--duration", duration, "run length, s (overrides loop.duration_s)")->check(kFinitePositive);
   cli.add_option("--rate", rate, "control rate, Hz (overrides loop.rate_hz)")->check(kFinitePositive);
@@ -75,6 +76,10 @@ int main(int argc, char** argv) {
   auto* summary_opt = cli.add_option("--summary", summary_path, "summary JSON path (default: none, or output.summary_json)");
   auto* trace_opt = cli.add_option("--trace", trace_path, "trace CSV path");
   auto* url_opt = cli.add_option("--lcm-url", lcm_url, "LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 or memq://");
+  auto* arm_opt = cli.add_option("--arm", arm_kind,
+                                 "the arm (overrides arm.kind): simulated (in-process plant) or lcm (a robot over "
+                                 "LCM, e.g. rrr_robot: the loop is paced by its robot_state_t)")
+                      ->check(CLI::IsMember({"simulated", "lcm"}));
   cli.add_flag("--quiet", quiet, "no progress lines");
   try {
     cli.parse(argc, argv);
@@ -94,6 +99,7 @@ int main(int argc, char** argv) {
     if (summary_opt->count()) config.summary_path = summary_path;
     if (trace_opt->count()) config.trace_path = trace_path;
     if (quiet) config.progress = false;
+    if (arm_opt->count()) config.arm.kind = arm_kind == "lcm" ? rrr::LoopConfig::Arm::kLcm : rrr::LoopConfig::Arm::kSimulated;
     if (url_opt->count()) {
       config.lcm.url = lcm_url;
     } else if (config.lcm.url.empty() && std::getenv("LCM_DEFAULT_URL")) {
@@ -142,6 +148,10 @@ int main(int argc, char** argv) {
   if (lcm) {
     std::cerr << "rrr_control: LCM on " << config.lcm.url << " (state " << config.lcm.state_channel << ", commands "
               << config.lcm.command_channel << ")\n";
+    if (app->lcm_arm()) {
+      std::cerr << "rrr_control: arm over LCM (robot_state_t on " << config.lcm.robot_state_channel
+                << ", robot_command_t on " << config.lcm.robot_command_channel << ")\n";
+    }
   }
 
   // --- progress, once a second on long runs ----------------------------------
@@ -181,6 +191,7 @@ int main(int argc, char** argv) {
                       {"rows", trace ? trace->rows() : 0},
                       {"write_errors", trace ? trace->write_errors() : 0},
                       {"missing_rows", trace ? trace->missing_rows() : 0}};
+  if (const rrr::LinkFigures* link = app->link()) summary["link"] = rrr::link_json(*link);
   if (const rrr::PlannerReport* planner = app->planner_report()) {
     summary["planner"] = rrr::planner_summary_json(config, result, *planner);
   }
@@ -210,6 +221,11 @@ int main(int argc, char** argv) {
     std::cerr << "rrr_control: safe stop: " << result.fault << "; zero torque commanded at tick " << result.ticks
               << ", " << final_state << "\n";
     return 1;
+  }
+  if (result.reason == rrr::StopReason::kArmLost) {
+    std::cerr << "rrr_control: stopped: " << result.fault << "; the robot brakes on its own watchdog, last "
+              << final_state << "\n";
+    return 3;
   }
   if (result.reason == rrr::StopReason::kEmergencyStop) {
     std::cerr << "rrr_control: safe stop: " << result.fault << "; zero torque commanded at tick " << result.ticks
