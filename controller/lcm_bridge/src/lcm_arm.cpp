@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "loop/monotonic_clock.hpp"
+#include "loop/realtime_settings.hpp"
 #include "rrr_msgs/robot_command_t.hpp"
 #include "rrr_msgs/robot_state_t.hpp"
 
@@ -59,10 +60,21 @@ LcmArm::LcmArm(const LoopConfig& config, const std::string& url)
   first_.qd = JointVector::Zero(n_);
   state_ = first_;
   subscription_ = lcm_->subscribe(config_.lcm.robot_state_channel, &LcmArm::on_state, this);
-  receiver_ = std::thread([this] {
+  // Both threads are on the loop's critical path (state in, command out): at
+  // its SCHED_FIFO priority, or a busy machine delays the answer past the
+  // robot's command timeout. A refusal is the loop thread's to report.
+  RealtimeSettings link_rt;
+  link_rt.fifo_priority = config_.realtime.fifo_priority;
+  link_rt.lock_memory = false;  // process-wide: the loop thread's setting
+  const auto quiet = [](const std::string&) {};
+  receiver_ = std::thread([this, link_rt, quiet] {
+    apply_realtime_settings(link_rt, quiet);
     while (!stop_threads_.load(std::memory_order_acquire)) lcm_->handleTimeout(20);
   });
-  publisher_ = std::thread([this] { publish_loop(); });
+  publisher_ = std::thread([this, link_rt, quiet] {
+    apply_realtime_settings(link_rt, quiet);
+    publish_loop();
+  });
   // The robot's first state: its pose is where the loop starts.
   const std::atomic<bool> no_stop{false};
   if (take_newest(now_ns(CLOCK_MONOTONIC) + connect_timeout_ns_, no_stop) != hardware::ArmReading::kOk) {
