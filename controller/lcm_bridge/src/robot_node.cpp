@@ -147,7 +147,14 @@ void RobotNode::publish_loop() {
 RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
   RobotRunResult r;
   const int n = config_.dof();
-  receiver_ = std::thread([this] {
+  // The receiver and the publisher are on the servo's path to and from the
+  // controller: at the servo's SCHED_FIFO priority (refusals: the servo's to report).
+  RealtimeSettings link_rt;
+  link_rt.fifo_priority = config_.realtime.fifo_priority;
+  link_rt.lock_memory = false;  // process-wide: the servo thread's setting
+  const auto quiet = [](const std::string&) {};
+  receiver_ = std::thread([this, link_rt, quiet] {
+    apply_realtime_settings(link_rt, quiet);
     while (!stop_threads_.load(std::memory_order_acquire)) {
       if (lcm_.handleTimeout(20) < 0) {
         receive_errors_.fetch_add(1);
@@ -155,7 +162,10 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
       }
     }
   });
-  publisher_ = std::thread([this] { publish_loop(); });
+  publisher_ = std::thread([this, link_rt, quiet] {
+    apply_realtime_settings(link_rt, quiet);
+    publish_loop();
+  });
   apply_realtime_settings(config_.realtime);
 
   const std::int64_t period_ns = std::llround(config_.period_s() * 1e9);
