@@ -228,6 +228,15 @@ add_test(NAME lcm_two_hosts
           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(lcm_two_hosts PROPERTIES LABELS "lcm;netns" SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
 
+# The robot on the other side of the wire (controller/hardware/README.md):
+# rrr_robot on one host, rrr_control --arm lcm on the other; bad commands
+# from a third party, kill -9 of each side, a controller restarted against
+# the braking robot. About 15 s.
+add_test(NAME robot_link_two_hosts
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/netns_run.sh --two-hosts ${CMAKE_CURRENT_SOURCE_DIR}/robot_link_run.sh
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(robot_link_two_hosts PROPERTIES LABELS "lcm;netns;hardware" SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
+
 # A namespace set-up that fails after the namespaces were made (forced by
 # RRR_NETNS_BREAK_SETUP) is a failure (exit 1), not "skipped" (77), in both
 # modes; 77 stays for "no namespaces here at all".
