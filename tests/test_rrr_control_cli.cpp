@@ -178,6 +178,9 @@ TEST_CASE("each class of bad configuration exits 2 naming the key", "[cli][confi
       {R"({"trajectory": [{"tip": [2, 0], "duration": 1}]})", "trajectory[0].tip: tip goal"},
       {R"({"trajectory": [{"q": [9, 0, 0], "duration": 1}]})", "trajectory[0]: joint 1 goal"},
       {R"({"output": {"trace_every": 0}})", "output.trace_every"},
+      {R"({"arm": {"kind": "wire"}})", "arm.kind: must be \"simulated\" or \"lcm\" (got \"wire\")"},
+      {R"({"arm": {"state_timeout_ms": 0}})", "arm.state_timeout_ms: must be in (0"},
+      {R"({"arm": {"kind": "lcm"}})", "arm.kind: \"lcm\" runs on the robot's clock, in real time: not with loop.offline"},
       {R"({"loop": {)", "not valid JSON"},
   };
   for (const auto& c : cases) {
@@ -191,12 +194,31 @@ TEST_CASE("each class of bad configuration exits 2 naming the key", "[cli][confi
 }
 
 TEST_CASE("bad flags exit 2 with a usage error", "[cli][config]") {
-  for (const char* args : {"--speed 3", "--rate abc", "--duration", "--rate 0", "--config /nonexistent.json"}) {
+  for (const char* args : {"--speed 3", "--rate abc", "--duration", "--rate 0", "--config /nonexistent.json", "--arm wire"}) {
     const Run r = run_control(args);
     INFO(args << "\nstderr: " << r.err);
     CHECK(r.exit_code == 2);
     CHECK_FALSE(r.err.empty());
   }
+}
+
+TEST_CASE("rrr_control --arm lcm refuses what a remote arm cannot do, and a robot that never answers, naming why", "[cli][config]") {
+  // memq:// is in-process: there is no robot on it, and nothing leaves the process.
+  write("arm_quick.json", R"({"arm": {"connect_timeout_ms": 200}})");
+  Run r = run_control("--arm lcm --lcm-url memq:// --config arm_quick.json --duration 1 --quiet");
+  INFO("stderr: " << r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no robot_state_t on RRR_ROBOT_STATE at 'memq://' within arm.connect_timeout_ms = 200 ms") !=
+        std::string::npos);
+  write("arm_delay.json", R"({"arm": {"kind": "lcm"}, "controller": {"torque_delay_ticks": 1}})");
+  r = run_control("--lcm-url memq:// --config arm_delay.json --duration 1 --quiet");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("controller.torque_delay_ticks: must be 0 with arm.kind \"lcm\" (the wire is the delay)") !=
+        std::string::npos);
+  write("arm_flexible.json", R"({"arm": {"kind": "lcm"}, "plant": {"flexible": {"stiffness": [1e3, 1e3, 1e3]}}})");
+  r = run_control("--lcm-url memq:// --config arm_flexible.json --duration 1 --quiet");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("plant.flexible: not with arm.kind \"lcm\"") != std::string::npos);
 }
 
 TEST_CASE("SIGTERM mid-run: a safe stop, the summary written, exit 0, and the time from signal to exit", "[cli][loop]") {
