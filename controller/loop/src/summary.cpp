@@ -416,6 +416,20 @@ std::string summary_text(const nlohmann::json& j) {
                 j["integrator_cost"]["max_rhs_evals_tick"].get<long long>(), j["telemetry_dropped"].get<long long>(),
                 j["events_dropped"].get<long long>(), j["peak_rss_mib"].get<double>());
   os << buf;
+  if (j.contains("link")) {  // arm.kind "lcm": the wire as the controller saw it, and the robot's own count
+    const nlohmann::json& l = j["link"];
+    std::snprintf(buf, sizeof buf,
+                  "  link               latency p50 %.1f  p99 %.1f  max %.1f us; %lld states answered, %lld gaps, "
+                  "%lld duplicates, %lld stale, %lld missed, %lld late\n"
+                  "  robot's count      %lld missed, %lld late, %lld rejected, %lld timeouts, %lld late trips\n",
+                  l["latency_us"]["p50"].get<double>(), l["latency_us"]["p99"].get<double>(),
+                  l["latency_us"]["max"].get<double>(), l["answered"].get<long long>(), l["gaps"].get<long long>(),
+                  l["duplicates"].get<long long>(), l["stale"].get<long long>(), l["missed"].get<long long>(),
+                  l["late"].get<long long>(), l["robot"]["missed"].get<long long>(), l["robot"]["late"].get<long long>(),
+                  l["robot"]["rejected"].get<long long>(), l["robot"]["timeouts"].get<long long>(),
+                  l["robot"]["late_trips"].get<long long>());
+    os << buf;
+  }
   return os.str();
 }
 
