@@ -19,10 +19,10 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.environ["ROOT_DIR"], "tools"))
-from rrr_tools import common  # noqa: E402
+from rrr_tools import common
 
 rrr_msgs = common.import_types()
-import lcm  # noqa: E402
+import lcm
 
 STATE, COMMAND = "RRR_ROBOT_STATE", "RRR_ROBOT_COMMAND"
 COUNTERS = ["accepted", "late", "missed", "malformed", "wrong_joints", "not_finite", "over_limit", "unknown_seq",
