@@ -54,6 +54,7 @@ std::unique_ptr<hardware::ArmInterface> ControlApp::connect_arm() {
   if (config_.arm.kind != LoopConfig::Arm::kLcm) return nullptr;
   if (config_.lcm.url.empty()) throw std::invalid_argument("arm.kind: \"lcm\" needs an LCM URL (--lcm-url or LCM_DEFAULT_URL)");
   auto arm = std::make_unique<LcmArm>(config_, config_.lcm.url);
+  arm->connect();
   // The loop starts where the robot is (its trajectory too).
   config_.initial.q = arm->first_state().q;
   config_.initial.qd = arm->first_state().qd;

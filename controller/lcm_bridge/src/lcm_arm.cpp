@@ -44,6 +44,7 @@ std::int64_t ns_of(double s) { return std::llround(s * 1e9); }
 
 LcmArm::LcmArm(const LoopConfig& config, const std::string& url)
     : config_(config),
+      url_(url),
       n_(config.dof()),
       period_ns_(ns_of(config.period_s())),
       state_timeout_ns_(ns_of(config.arm.state_timeout_s)),
@@ -75,6 +76,10 @@ LcmArm::LcmArm(const LoopConfig& config, const std::string& url)
     apply_realtime_settings(link_rt, quiet);
     publish_loop();
   });
+}
+
+void LcmArm::connect() {
+  const std::string& url = url_;
   // The robot's first state: its pose is where the loop starts.
   const std::atomic<bool> no_stop{false};
   if (take_newest(now_ns(CLOCK_MONOTONIC) + connect_timeout_ns_, no_stop) != hardware::ArmReading::kOk) {

@@ -17,9 +17,9 @@
 ///   measures the state-to-command latency (the state's arrival at the
 ///   receiver to the command's publish returning).
 ///
-/// Start-up (constructor): waits arm.connect_timeout_ms for the robot's first
-/// state, checks its joint count, and takes its q, qd as the loop's initial
-/// state. The first read(): if the robot is braking (start-up, or a
+/// Start-up: the constructor opens LCM and starts the threads; connect()
+/// waits arm.connect_timeout_ms for the robot's first state, checks its joint
+/// count, and takes its q, qd as the loop's initial state. The first read(): if the robot is braking (start-up, or a
 /// controller restarted against it), a RESET answers each state until one
 /// says OK, within arm.connect_timeout_ms. Afterwards: no state within
 /// arm.state_timeout_ms is kLost; a state whose mode is not OK is
@@ -69,10 +69,16 @@ nlohmann::json link_json(const LinkFigures& f);
 class LcmArm final : public hardware::ArmInterface {
  public:
   /// Opens its own lcm::LCM on `url` (the robot's channels:
-  /// config.lcm.robot_state_channel, robot_command_channel) and waits for
-  /// the robot's first state. Throws std::runtime_error saying what is wrong
-  /// (no LCM, no state within the timeout, a different joint count).
+  /// config.lcm.robot_state_channel, robot_command_channel) and starts the
+  /// receiver and publisher. Throws std::runtime_error if LCM cannot be opened.
   LcmArm(const LoopConfig& config, const std::string& url);
+  /// Waits for the robot's first state. Throws std::runtime_error saying what
+  /// is wrong (no state within arm.connect_timeout_ms, or states of another
+  /// joint count). Start-up, before the loop's first read().
+  void connect();
+  /// The arm's own LCM instance (with memq:// a test plays the robot on it;
+  /// its callbacks then run on the arm's receiver thread).
+  lcm::LCM& lcm() noexcept { return *lcm_; }
   ~LcmArm() override;
   LcmArm(const LcmArm&) = delete;
   LcmArm& operator=(const LcmArm&) = delete;
@@ -104,6 +110,7 @@ class LcmArm final : public hardware::ArmInterface {
   hardware::ArmReading reading(hardware::ArmReading::Status s) noexcept;
 
   LoopConfig config_;
+  std::string url_;
   int n_;
   std::int64_t period_ns_, state_timeout_ns_, connect_timeout_ns_;
   std::unique_ptr<lcm::LCM> lcm_;
