@@ -63,6 +63,12 @@ target_link_libraries(test_robot_servo PRIVATE rrr_hardware)
 if(NOT RRR_SANITIZE)  # the malloc-counting case
   target_compile_definitions(test_robot_servo PRIVATE RRR_COUNT_ALLOCATIONS=1)
 endif()
+rrr_add_test(test_lcm_arm memq)  # rrr_control's arm over LCM, the test playing the robot on memq://
+target_link_libraries(test_lcm_arm PRIVATE rrr_lcm_bridge)
+target_compile_definitions(test_lcm_arm PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}")
+if(NOT RRR_SANITIZE)  # the malloc-counting case
+  target_compile_definitions(test_lcm_arm PRIVATE RRR_COUNT_ALLOCATIONS=1)
+endif()
 rrr_add_test(test_robot_node memq)  # rrr_robot's node over memq:// in real time
 target_link_libraries(test_robot_node PRIVATE rrr_lcm_bridge)
 target_compile_definitions(test_robot_node PRIVATE RRR_DEFAULT_CONFIG="${RRR_DEFAULT_CONFIG}")
