@@ -131,7 +131,7 @@ TEST_CASE("connect without a robot, or to another arm, fails naming the channel 
   }
 }
 
-TEST_CASE("a braking robot gets a RESET answering each state until one says OK; each state read is answered with its seq",
+TEST_CASE("a braking robot gets a RESET answering each state until one says OK, and each state read is answered with its seq",
           "[memq]") {
   LcmArm arm(arm_config(), "memq://");
   FakeRobot robot(arm);
@@ -215,7 +215,7 @@ TEST_CASE("gaps, duplicates and stale states are counted exactly, and only the n
   CHECK(commands[1].answers_seq == 104);
 }
 
-TEST_CASE("no state within arm.state_timeout_ms is a lost arm; a robot that brakes stops the loop with its reason",
+TEST_CASE("no state within arm.state_timeout_ms is a lost arm, and a robot that brakes stops the loop with its reason",
           "[memq]") {
   LcmArm arm(arm_config(), "memq://");
   FakeRobot robot(arm);
