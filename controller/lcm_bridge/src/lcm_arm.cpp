@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "lcm_wire.hpp"
 #include "loop/monotonic_clock.hpp"
 #include "loop/realtime_settings.hpp"
 #include "rrr_msgs/robot_command_t.hpp"
@@ -70,7 +71,12 @@ LcmArm::LcmArm(const LoopConfig& config, const std::string& url)
   const auto quiet = [](const std::string&) {};
   receiver_ = std::thread([this, link_rt, quiet] {
     apply_realtime_settings(link_rt, quiet);
-    while (!stop_threads_.load(std::memory_order_acquire)) lcm_->handleTimeout(20);
+    while (!stop_threads_.load(std::memory_order_acquire)) {
+      if (lcm_->handleTimeout(20) < 0) {  // a socket error: never spin at SCHED_FIFO
+        ++receive_errors_;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
   });
   publisher_ = std::thread([this, link_rt, quiet] {
     apply_realtime_settings(link_rt, quiet);
@@ -108,9 +114,18 @@ LcmArm::~LcmArm() {
 
 void LcmArm::on_state(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   const std::int64_t arrival = now_ns(CLOCK_MONOTONIC);
-  rrr_msgs::robot_state_t m;
+  // The joint count first (fingerprint 8, utime 8, seq 8, then num_joints):
+  // a forged count would make the decoder allocate it, or throw inside LCM.
+  const auto* p = static_cast<const std::uint8_t*>(rbuf->data);
   const int size = static_cast<int>(rbuf->data_size);
-  if (m.decode(rbuf->data, 0, size) != size || m.num_joints != n_) {
+  rrr_msgs::robot_state_t m;
+  bool ok = size >= 28 && lcm_wire::be32(p + 24) == n_;
+  try {
+    ok = ok && m.decode(rbuf->data, 0, size) == size;
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok) {
     ++link_.malformed;
     return;
   }
@@ -219,7 +234,8 @@ hardware::ArmReading::Status LcmArm::handshake(const std::atomic<bool>& stop) no
     if (now_ns(CLOCK_MONOTONIC) >= give_up) break;  // states come, none OK: read() says why
     send(rrr_msgs::robot_command_t::RESET, nullptr);
     ++resets_;
-    st = take_newest(give_up, stop);
+    // The next state: a robot that stops sending for state_timeout is lost.
+    st = take_newest(now_ns(CLOCK_MONOTONIC) + state_timeout_ns_, stop);
   }
   return st;
 }
@@ -237,7 +253,7 @@ hardware::ArmReading LcmArm::read(std::int64_t /*k*/, const std::atomic<bool>& s
   hardware::ArmReading::Status st;
   if (!connected_) {
     st = handshake(stop);
-    if (st == hardware::ArmReading::kOk) {
+    if (st == hardware::ArmReading::kOk && newest_->mode == rrr_msgs::robot_state_t::OK) {
       connected_ = true;
       seq0_ = newest_->seq;
       missed_ = 0;  // states queued before the loop ran were not the loop's to answer
@@ -277,9 +293,13 @@ std::string LcmArm::stop_text() const {
     return "the robot did not leave braking after " + std::to_string(resets_) + " RESETs within arm.connect_timeout_ms: " +
            stop_reason_ + seq;
   }
+  if (stop_was_lost_ && stop_in_handshake_) {
+    return "lost at start-up: states stopped before the robot left braking (" + std::to_string(resets_) +
+           " RESETs sent)" + seq;
+  }
   if (stop_was_lost_) {
-    const double ms = (stop_in_handshake_ ? config_.arm.connect_timeout_s : config_.arm.state_timeout_s) * 1e3;
-    return "lost: no robot_state_t within " + std::to_string(static_cast<long>(std::lround(ms))) + " ms" + seq;
+    return "lost: no robot_state_t within " +
+           std::to_string(static_cast<long>(std::lround(config_.arm.state_timeout_s * 1e3))) + " ms" + seq;
   }
   return std::string("the robot stopped itself (") + (stop_mode_ == rrr_msgs::robot_state_t::FAULT ? "fault" : "braking") +
          "): " + stop_reason_ + seq;
@@ -298,6 +318,7 @@ const LinkFigures& LcmArm::finish() {
     link_.resets_sent = resets_;
     link_.late = late_;
     link_.publish_failures = publish_failures_;
+    link_.receive_errors = receive_errors_;
     link_.latency = latency_;
   }
   return link_;
@@ -318,6 +339,7 @@ nlohmann::json link_json(const LinkFigures& f) {
   j["overflow"] = f.overflow;
   j["resets_sent"] = f.resets_sent;
   j["publish_failures"] = f.publish_failures;
+  j["receive_errors"] = f.receive_errors;
   j["robot"] = {{"accepted", f.robot_accepted}, {"late", f.robot_late},         {"missed", f.robot_missed},
                 {"rejected", f.robot_rejected}, {"timeouts", f.robot_timeouts}, {"late_trips", f.robot_late_trips}};
   return j;

@@ -46,17 +46,19 @@ namespace rrr {
 
 /// The link as the controller saw it (after the run).
 struct LinkFigures {
-  std::int64_t states_received = 0;  ///< robot_state_t decoded and queued
+  std::int64_t states_received = 0;  ///< robot_state_t decoded, of this arm, newer than any before (queued, or lost to `overflow`)
   std::int64_t answered = 0;         ///< states answered with a torque command
-  std::int64_t gaps = 0;             ///< seqs never received (a jump of s in seq counts s - 1)
-  std::int64_t duplicates = 0;       ///< a seq received again (dropped)
-  std::int64_t stale = 0;            ///< a seq older than the newest received (dropped)
+  std::int64_t gaps = 0;             ///< seqs jumped over on arrival (a jump of s counts s - 1; one that arrives later is also `stale`)
+  std::int64_t duplicates = 0;       ///< the newest seq received again (dropped)
+  std::int64_t stale = 0;            ///< a seq older than the newest received: reordered, or an older repeat (dropped).
+                                     ///< A robot restarted (seq from 0) is all stale: the arm is then lost
   std::int64_t missed = 0;           ///< states received but not answered: a newer one was waiting
   std::int64_t late = 0;             ///< answered with a latency over one servo period
   std::int64_t malformed = 0;        ///< messages that did not decode, or not this arm's joint count
   std::int64_t overflow = 0;         ///< states or commands with no room in their ring
   std::int64_t resets_sent = 0;
   std::int64_t publish_failures = 0;
+  std::int64_t receive_errors = 0;   ///< LCM handle errors (the receiver waits 10 ms after each)
   DurationHistogram latency;         ///< state arrival to command published, ns (torque commands)
   /// The robot's own counters in the last state received (robot_state_t).
   std::int64_t robot_accepted = 0, robot_late = 0, robot_missed = 0, robot_rejected = 0, robot_timeouts = 0,
@@ -138,6 +140,7 @@ class LcmArm final : public hardware::ArmInterface {
   bool stop_in_handshake_ = false;
   // Publisher thread only.
   std::int64_t late_ = 0, publish_failures_ = 0;
+  std::int64_t receive_errors_ = 0;  // the receiver's
   DurationHistogram latency_;
 };
 
