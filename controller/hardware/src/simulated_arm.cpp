@@ -29,9 +29,10 @@ ArmReading SimulatedArm::read(std::int64_t k, const std::atomic<bool>& /*stop*/)
   assign(truth_.qd, x.qd);
   assign(truth_.theta, x.theta);
   assign(truth_.thetad, x.thetad);
-  if (k == nan_state_tick_) {
+  if (k == nan_state_tick_ && !nan_injected_) {  // once: the safe stop may read tick k again
     truth_.q[0] = std::numeric_limits<double>::quiet_NaN();
     plant_->set_state(truth_);
+    nan_injected_ = true;
   }
   // The controller sees the sensors' reading, never the true state.
   if (!ideal_sensors_) measured_ = sensors_.measure(truth_);

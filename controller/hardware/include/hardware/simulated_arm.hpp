@@ -35,6 +35,7 @@ class SimulatedArm final : public ArmInterface {
   JointSensors sensors_;
   bool ideal_sensors_;  // the sensors read the true state exactly: no copy
   std::int64_t nan_state_tick_;
+  bool nan_injected_ = false;
   PlantState truth_, measured_;  // members: assigned, not built, per tick
 };
 
