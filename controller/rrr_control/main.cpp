@@ -217,9 +217,11 @@ int main(int argc, char** argv) {
   const auto& q = result.final_state.q;
   char final_state[160];
   std::snprintf(final_state, sizeof final_state, "final q = (%.6f, %.6f, %.6f) rad", q[0], q[1], q[2]);
+  // A remote arm is sent nothing more: its robot brakes on its own watchdog.
+  const char* stop_act = app->lcm_arm() ? "the robot brakes on its watchdog (no more commands)" : "zero torque commanded";
   if (result.reason == rrr::StopReason::kFault || result.reason == rrr::StopReason::kOverruns) {
-    std::cerr << "rrr_control: safe stop: " << result.fault << "; zero torque commanded at tick " << result.ticks
-              << ", " << final_state << "\n";
+    std::cerr << "rrr_control: safe stop: " << result.fault << "; " << stop_act << " at tick " << result.ticks << ", "
+              << final_state << "\n";
     return 1;
   }
   if (result.reason == rrr::StopReason::kArmLost) {
@@ -228,13 +230,13 @@ int main(int argc, char** argv) {
     return 3;
   }
   if (result.reason == rrr::StopReason::kEmergencyStop) {
-    std::cerr << "rrr_control: safe stop: " << result.fault << "; zero torque commanded at tick " << result.ticks
-              << ", " << final_state << "\n";
+    std::cerr << "rrr_control: safe stop: " << result.fault << "; " << stop_act << " at tick " << result.ticks << ", "
+              << final_state << "\n";
     return 3;
   }
   if (result.reason == rrr::StopReason::kSignal || result.reason == rrr::StopReason::kStopCommand) {
-    std::cerr << "rrr_control: stopped by " << (result.reason == rrr::StopReason::kSignal ? "signal" : "command")
-              << "; zero torque commanded at tick " << result.ticks << ", " << final_state << "\n";
+    std::cerr << "rrr_control: stopped by " << (result.reason == rrr::StopReason::kSignal ? "signal" : "command") << "; "
+              << stop_act << " at tick " << result.ticks << ", " << final_state << "\n";
   }
   return output_ok ? 0 : 1;
 }

@@ -635,7 +635,7 @@ void ControlLoop::safe_stop(std::int64_t k, double period, std::int64_t epoch_of
     // A remote arm's safe stop is the robot's own: the loop stops answering
     // and the robot brakes on its watchdog (controller/hardware/README.md).
     // Nothing is written: a zero torque would drop the arm under gravity.
-    r.final_torque = JointVector::Zero(config_.dof());
+    // final_torque stays the last torque sent (the robot holds it until its timeout).
     return;
   }
   const double t = static_cast<double>(k) * period;

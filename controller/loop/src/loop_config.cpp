@@ -471,8 +471,9 @@ void validate_loop_config(const LoopConfig& c) {
     if (c.plant_options.flexible) {
       throw ConfigError("plant.flexible: not with arm.kind \"lcm\" (robot_state_t carries no motor state)");
     }
-    if (!(c.arm.state_timeout_s > 0 && c.arm.state_timeout_s <= 10.0)) {
-      throw ConfigError("arm.state_timeout_ms: must be in (0, 10000] (got " + fmt(c.arm.state_timeout_s * 1e3) + ")");
+    if (!(c.arm.state_timeout_s > c.period_s() && c.arm.state_timeout_s <= 10.0)) {
+      throw ConfigError("arm.state_timeout_ms: must be in (one period = " + fmt(c.period_s() * 1e3) +
+                        " ms, 10000] (got " + fmt(c.arm.state_timeout_s * 1e3) + ")");
     }
   }
   if (auto err = validate(c.sensing, n)) throw ConfigError("sensing." + *err);
