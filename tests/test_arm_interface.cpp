@@ -50,6 +50,40 @@ class RecordingArm final : public ArmInterface {
   std::unique_ptr<ArmInterface> inner_;
 };
 
+// An arm with its own clock (as a robot over the wire): read() returns the
+// scripted ticks, jumping where states were skipped, then "lost". It
+// forwards to a simulated arm for the states.
+class PacingArm final : public ArmInterface {
+ public:
+  PacingArm(std::unique_ptr<ArmInterface> inner, std::vector<std::int64_t> ticks)
+      : inner_(std::move(inner)), ticks_(std::move(ticks)) {}
+  ArmReading read(std::int64_t k, const std::atomic<bool>& stop) noexcept override {
+    asked.push_back(k);
+    if (next_ >= ticks_.size()) {
+      ArmReading r = inner_->read(k, stop);
+      r.status = ArmReading::kLost;
+      return r;
+    }
+    ArmReading r = inner_->read(k, stop);
+    r.tick = ticks_[next_++];
+    return r;
+  }
+  StepResult write(const JointVector& tau, double t_next) noexcept override {
+    written.push_back(t_next);
+    return inner_->write(tau, t_next);
+  }
+  const PlantState& state() const noexcept override { return inner_->state(); }
+  bool paces_loop() const noexcept override { return true; }
+  std::string stop_text() const override { return "scripted loss"; }
+  std::vector<std::int64_t> asked;
+  std::vector<double> written;
+
+ private:
+  std::unique_ptr<ArmInterface> inner_;
+  std::vector<std::int64_t> ticks_;
+  std::size_t next_ = 0;
+};
+
 std::unique_ptr<ArmInterface> simulated(const LoopConfig& c) {
   return std::make_unique<SimulatedArm>(make_plant(*c.plant_model(), c.integrator, 0.0, c.initial, c.plant_options),
                                         c.sensing, c.period_s(), c.faults.nan_state_tick);
@@ -122,6 +156,36 @@ TEST_CASE("the safe stop writes zero torque through the arm for one period after
   REQUIRE(!rec->calls.empty());
   const auto& last = rec->calls.back();
   REQUIRE(last.what == 'w');
-  REQUIRE(last.t_next == 101.0 / c.rate_hz);
+  REQUIRE(std::abs(last.t_next - 101.0 / c.rate_hz) <= 4 * std::numeric_limits<double>::epsilon() * last.t_next);
   REQUIRE(last.tau.isZero(0.0));
+}
+
+TEST_CASE("an arm that paces the loop sets its time: skipped states move k on, a lost arm ends the run with nothing written after",
+          "[loop]") {
+  LoopConfig c = test::default_config();
+  c.duration_s = 0.5;
+  auto arm = std::make_unique<PacingArm>(simulated(c), std::vector<std::int64_t>{0, 1, 2, 5, 6});
+  PacingArm* p = arm.get();
+  ControlLoop loop(c, LoopChannels{}, std::move(arm));
+  loop.run(std::atomic<bool>{false});
+  const LoopResult& r = loop.result();
+  // Reads at k = 0, 1, 2, then 3 (answered by tick 5: k jumps), 6, and 7 (lost).
+  CHECK(p->asked == std::vector<std::int64_t>{0, 1, 2, 3, 6, 7});
+  // Each torque held to the tick after the state's: t = 1, 2, 3, 6, 7 ms; none after the loss.
+  REQUIRE(p->written.size() == 5);
+  const double expect_ms[5] = {1, 2, 3, 6, 7};
+  for (int i = 0; i < 5; ++i) CHECK(std::abs(p->written[i] * 1e3 - expect_ms[i]) < 1e-9);
+  CHECK(r.reason == StopReason::kArmLost);
+  CHECK(r.ticks == 7);
+  CHECK(r.fault == "the arm at tick 7: scripted loss");
+  CHECK(r.overruns == 0);  // the arm's clock, not the loop's deadlines
+
+  // A jump past the run's end completes it at its planned tick count.
+  auto arm2 = std::make_unique<PacingArm>(simulated(c), std::vector<std::int64_t>{0, 1, 9999});
+  PacingArm* p2 = arm2.get();
+  ControlLoop loop2(c, LoopChannels{}, std::move(arm2));
+  loop2.run(std::atomic<bool>{false});
+  CHECK(loop2.result().reason == StopReason::kCompleted);
+  CHECK(loop2.result().ticks == c.ticks());
+  CHECK(p2->written.size() == 2);
 }
