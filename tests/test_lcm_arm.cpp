@@ -276,3 +276,52 @@ TEST_CASE("read and write allocate nothing once the robot is connected", "[memq]
   CHECK(allocations == 0);
 }
 #endif
+
+TEST_CASE("a robot that never leaves braking fails the start-up handshake with its reason and the RESETs sent", "[memq]") {
+  LoopConfig c = arm_config();
+  c.arm.connect_timeout_s = 0.1;
+  LcmArm arm(c, "memq://");
+  FakeRobot robot(arm);
+  robot.publish(0, rrr_msgs::robot_state_t::FAULT, "joint 2 position above q_max");
+  arm.connect();
+  std::atomic<bool> done{false};
+  std::thread servo([&] {  // a state a millisecond, always in FAULT
+    for (std::int64_t seq = 1; !done && seq < 5000; ++seq) {
+      robot.publish(seq, rrr_msgs::robot_state_t::FAULT, "joint 2 position above q_max");
+      std::this_thread::sleep_for(milliseconds(1));
+    }
+  });
+  const hardware::ArmReading r = arm.read(0, kNoStop);
+  done = true;
+  servo.join();
+  CHECK(r.status == hardware::ArmReading::kRobotStopped);
+  const std::string text = arm.stop_text();
+  INFO(text);
+  CHECK(text.find("the robot did not leave braking after ") == 0);
+  CHECK(text.find("RESETs within arm.connect_timeout_ms: joint 2 position above q_max") != std::string::npos);
+  CHECK(arm.finish().resets_sent >= 1);
+}
+
+TEST_CASE("a forged joint count or garbage on the state channel is counted malformed, not decoded", "[memq]") {
+  LcmArm arm(arm_config(), "memq://");
+  FakeRobot robot(arm);
+  // A robot_state_t header claiming 2^30 joints: the decoder would allocate
+  // 8 GiB per array (or throw inside LCM); it must never get that far.
+  rrr_msgs::robot_state_t s{};
+  s.num_joints = 3;
+  s.q.assign(3, 0.0);
+  s.qd.assign(3, 0.0);
+  s.tau.assign(3, 0.0);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(s.getEncodedSize()));
+  s.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  bytes[24] = 0x40;  // num_joints (big-endian at byte 24) = 0x40000003
+  arm.lcm().publish("RRR_ROBOT_STATE", bytes.data(), static_cast<unsigned>(bytes.size()));
+  const std::uint8_t garbage[16] = {1, 2, 3};
+  arm.lcm().publish("RRR_ROBOT_STATE", garbage, sizeof garbage);
+  robot.publish(5);
+  arm.connect();  // the good state
+  CHECK(arm.first_state().q.size() == 3);
+  const LinkFigures& f = arm.finish();
+  CHECK(f.malformed == 2);
+  CHECK(f.states_received == 1);
+}
