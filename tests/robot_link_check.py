@@ -79,7 +79,7 @@ def states(log_path, out_path):
             continue
         m = rrr_msgs.robot_state_t.decode(e.data)
         row = {"seq": m.seq, "utime": m.utime, "mode": m.mode, "reason": m.reason, "q": list(m.q), "qd": list(m.qd),
-               "tau": list(m.tau)}
+               "tau": list(m.tau), "command_seq": m.command_seq, "command_age_us": m.command_age_us}
         row.update({k: getattr(m, k) for k in COUNTERS})
         rows.append(row)
     with open(out_path, "w") as f:

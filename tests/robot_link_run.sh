@@ -3,7 +3,7 @@
 # `tools/netns_run.sh --two-hosts` (CTest: robot_link_two_hosts), the robot
 # (rrr_robot) on host A, the controller (rrr_control --arm lcm) on host B,
 # across the veth pair. Bounded: about 20 s.
-#   1. controller 1 tracks the default trajectory through the robot;
+#   1. controller 1 answers the robot's states (the default trajectory);
 #   2. a third party on B sends one of each bad command: each is counted by
 #      the robot under its own name, exactly once, and the robot stays on time;
 #   3. kill -9 of controller 1 in mid-motion: the robot brakes within its
@@ -11,8 +11,9 @@
 #      comes to rest, and nothing leaves its limits;
 #   4. controller 2, started against the braking robot, resumes only after
 #      a RESET and completes;
-#   5. kill -9 of the robot: controller 3 stops with the reason and exit
-#      code 3 within arm.state_timeout_ms.
+#   5. kill -9 of the robot: controller 3 stops with the reason ("no
+#      robot_state_t within 10 ms", arm.state_timeout_ms) and exit code 3,
+#      its process ending within a bound of the kill.
 set -euo pipefail
 ROOT="$1"
 BUILD="$2"
@@ -109,10 +110,17 @@ else:
     delay_ms = (first_brake["utime"] - kill_c) / 1e3
     print(f"  kill -9 of controller 1 to the first braking state: {delay_ms:.2f} ms (seq {first_brake['seq']}, "
           f"'{first_brake['reason']}')")
-    # Bound: the 3 ms command timeout plus one tick, plus 2 ms for kill()
-    # itself and the log's clock (the robot's utime is its wake-up).
-    if not (0 <= delay_ms <= 6.0):
-        fail.append(f"braking {delay_ms:.2f} ms after the kill, bound 6 ms")
+    # The controller was alive and answering until the kill: the last state
+    # before it is OK with a command answering one of the 3 states before it.
+    last_ok = [s for s in states if s["utime"] < kill_c][-1]
+    if last_ok["mode"] != OK or not 1 <= last_ok["seq"] - last_ok["command_seq"] <= 3:
+        fail.append(f"before the kill the robot was not under control: {last_ok['mode']}, command for "
+                    f"{last_ok['command_seq']} at seq {last_ok['seq']}")
+    # Bound: the 3 ms command timeout less the tick the last command covers
+    # (>= 2 ms), and at most that timeout plus one tick plus 2 ms for kill()
+    # itself and the log's clock (the robot's utime is its wake-up): 6 ms.
+    if not (2.0 <= delay_ms <= 6.0):
+        fail.append(f"braking {delay_ms:.2f} ms after the kill, bounds [2, 6] ms")
     if "no valid command" not in first_brake["reason"]:
         fail.append(f"braking for '{first_brake['reason']}', expected the command timeout")
     # At rest before controller 2 took over: the last braking state's rates.
