@@ -65,12 +65,8 @@ LcmArm::LcmArm(const LoopConfig& config, const std::string& url)
   // Both threads are on the loop's critical path (state in, command out): at
   // its SCHED_FIFO priority, or a busy machine delays the answer past the
   // robot's command timeout. A refusal is the loop thread's to report.
-  RealtimeSettings link_rt;
-  link_rt.fifo_priority = config_.realtime.fifo_priority;
-  link_rt.lock_memory = false;  // process-wide: the loop thread's setting
-  const auto quiet = [](const std::string&) {};
-  receiver_ = std::thread([this, link_rt, quiet] {
-    apply_realtime_settings(link_rt, quiet);
+  receiver_ = std::thread([this] {
+    apply_link_thread_priority(config_.realtime);
     while (!stop_threads_.load(std::memory_order_acquire)) {
       if (lcm_->handleTimeout(20) < 0) {  // a socket error: never spin at SCHED_FIFO
         ++receive_errors_;
@@ -78,8 +74,8 @@ LcmArm::LcmArm(const LoopConfig& config, const std::string& url)
       }
     }
   });
-  publisher_ = std::thread([this, link_rt, quiet] {
-    apply_realtime_settings(link_rt, quiet);
+  publisher_ = std::thread([this] {
+    apply_link_thread_priority(config_.realtime);
     publish_loop();
   });
 }

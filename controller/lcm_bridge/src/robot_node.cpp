@@ -149,12 +149,8 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
   const int n = config_.dof();
   // The receiver and the publisher are on the servo's path to and from the
   // controller: at the servo's SCHED_FIFO priority (refusals: the servo's to report).
-  RealtimeSettings link_rt;
-  link_rt.fifo_priority = config_.realtime.fifo_priority;
-  link_rt.lock_memory = false;  // process-wide: the servo thread's setting
-  const auto quiet = [](const std::string&) {};
-  receiver_ = std::thread([this, link_rt, quiet] {
-    apply_realtime_settings(link_rt, quiet);
+  receiver_ = std::thread([this] {
+    apply_link_thread_priority(config_.realtime);
     while (!stop_threads_.load(std::memory_order_acquire)) {
       if (lcm_.handleTimeout(20) < 0) {
         receive_errors_.fetch_add(1);
@@ -162,8 +158,8 @@ RobotRunResult RobotNode::run(const std::atomic<bool>& stop) {
       }
     }
   });
-  publisher_ = std::thread([this, link_rt, quiet] {
-    apply_realtime_settings(link_rt, quiet);
+  publisher_ = std::thread([this] {
+    apply_link_thread_priority(config_.realtime);
     publish_loop();
   });
   apply_realtime_settings(config_.realtime);

@@ -61,4 +61,12 @@ RealtimeGrant apply_realtime_settings(const RealtimeSettings& s, const std::func
   return g;
 }
 
+void apply_link_thread_priority(const RealtimeSettings& loop) {
+  RealtimeSettings s;
+  s.fifo_priority = loop.fifo_priority;
+  s.lock_memory = false;
+  s.low_timer_slack = loop.low_timer_slack;
+  apply_realtime_settings(s, [](const std::string&) {});
+}
+
 }  // namespace rrr

@@ -32,4 +32,10 @@ struct RealtimeGrant {
 RealtimeGrant apply_realtime_settings(const RealtimeSettings& s,
                                       const std::function<void(const std::string&)>& warn = {});
 
+/// Gives the calling thread the loop's SCHED_FIFO priority and low timer
+/// slack, nothing else (memory locking is process-wide, pinning is the
+/// loop's), silently: for the I/O threads on the loop's path to and from a
+/// robot, whose refusals the loop thread reports. Start-up only.
+void apply_link_thread_priority(const RealtimeSettings& loop);
+
 }  // namespace rrr
