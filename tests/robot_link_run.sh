@@ -7,12 +7,12 @@
 #   2. a third party on B sends one of each bad command: each is counted by
 #      the robot under its own name, exactly once, and the robot stays on time;
 #   3. kill -9 of controller 1 in mid-motion: the robot brakes within its
-#      command timeout (measured from the kill to the first braking state),
+#      command timeout (10 ms here) (measured from the kill to the first braking state),
 #      comes to rest, and nothing leaves its limits;
 #   4. controller 2, started against the braking robot, resumes only after
 #      a RESET and completes;
 #   5. kill -9 of the robot: controller 3 stops with the reason ("no
-#      robot_state_t within 10 ms", arm.state_timeout_ms) and exit code 3,
+#      robot_state_t within 50 ms", arm.state_timeout_ms here) and exit code 3,
 #      its process ending within a bound of the kill.
 set -euo pipefail
 ROOT="$1"
@@ -28,14 +28,26 @@ on() { ip netns exec "$(ns_of "$1")" env LCM_DEFAULT_URL="$URL" "${@:2}"; }
 bg() { ip netns exec "$(ns_of "$1")" env LCM_DEFAULT_URL="$URL" "${@:2}" & BG=$!; }
 now_us() { date +%s%6N; }  # CLOCK_REALTIME, the clock of robot_state_t.utime (one kernel for both hosts)
 CHECK="$ROOT/tests/robot_link_check.py"
-ROBOT="$BUILD/bin/rrr_robot"
-CONTROL="$BUILD/bin/rrr_control"
+# The shipped configuration with the robot's command timeout at 10 ms (3
+# shipped) and the controller's state timeout at 50 ms (10 shipped). On this
+# 2-core VM, with both processes, the logger and Python running, a link
+# thread stalled past 3 ms once in 11 runs (the robot braked under a live
+# controller), and past 10 ms once with a build beside it. The shipped
+# timeouts are tested in test_robot_servo, test_robot_node and
+# test_lcm_arm; here the failures are the kills, not the machine.
+CFG="$OUT/link.json"
+sed -e 's/"command_timeout_ms": 3,/"command_timeout_ms": 10,/' -e 's/"state_timeout_ms": 10,/"state_timeout_ms": 50,/' \
+  "$ROOT/controller/rrr_control/config/default.json" > "$CFG"
+grep -q '"command_timeout_ms": 10,' "$CFG" && grep -q '"state_timeout_ms": 50,' "$CFG" ||
+  { echo "check failed: servo.command_timeout_ms or arm.state_timeout_ms not found in default.json"; exit 1; }
+ROBOT="$BUILD/bin/rrr_robot --config $CFG"
+CONTROL="$BUILD/bin/rrr_control --config $CFG"
 
 echo "== 1. robot on A (10 s, its states logged on A), controller 1 on B"
 bg A $LOGGER --quiet -c RRR_ROBOT_STATE "$OUT/robot1.lcmlog"; L=$BG
-bg A "$ROBOT" --duration 10 --quiet --summary "$OUT/robot1.json"; R=$BG
+bg A $ROBOT --duration 10 --quiet --summary "$OUT/robot1.json"; R=$BG
 sleep 0.5
-bg B "$CONTROL" --arm lcm --duration 20 --quiet --summary "$OUT/c1.json"; C=$BG
+bg B $CONTROL --arm lcm --duration 20 --quiet --summary "$OUT/c1.json"; C=$BG
 sleep 1.0
 echo "== 2. bad commands from a third party on B"
 on B "$PY" "$CHECK" bad-commands "$OUT/bad.json"
@@ -47,14 +59,14 @@ wait "$C" || true
 sleep 1.5  # under the damped hold
 echo "== 4. controller 2 against the braking robot"
 rc=0
-on B "$CONTROL" --arm lcm --duration 2 --quiet --summary "$OUT/c2.json" > "$OUT/c2.out" 2>&1 || rc=$?
+on B $CONTROL --arm lcm --duration 2 --quiet --summary "$OUT/c2.json" > "$OUT/c2.out" 2>&1 || rc=$?
 [ "$rc" -eq 0 ] || { cat "$OUT/c2.out"; echo "check failed: controller 2 exited $rc, expected 0"; exit 1; }
 wait "$R"
 sleep 0.2; kill -TERM "$L"; wait "$L" || true
 echo "== 5. kill -9 of the robot under controller 3"
-bg A "$ROBOT" --duration 30 --quiet; R=$BG
+bg A $ROBOT --duration 30 --quiet; R=$BG
 sleep 0.5
-bg B "$CONTROL" --arm lcm --duration 20 --quiet --summary "$OUT/c3.json"; C=$BG
+bg B $CONTROL --arm lcm --duration 20 --quiet --summary "$OUT/c3.json"; C=$BG
 sleep 1.5
 KILL_R=$(now_us)
 kill -9 "$R"
@@ -111,16 +123,17 @@ else:
     print(f"  kill -9 of controller 1 to the first braking state: {delay_ms:.2f} ms (seq {first_brake['seq']}, "
           f"'{first_brake['reason']}')")
     # The controller was alive and answering until the kill: the last state
-    # before it is OK with a command answering one of the 3 states before it.
+    # before it is OK with a command answering one of the 10 states before it.
     last_ok = [s for s in states if s["utime"] < kill_c][-1]
-    if last_ok["mode"] != OK or not 1 <= last_ok["seq"] - last_ok["command_seq"] <= 3:
+    if last_ok["mode"] != OK or not 1 <= last_ok["seq"] - last_ok["command_seq"] <= 10:
         fail.append(f"before the kill the robot was not under control: {last_ok['mode']}, command for "
                     f"{last_ok['command_seq']} at seq {last_ok['seq']}")
-    # Bound: the 3 ms command timeout less the tick the last command covers
-    # (>= 2 ms), and at most that timeout plus one tick plus 2 ms for kill()
-    # itself and the log's clock (the robot's utime is its wake-up): 6 ms.
-    if not (2.0 <= delay_ms <= 6.0):
-        fail.append(f"braking {delay_ms:.2f} ms after the kill, bounds [2, 6] ms")
+    # Bounds: the 10 ms command timeout less the tick the last command covers
+    # (>= 9 ms), and at most that timeout plus one tick plus 2 ms for kill()
+    # itself and the log's clock (the robot's utime is its wake-up): 13 ms.
+    # (With the shipped 3 ms: 3.2 to 4.4 ms measured in 8 runs.)
+    if not (9.0 <= delay_ms <= 13.0):
+        fail.append(f"braking {delay_ms:.2f} ms after the kill, bounds [9, 13] ms")
     if "no valid command" not in first_brake["reason"]:
         fail.append(f"braking for '{first_brake['reason']}', expected the command timeout")
     # At rest before controller 2 took over: the last braking state's rates.
@@ -146,12 +159,12 @@ print(f"  controller 2: {c2['link']['resets_sent']} RESETs, {c2['link']['answere
 # 5. The kill of the robot: controller 3's reason, and how soon it ended.
 exit_ms = (end_c - kill_r) / 1e3
 print(f"  kill -9 of the robot to controller 3's exit: {exit_ms:.1f} ms; '{c3['fault']}'")
-# The loop stops arm.state_timeout_ms (10 ms) after the last state; the rest
-# is the process's own end (threads joined, summary written): 72 ms measured,
-# bound 300 ms (x4).
+# The loop stops arm.state_timeout_ms (50 ms here) after the last state, and
+# the process ends (threads joined, summary written): 68-123 ms measured in
+# 10 runs (67-76 ms with the shipped 10 ms timeout); bound 300 ms.
 if exit_ms > 300:
     fail.append(f"controller 3 exited {exit_ms:.1f} ms after the robot's kill, bound 300 ms")
-if c3["stop_reason"] != "arm_lost" or "no robot_state_t within 10 ms" not in c3["fault"]:
+if c3["stop_reason"] != "arm_lost" or "no robot_state_t within 50 ms" not in c3["fault"]:
     fail.append(f"controller 3: stop {c3['stop_reason']}, '{c3['fault']}'")
 if fail:
     sys.exit("check failed: " + "; ".join(fail))
